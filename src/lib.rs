@@ -1,0 +1,14 @@
+//! # animalopter
+//!
+//! A flapping-wing micro air vehicle ("animalopter") flight simulator after Lasek, Pietrucha,
+//! Sibilski & Złocka, *A study of flight dynamics and automatic control of an animalopter*.
+//!
+//! The crate is the physics core and the generic FMI 2.0 co-simulation layer. The two FMUs
+//! (`Animalopter`, the plant, and `NidController`) are thin cdylib shells in `fmus/` over the
+//! models in [`models`].
+//!
+//! Conventions (see `docs/conventions.md`): SI units everywhere inside, angles in radians;
+//! body axes x forward, y to the right wing, z down; O is the midpoint of the two flapping hinge
+//! lines at the root leading edge.
+
+pub mod kinematics;
