@@ -11,4 +11,5 @@
 //! body axes x forward, y to the right wing, z down; O is the midpoint of the two flapping hinge
 //! lines at the root leading edge.
 
+pub mod aero;
 pub mod kinematics;
