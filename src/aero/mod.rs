@@ -7,6 +7,10 @@
 //! Both report [`Loads`] per wing about O in body axes, so the flight dynamics, the wind-tunnel
 //! mode and the comparisons treat them alike.
 
+pub mod polar;
+pub mod strip;
+pub mod wagner;
+
 use nalgebra::Vector3;
 use std::ops::{Add, AddAssign};
 

@@ -1,0 +1,387 @@
+//! Tests of the modified strip theory against independent results: exact Theodorsen lift and
+//! Garrick thrust (reference data read at test time), lifting-line theory, Wagner's function,
+//! and the model's own symmetry and convergence.
+
+use animalopter::aero::polar::SectionModel;
+use animalopter::aero::strip::{
+    first_harmonic, simulate, simulate_from, BodyAcceleration, StripParams, StripTheory, WindTunnel,
+};
+use animalopter::aero::wagner::IndicialLag;
+use animalopter::aero::{BodyMotion, Loads};
+use animalopter::kinematics::WingKinematics;
+use nalgebra::{Matrix3, Vector3};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+fn reference_dir() -> PathBuf {
+    let local = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference");
+    if local.exists() {
+        local
+    } else {
+        PathBuf::from("/work/shared/reference")
+    }
+}
+
+/// Rows of a CSV file as column → text maps.
+fn read_csv(rel: &str) -> Vec<HashMap<String, String>> {
+    let text = std::fs::read_to_string(reference_dir().join(rel)).expect(rel);
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+fn num(r: &HashMap<String, String>, k: &str) -> f64 {
+    r[k].parse()
+        .unwrap_or_else(|_| panic!("column {k}: '{}'", r[k]))
+}
+
+/// Constants of `theodorsen_garrick.py` that define its kinematics (its docstring): flap
+/// amplitude φ0 = 20 deg, f = 5 Hz, c = 0.08 m, semi-span s = 0.2 m, pitch phase ψ = 90 deg.
+const PHI0_DEG: f64 = 20.0;
+const FREQ: f64 = 5.0;
+const CHORD: f64 = 0.08;
+const SEMISPAN: f64 = 0.2;
+
+/// The 2-D limit: inviscid flat plate, no finite-span correction (Theodorsen fit lag).
+fn two_d_theory(count: usize) -> StripTheory {
+    let kin = WingKinematics::paper();
+    let mut p = StripParams::new(&kin, SectionModel::flat_plate());
+    p.viscous = false;
+    p.aspect_ratio = None;
+    p.count = count;
+    StripTheory::new(p, kin.span).unwrap()
+}
+
+struct Harmonic {
+    cl_amp: f64,
+    cl_phase_deg: f64,
+    ct_mean: f64,
+}
+
+/// A rigid 2-D section (every strip alike: no flapping) in the reference's motion, scaled by
+/// `eps`: heave up z = ε y φ0 sin ωt as a body plunge, pitch ε θ1 sin(ωt + 90°) by feathering
+/// about the reference's axis a (semichords aft of mid-chord → feather axis (1 + a)/2), zero
+/// mean pitch. Theodorsen is linear, so amplitudes are compared per ε and thrust per ε²; the
+/// mean pitch θ0 of the reference does not enter its oscillating lift nor its mean thrust.
+fn section_response(u: f64, y: f64, theta1: f64, a: f64, eps: f64) -> Harmonic {
+    let theory = two_d_theory(2);
+    let w = 2.0 * PI * FREQ;
+    let kin = WingKinematics {
+        flap_amplitude: 0.0,
+        frequency: FREQ,
+        feather_mean: 0.0,
+        feather_amplitude: eps * theta1,
+        feather_phase: PI / 2.0,
+        feather_axis: 0.5 * (1.0 + a),
+        chord: CHORD,
+        ..WingKinematics::paper()
+    };
+    let h0 = eps * y * PHI0_DEG.to_radians();
+    // Body velocity relative to the air, z down: v_z = −ż.
+    let motion = move |t: f64| {
+        let body = BodyMotion {
+            velocity: Vector3::new(u, 0.0, -h0 * w * (w * t).cos()),
+            rates: Vector3::zeros(),
+        };
+        let acc = BodyAcceleration {
+            linear: Vector3::new(0.0, 0.0, h0 * w * w * (w * t).sin()),
+            angular: Vector3::zeros(),
+        };
+        (body, acc)
+    };
+    // The slowest lag term decays by e^{−b s}, s = 2U/c per second: run 24 cycles so that the
+    // start transient is below 1e-3 of the response; 400 steps per cycle.
+    let (cycles, n) = (24, 400);
+    let (t, loads) = simulate(&theory, &kin, &motion, 1.0 / FREQ / n as f64, cycles * n);
+    let q_s = 0.5 * 1.225 * u * u * 2.0 * kin.span * kin.chord;
+    let from = cycles * n + 1 - n;
+    let tot: Vec<Loads> = loads[from..].iter().map(|[r, l]| *r + *l).collect();
+    let cl: Vec<f64> = tot.iter().map(|l| -l.force.z / q_s).collect();
+    let ct: Vec<f64> = tot.iter().map(|l| l.force.x / q_s).collect();
+    let (_, (re, im)) = first_harmonic(&t[from..], &cl, w);
+    let (ct_mean, _) = first_harmonic(&t[from..], &ct, w);
+    // Phase of CL against sin ωt, whose complex amplitude is −i: arg(c1 / −i) = arg(i c1).
+    Harmonic {
+        cl_amp: (re * re + im * im).sqrt() / eps,
+        cl_phase_deg: (re).atan2(-im).to_degrees(),
+        ct_mean: ct_mean / (eps * eps),
+    }
+}
+
+fn wrap_deg(d: f64) -> f64 {
+    (d + 180.0).rem_euclid(360.0) - 180.0
+}
+
+#[test]
+fn two_d_limit_reproduces_theodorsen_lift_and_garrick_thrust() {
+    // Tolerances: lift amplitude 2 %, phase 2 deg, pure-plunge mean thrust 3 % (the brief's
+    // floor). The lag fit itself is good to 0.16 % in C(k); the rest is the O(ε²)
+    // nonlinearity of the model at ε = 0.1 and the RK4 step.
+    let eps = 0.1;
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    let mut n = 0;
+    for r in read_csv("theodorsen/theodorsen_garrick_summary.csv") {
+        let station = &r["station"];
+        let Some(eta) = station.strip_prefix("y/s=") else {
+            continue;
+        };
+        let y = eta.parse::<f64>().unwrap() * SEMISPAN;
+        let (u, theta1, a) = (
+            num(&r, "V"),
+            num(&r, "pitch_amp_deg").to_radians(),
+            num(&r, "pitch_axis_a"),
+        );
+        let h = section_response(u, y, theta1, a, eps);
+        let (amp, ph) = (num(&r, "CL_amp"), num(&r, "CL_phase_deg_vs_flap"));
+        let e_amp = (h.cl_amp - amp) / amp;
+        let e_ph = wrap_deg(h.cl_phase_deg - ph);
+        println!(
+            "V {u:4} theta1 {:4.1} a {a:4.1} y/s {eta:4}: CL amp {:.5} (exact {amp:.5}, {:+.3} %), \
+             phase {:7.2} (exact {ph:7.2}, {e_ph:+.3} deg), CT {:.6} (Garrick {:.6})",
+            theta1.to_degrees(),
+            h.cl_amp,
+            100.0 * e_amp,
+            h.cl_phase_deg,
+            h.ct_mean,
+            num(&r, "CT_mean_garrick")
+        );
+        assert!(e_amp.abs() < 0.02, "lift amplitude off by {e_amp}");
+        assert!(e_ph.abs() < 2.0, "lift phase off by {e_ph} deg");
+        worst.0 = worst.0.max(e_amp.abs());
+        worst.1 = worst.1.max(e_ph.abs());
+        // Mean thrust: 3 % of Garrick for pure plunge (the brief's floor), and the same
+        // tolerance for plunge with pitch, where the suction includes the −¼cθ̇ term.
+        let ct = num(&r, "CT_mean_garrick");
+        let e = (h.ct_mean - ct) / ct;
+        assert!(e.abs() < 0.03, "mean thrust off by {e}");
+        if theta1 == 0.0 {
+            worst.2 = worst.2.max(e.abs());
+        }
+        n += 1;
+    }
+    assert_eq!(n, 48, "all reference stations compared");
+    println!(
+        "worst: amplitude {:.3} %, phase {:.3} deg, plunge thrust {:.3} %",
+        100.0 * worst.0,
+        worst.1,
+        100.0 * worst.2
+    );
+}
+
+#[test]
+fn steady_wing_matches_lifting_line() {
+    // No flapping, fixed incidence: CL = 2π AR/(2+AR) (α − α_L0) of lifting-line theory
+    // (elliptic loading), AR = b²/S = 5, within 1 %: the strip theory's κ is that factor,
+    // and the resolution of the forces (cos α, induced tilt) differs from the linear formula
+    // by < 0.3 % up to 10 deg.
+    let kin0 = WingKinematics {
+        flap_amplitude: 0.0,
+        feather_amplitude: 0.0,
+        ..WingKinematics::paper()
+    };
+    let ar = 2.0 * kin0.span / kin0.chord;
+    // Lifting-line theory is linear: compare up to 10 deg above zero lift (flat plate to
+    // 10 deg, Clark Y, α_L0 = −3.4 deg, to 5 deg); beyond, the model's sin α (exact
+    // flat-plate circulation) departs from the linear formula by α²/6.
+    for (section, angles) in [
+        (SectionModel::flat_plate(), [2.0f64, 5.0, 10.0]),
+        (SectionModel::clark_y().unwrap(), [0.0, 2.0, 5.0]),
+    ] {
+        let alpha_l0 = section.inviscid().zero_lift_angle;
+        for deg in angles {
+            let kin = WingKinematics {
+                feather_mean: deg.to_radians(),
+                ..kin0
+            };
+            let mut p = StripParams::new(&kin, section.clone());
+            p.viscous = false;
+            let wt = WindTunnel {
+                theory: StripTheory::new(p, kin.span).unwrap(),
+                kin,
+                v0: 10.0,
+                alpha0: 0.0,
+            };
+            let r = wt.run(1, 20);
+            let ll = 2.0 * PI * ar / (2.0 + ar) * (deg.to_radians() - alpha_l0);
+            let cdi = ll * ll / (PI * ar);
+            println!(
+                "alpha {deg}: CL {:.5}, lifting line {ll:.5} ({:+.3} %); CD {:.5}, CL²/πAR {cdi:.5}",
+                r.cl_mean,
+                100.0 * (r.cl_mean / ll - 1.0),
+                r.cd_mean
+            );
+            assert!((r.cl_mean / ll - 1.0).abs() < 0.01);
+            // Induced drag of the elliptic wing: DeLaurier's suction deficit gives it; 3 %.
+            assert!((r.cd_mean / cdi - 1.0).abs() < 0.03);
+        }
+    }
+}
+
+fn paper_tunnel(count: usize, viscous: bool, v0: f64) -> WindTunnel {
+    let kin = WingKinematics {
+        feather_amplitude: 10f64.to_radians(),
+        ..WingKinematics::paper()
+    };
+    let mut p = StripParams::new(&kin, SectionModel::clark_y().unwrap());
+    p.count = count;
+    p.viscous = viscous;
+    WindTunnel {
+        theory: StripTheory::new(p, kin.span).unwrap(),
+        kin,
+        v0,
+        alpha0: 2f64.to_radians(),
+    }
+}
+
+#[test]
+fn doubling_strip_count_changes_means_by_less_than_half_a_percent() {
+    for viscous in [false, true] {
+        for v0 in [8.0, 16.0] {
+            let a = paper_tunnel(20, viscous, v0).run(4, 200);
+            let b = paper_tunnel(40, viscous, v0).run(4, 200);
+            let dl = (b.cl_mean - a.cl_mean) / b.cl_mean;
+            let dd = (b.cd_mean - a.cd_mean) / b.cd_mean;
+            println!(
+                "viscous {viscous} V {v0}: CL {:.5} → {:.5} ({:+.3} %), CD {:.5} → {:.5} ({:+.3} %)",
+                a.cl_mean,
+                b.cl_mean,
+                100.0 * dl,
+                a.cd_mean,
+                b.cd_mean,
+                100.0 * dd
+            );
+            assert!(dl.abs() < 0.005 && dd.abs() < 0.005);
+        }
+    }
+}
+
+#[test]
+fn symmetric_motion_gives_symmetric_loads() {
+    // Mirror in the x-z plane: forces (x, −y, z), moments (−x, y, −z) (pseudo-vector).
+    let wt = paper_tunnel(20, true, 12.0);
+    let body = BodyMotion::wind_tunnel(12.0, wt.alpha0);
+    let th = &wt.theory;
+    let x = th.initial_states(0.0, &wt.kin, &body);
+    let mut d = vec![0.0; th.n_states()];
+    let mf = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
+    let mm = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, -1.0));
+    for i in 0..16 {
+        let t = i as f64 * 0.0131;
+        let [r, l] = th.evaluate(t, &wt.kin, &body, &x, &mut d);
+        let scale = r.force.norm() + r.moment.norm() / wt.kin.chord;
+        assert!(
+            (mf * r.force - l.force).norm() < 1e-12 * scale,
+            "{r:?} {l:?}"
+        );
+        assert!((mm * r.moment - l.moment).norm() < 1e-12 * scale * wt.kin.chord);
+        assert!((r.power - l.power).abs() < 1e-12 * r.power.abs().max(1e-3));
+        let n = th.n_states() / 2;
+        for k in 0..n {
+            assert!((d[k] - d[n + k]).abs() <= 1e-12 * d[k].abs().max(1e-9));
+        }
+    }
+    let res = wt.run(2, 100);
+    for l in &res.loads {
+        let s = l.force.norm();
+        assert!(l.force.y.abs() < 1e-12 * s && l.moment.x.abs() < 1e-12 * s * 0.2);
+        assert!(l.moment.z.abs() < 1e-12 * s * 0.2);
+    }
+}
+
+/// Lift (−Fz) history of both wings after a step in feathering angle at t = 0, body at zero
+/// incidence in a stream of speed `u`, inviscid; returns (s = 2Ut/c, (L − L₀)/(L∞ − L₀)).
+fn feather_step(mut p: StripParams, u: f64, step: f64) -> Vec<(f64, f64)> {
+    let kin0 = WingKinematics {
+        flap_amplitude: 0.0,
+        feather_amplitude: 0.0,
+        feather_mean: 0.0,
+        ..WingKinematics::paper()
+    };
+    let kin = WingKinematics {
+        feather_mean: step,
+        ..kin0
+    };
+    p.viscous = false;
+    let th = StripTheory::new(p, kin0.span).unwrap();
+    let body = BodyMotion::wind_tunnel(u, 0.0);
+    let mut d = vec![0.0; th.n_states()];
+    let lift = |k: &WingKinematics<f64>, x: &[f64], d: &mut [f64]| {
+        let [r, l] = th.evaluate(0.0, k, &body, x, d);
+        -(r + l).force.z
+    };
+    // States in equilibrium with the flow before the step; the final lift is that of the
+    // states in equilibrium with the flow after it.
+    let x0 = th.initial_states(0.0, &kin0, &body);
+    let before = lift(&kin0, &x0, &mut d);
+    let after = lift(&kin, &th.initial_states(0.0, &kin, &body), &mut d);
+    let ds = 0.05;
+    let h = ds * kin.chord / (2.0 * u);
+    let still = |_t: f64| (body, BodyAcceleration::default());
+    let (t, loads) = simulate_from(&th, &kin, &still, x0, h, 400);
+    t.iter()
+        .zip(&loads)
+        .map(|(t, [r, l])| {
+            let s = 2.0 * u * t / kin.chord;
+            (s, (-(*r + *l).force.z - before) / (after - before))
+        })
+        .collect()
+}
+
+#[test]
+fn feathering_step_builds_lift_up_like_wagner() {
+    // 2-D limit: the circulatory lift after a small step in angle follows Wagner's φ(s).
+    // Independent comparison: R.T. Jones's classic approximation of φ, which is itself good
+    // to about 0.005-0.01; tolerance 0.012 in φ.
+    let kin = WingKinematics::paper();
+    let mut p = StripParams::new(&kin, SectionModel::flat_plate());
+    p.aspect_ratio = None;
+    let jones = IndicialLag::rt_jones();
+    let hist = feather_step(p.clone(), 10.0, 0.5f64.to_radians());
+    for &(s, r) in hist.iter().step_by(20) {
+        println!("2-D: s {s:5.2}  L/L∞ {r:.4}  Jones φ {:.4}", jones.phi(s));
+        assert!((r - jones.phi(s)).abs() < 0.012, "s = {s}");
+    }
+    // Starts at half the final lift, not at the final lift (no instantaneous circulation).
+    assert!((hist[0].1 - 0.5).abs() < 0.01);
+    // Finite wing (AR = 5, DeLaurier's lag): also a build-up from below, monotonic.
+    p.aspect_ratio = Some(5.0);
+    let hist = feather_step(p, 10.0, 0.5f64.to_radians());
+    println!(
+        "AR 5: L/L∞ at s = 0: {:.4}, s = 5: {:.4}",
+        hist[0].1, hist[100].1
+    );
+    assert!(hist[0].1 < 0.75);
+    assert!(hist.windows(2).all(|w| w[1].1 >= w[0].1 - 1e-12));
+    assert!(hist.last().unwrap().1 > 0.99);
+}
+
+#[test]
+fn evaluation_is_fast() {
+    // One evaluation of both wings (20 strips each) should take microseconds; 100 µs is a
+    // generous bound that still catches allocation-heavy or quadratic code on a loaded box.
+    let wt = paper_tunnel(20, true, 12.0);
+    let body = BodyMotion::wind_tunnel(12.0, 0.0);
+    let x = wt.theory.initial_states(0.0, &wt.kin, &body);
+    let mut d = vec![0.0; x.len()];
+    let n = 2000;
+    let t0 = std::time::Instant::now();
+    let mut acc = 0.0;
+    for i in 0..n {
+        acc += wt
+            .theory
+            .evaluate(i as f64 * 1e-4, &wt.kin, &body, &x, &mut d)[0]
+            .force
+            .z;
+    }
+    let us = t0.elapsed().as_secs_f64() * 1e6 / n as f64;
+    println!("one evaluation: {us:.2} µs ({acc:.3})");
+    assert!(us < 100.0);
+}
