@@ -1,50 +1,124 @@
 //! Strip theory in the wind tunnel: the paper's case (Section 6: V = 8, 12, 14, 16 m/s) and
-//! the PteraSoftware reference case (`shared/reference/ptera/`), inviscid and viscous.
+//! the PteraSoftware reference case (`shared/reference/ptera/`), inviscid and viscous, with
+//! PteraSoftware's last-cycle numbers beside them when the reference data are at hand.
 //!
 //! Run: `cargo run --release --example strip_wind_tunnel`
 
 use animalopter::aero::polar::SectionModel;
-use animalopter::aero::strip::{StripParams, StripTheory, WindTunnel};
+use animalopter::aero::strip::{first_harmonic, StripParams, StripTheory, WindTunnel};
+use animalopter::aero::wagner::IndicialLag;
 use animalopter::kinematics::WingKinematics;
+use std::path::PathBuf;
 
-fn run(kin: WingKinematics<f64>, v0: f64, viscous: bool) -> Result<(f64, f64, f64, f64), String> {
-    let mut p = StripParams::new(&kin, SectionModel::clark_y()?);
-    p.viscous = viscous;
+/// CL_mean, CD_mean, CL first-harmonic amplitude, mean actuator power (W).
+fn run(kin: WingKinematics<f64>, v0: f64, p: StripParams) -> Result<[f64; 4], String> {
     let wt = WindTunnel {
         theory: StripTheory::new(p, kin.span)?,
         kin,
         v0,
         alpha0: 0.0,
     };
-    let r = wt.run(6, 400);
-    Ok((r.cl_mean, r.cd_mean, r.cl_amplitude, r.power_mean))
+    let r = wt.run(8, 400);
+    Ok([r.cl_mean, r.cd_mean, r.cl_amplitude, r.power_mean])
+}
+
+/// PteraSoftware last cycle of `file`: CL mean, CD mean after a 5-point median filter (the
+/// README's recipe against wake-vortex spikes), CL first-harmonic amplitude.
+fn ptera(file: &str) -> Option<[f64; 3]> {
+    let local = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/ptera");
+    let dir = if local.exists() {
+        local
+    } else {
+        PathBuf::from("/work/shared/reference/ptera")
+    };
+    let text = std::fs::read_to_string(dir.join(file)).ok()?;
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next()?.split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n);
+    let (it, icl, icd) = (col("t_s")?, col("CL")?, col("CD")?);
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let t: Vec<f64> = rows.iter().map(|r| r[it]).collect();
+    let n = (0.2 / (t[1] - t[0])).round() as usize;
+    let from = t.len() - 1 - n;
+    let cd: Vec<f64> = rows.iter().map(|r| r[icd]).collect();
+    let med: Vec<f64> = (0..cd.len())
+        .map(|i| {
+            let mut w: Vec<f64> = cd[i.saturating_sub(2)..(i + 3).min(cd.len())].to_vec();
+            w.sort_by(f64::total_cmp);
+            w[w.len() / 2]
+        })
+        .collect();
+    let cl: Vec<f64> = rows.iter().map(|r| r[icl]).collect();
+    let (m, (re, im)) = first_harmonic(
+        &t[from..from + n],
+        &cl[from..from + n],
+        10.0 * std::f64::consts::PI,
+    );
+    let cd_mean = med[from..from + n].iter().sum::<f64>() / n as f64;
+    Some([m, cd_mean, (re * re + im * im).sqrt()])
 }
 
 fn main() -> Result<(), String> {
+    let ptera_kin = WingKinematics {
+        feather_mean: 10f64.to_radians(),
+        feather_amplitude: 0.0,
+        feather_axis: 0.0,
+        ..WingKinematics::paper()
+    };
     let cases = [
         (
-            "paper (gamma_m 10 deg, gamma_0 0, axis c/4)",
+            "paper defaults (gamma_m 10 deg, gamma_0 = 0, axis c/4)",
             WingKinematics::paper(),
         ),
         (
-            "PteraSoftware (incidence 10 deg about the LE)",
+            "PteraSoftware case (incidence 10 deg about the LE)",
+            ptera_kin,
+        ),
+        (
+            "paper with feathering gamma_0 = 10 deg (a control input)",
             WingKinematics {
-                feather_mean: 10f64.to_radians(),
-                feather_amplitude: 0.0,
-                feather_axis: 0.0,
+                feather_amplitude: 10f64.to_radians(),
                 ..WingKinematics::paper()
             },
         ),
     ];
+    let clark = SectionModel::clark_y()?;
     for (name, kin) in cases {
         println!("{name}");
-        println!("   V   model      CL_mean  CD_mean  CL_amp1  power_W");
+        println!("   V   model                 CL_mean  CD_mean  CL_amp1  power_W");
         for v0 in [8.0, 12.0, 14.0, 16.0] {
-            for viscous in [false, true] {
-                let (cl, cd, amp, pw) = run(kin, v0, viscous)?;
-                let m = if viscous { "viscous " } else { "inviscid" };
+            let mut p = StripParams::new(&kin, clark.clone());
+            for (m, viscous, lag) in [
+                ("inviscid            ", false, None),
+                (
+                    "inviscid, Theo. lag ",
+                    false,
+                    Some(IndicialLag::theodorsen_fit()),
+                ),
+                ("viscous             ", true, None),
+            ] {
+                p.viscous = viscous;
+                p.lag = lag;
+                let [cl, cd, amp, pw] = run(kin, v0, p.clone())?;
                 println!("{v0:5.1}  {m}  {cl:7.4}  {cd:7.4}  {amp:7.4}  {pw:7.4}");
             }
+        }
+    }
+    println!("PteraSoftware 5.1.0 (UVLM, inviscid), last cycle:");
+    for (v, f) in [
+        (8, "hist_V8_pitch0_inc10_clarky_free_c4s12.csv"),
+        (8, "hist_V8_pitch0_inc10_clarky_prescribed_c6s16.csv"),
+        (16, "hist_V16_pitch0_inc10_clarky_free_c4s12_mwc2.csv"),
+        (16, "hist_V16_pitch0_inc10_clarky_prescribed_c4s12.csv"),
+    ] {
+        if let Some([cl, cd, amp]) = ptera(f) {
+            println!("{v:5}  {f:52} CL_mean {cl:.4}  CD_mean {cd:.4}  CL_amp1 {amp:.4}");
         }
     }
     Ok(())

@@ -351,11 +351,16 @@ fn feathering_step_builds_lift_up_like_wagner() {
     }
     // Starts at half the final lift, not at the final lift (no instantaneous circulation).
     assert!((hist[0].1 - 0.5).abs() < 0.01);
-    // Finite wing (AR = 5, DeLaurier's lag): also a build-up from below, monotonic.
+    // Finite wing (AR = 5): κ scales the lift, not the shape of its build-up (default lag).
     p.aspect_ratio = Some(5.0);
+    let hist = feather_step(p.clone(), 10.0, 0.5f64.to_radians());
+    assert!(hist.iter().all(|&(s, r)| (r - jones.phi(s)).abs() < 0.012));
+    // DeLaurier's finite-span lag (Scherer's fit): a faster build-up from 1 − C1, monotonic,
+    // complete (> 99 %) within 20 half-chords.
+    p.lag = Some(IndicialLag::scherer(5.0));
     let hist = feather_step(p, 10.0, 0.5f64.to_radians());
     println!(
-        "AR 5: L/L∞ at s = 0: {:.4}, s = 5: {:.4}",
+        "AR 5, Scherer lag: L/L∞ at s = 0: {:.4}, s = 5: {:.4}",
         hist[0].1, hist[100].1
     );
     assert!(hist[0].1 < 0.75);
@@ -384,4 +389,106 @@ fn evaluation_is_fast() {
     let us = t0.elapsed().as_secs_f64() * 1e6 / n as f64;
     println!("one evaluation: {us:.2} µs ({acc:.3})");
     assert!(us < 100.0);
+}
+
+#[test]
+fn flapping_power_gives_garricks_plunge_efficiency() {
+    // 2-D limit, small flapping (ε = 0.05 of 20 deg), no feathering: every strip plunges with
+    // heave ∝ y at the same k, so the wing's propulsive efficiency T·U/P equals the section's,
+    // Garrick's (F² + G²)/F for pure plunge, with F, G = C(k) read from the reference summary.
+    // This checks the actuator power (−ω_rel·M_A) against the thrust by an energy argument.
+    // Tolerance 1 %: the lag fit is good to 0.16 % in C(k).
+    let th = two_d_theory(10);
+    for r in read_csv("theodorsen/theodorsen_garrick_summary.csv") {
+        if r["station"] != "strip_integral_0..s" || num(&r, "pitch_amp_deg") != 0.0 {
+            continue;
+        }
+        let (u, f, g) = (num(&r, "V"), num(&r, "F"), num(&r, "G"));
+        let kin = WingKinematics {
+            flap_amplitude: 0.05 * PHI0_DEG.to_radians(),
+            feather_mean: 0.0,
+            feather_amplitude: 0.0,
+            ..WingKinematics::paper()
+        };
+        let wt = WindTunnel {
+            theory: th.clone(),
+            kin,
+            v0: u,
+            alpha0: 0.0,
+        };
+        let res = wt.run(24, 400);
+        let eta =
+            -res.cd_mean * 0.5 * 1.225 * u.powi(3) * 2.0 * kin.span * kin.chord / res.power_mean;
+        let garrick = (f * f + g * g) / f;
+        println!("V {u}: efficiency {eta:.5}, Garrick (F²+G²)/F {garrick:.5}");
+        assert!(res.power_mean > 0.0);
+        assert!((eta / garrick - 1.0).abs() < 0.01);
+    }
+}
+
+#[test]
+fn a_wing_held_still_takes_no_power() {
+    let kin = WingKinematics {
+        flap_amplitude: 0.0,
+        feather_amplitude: 0.0,
+        ..WingKinematics::paper()
+    };
+    let p = StripParams::new(&kin, SectionModel::clark_y().unwrap());
+    let th = StripTheory::new(p, kin.span).unwrap();
+    let body = BodyMotion::wind_tunnel(10.0, 0.1);
+    let x = th.initial_states(0.0, &kin, &body);
+    let mut d = vec![0.0; x.len()];
+    let [r, l] = th.evaluate(0.0, &kin, &body, &x, &mut d);
+    assert!(r.power == 0.0 && l.power == 0.0 && r.force.norm() > 0.1);
+    // In equilibrium with a steady flow, the lag states do not move.
+    assert!(d.iter().all(|v| v.abs() < 1e-9));
+}
+
+#[test]
+fn steady_two_d_section_reproduces_its_polar_and_separates_past_stall() {
+    // 2-D limit, viscous Clark Y, held at an angle in a stream with Re = 6e4 (a tabulated Re).
+    // Below stall the strip theory's CL is the polar's linear fit a (α − α_L0); the low-Re
+    // table is curved, and departs from its fit by up to 0.04 at 0-6 deg: that is the
+    // tolerance. The model's profile drag is the bucket minimum CD_min plus (1 − ηs) of the
+    // suction, so its CD lies below the table's and, at 0-6 deg, within 20 % of it (the
+    // table's drag at 2 deg is 20 % above its minimum; DeLaurier's constant friction
+    // coefficient has no drag rise with angle). Past stall the separated branch gives
+    // DeLaurier's cross-flow normal force 1.98 sin α: CL = 1.98 sin α cos α, CD = 1.98 sin² α.
+    let table = animalopter::aero::polar::PolarTable::clark_y().unwrap();
+    let kin0 = WingKinematics {
+        flap_amplitude: 0.0,
+        feather_amplitude: 0.0,
+        ..WingKinematics::paper()
+    };
+    let mut p = StripParams::new(&kin0, SectionModel::clark_y().unwrap());
+    p.aspect_ratio = None;
+    let u = 6e4 * p.viscosity / (p.density * kin0.chord);
+    for deg in [0.0f64, 2.0, 4.0, 6.0, 20.0] {
+        let kin = WingKinematics {
+            feather_mean: deg.to_radians(),
+            ..kin0
+        };
+        let wt = WindTunnel {
+            theory: StripTheory::new(p.clone(), kin.span).unwrap(),
+            kin,
+            v0: u,
+            alpha0: 0.0,
+        };
+        let r = wt.run(1, 10);
+        let a = deg.to_radians();
+        let polar = table.coefficients(a, 6e4);
+        println!(
+            "alpha {deg}: CL {:.4} (table {:.4}), CD {:.4} (table {:.4})",
+            r.cl_mean, polar.cl, r.cd_mean, polar.cd
+        );
+        if deg < 10.0 {
+            assert!((r.cl_mean - polar.cl).abs() < 0.04);
+            assert!(r.cd_mean <= polar.cd && r.cd_mean > 0.8 * polar.cd);
+        } else {
+            assert!((r.cl_mean - 1.98 * a.sin() * a.cos()).abs() < 1e-9);
+            assert!((r.cd_mean - 1.98 * a.sin().powi(2)).abs() < 1e-9);
+            // Independent: the cross-flow drag of a plate is close to the table's CD there.
+            assert!((r.cd_mean / polar.cd - 1.0).abs() < 0.05);
+        }
+    }
 }

@@ -23,8 +23,15 @@
 //!    AR/(2+AR) factor on the oscillating part together with his mean-downwash term
 //!    w0/U = 2(α0 + θ̄)/(2 + AR) on the mean (notes, item 3): the two are the same for a
 //!    steady mean plus harmonics, and the product form needs no "mean" in arbitrary motion.
-//!    Lag by default: DeLaurier's one-term finite-AR lag (Scherer's fit) for a finite wing,
-//!    the four-term fit to Theodorsen for the 2-D limit (`aspect_ratio = None`).
+//!    Lag by default: the four-term fit to Theodorsen's C(k) ([`IndicialLag::theodorsen_fit`]),
+//!    so that the 2-D limit (`aspect_ratio = None`, κ = 1) is Theodorsen's theory and the
+//!    finite wing is its Jones-type AR/(2+AR) correction. DeLaurier's own lag, Scherer's fit
+//!    of Jones's finite-span C′(k) (one term, [`IndicialLag::scherer`]), is an option; at
+//!    AR = 5 it lags much less (C′ = 0.94 − 0.13i against C = 0.77 − 0.19i at k = 0.157) and
+//!    gives a CL amplitude 22 % (8 m/s) to 14 % (16 m/s) above PteraSoftware's free-wake UVLM
+//!    in the reference flapping case, where the default is within 3 %
+//!    (`examples/strip_wind_tunnel.rs`). It tends to a one-term 2-D lag 3–7 % off Theodorsen
+//!    as AR → ∞, so it cannot give the 2-D limit either.
 //! 4. **Normal force**: circulatory dNc = ½ρ U V¼ c a α_e dy at ¼ chord, with
 //!    V¼ = (u² + (U(α_e + α_L0) − ½cθ̇)²)^½ the relative speed at ¼ chord (notes, item 4);
 //!    apparent mass dNa = (ρπc²/4) ẇ½ dy at mid-chord (item 5), ẇ½ the rate of change of
@@ -79,7 +86,8 @@ pub struct StripParams {
     /// Aspect ratio AR = b²/S of the whole wing for the finite-span correction; `None` is the
     /// 2-D limit ("2-D strip theory": κ = 1, no downwash).
     pub aspect_ratio: Option<f64>,
-    /// Circulatory lag; `None` picks DeLaurier's finite-AR lag, or the Theodorsen fit in 2-D.
+    /// Circulatory lag; `None` is the four-term fit to Theodorsen's C(k) (module docs, item 3;
+    /// DeLaurier's own finite-span lag is `Some(IndicialLag::scherer(ar))`).
     pub lag: Option<IndicialLag>,
 }
 
@@ -174,10 +182,7 @@ impl StripTheory {
                 dy,
             })
             .collect();
-        let lag = params.lag.unwrap_or(match params.aspect_ratio {
-            Some(ar) => IndicialLag::scherer(ar),
-            None => IndicialLag::theodorsen_fit(),
-        });
+        let lag = params.lag.unwrap_or_else(IndicialLag::theodorsen_fit);
         let pi_ar = params.aspect_ratio.map_or(f64::INFINITY, |ar| PI * ar);
         let inviscid = params.section.inviscid();
         Ok(Self {
