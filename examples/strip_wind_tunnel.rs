@@ -13,7 +13,7 @@ use std::path::PathBuf;
 /// CL_mean, CD_mean, CL first-harmonic amplitude, mean actuator power (W).
 fn run(kin: WingKinematics<f64>, v0: f64, p: StripParams) -> Result<[f64; 4], String> {
     let wt = WindTunnel {
-        theory: StripTheory::new(p, kin.span)?,
+        theory: StripTheory::new(p)?,
         kin,
         v0,
         alpha0: 0.0,

@@ -57,7 +57,7 @@ fn two_d_theory(count: usize) -> StripTheory {
     p.viscous = false;
     p.aspect_ratio = None;
     p.count = count;
-    StripTheory::new(p, kin.span).unwrap()
+    StripTheory::new(p).unwrap()
 }
 
 struct Harmonic {
@@ -195,7 +195,7 @@ fn steady_wing_matches_lifting_line() {
         (SectionModel::flat_plate(), [2.0f64, 5.0, 10.0]),
         (SectionModel::clark_y().unwrap(), [0.0, 2.0, 5.0]),
     ] {
-        let alpha_l0 = section.inviscid().zero_lift_angle;
+        let (alpha_l0, cm_ac) = (section.inviscid().zero_lift_angle, section.inviscid().cm_ac);
         for deg in angles {
             let kin = WingKinematics {
                 feather_mean: deg.to_radians(),
@@ -204,7 +204,7 @@ fn steady_wing_matches_lifting_line() {
             let mut p = StripParams::new(&kin, section.clone());
             p.viscous = false;
             let wt = WindTunnel {
-                theory: StripTheory::new(p, kin.span).unwrap(),
+                theory: StripTheory::new(p).unwrap(),
                 kin,
                 v0: 10.0,
                 alpha0: 0.0,
@@ -221,6 +221,12 @@ fn steady_wing_matches_lifting_line() {
             assert!((r.cl_mean / ll - 1.0).abs() < 0.01);
             // Induced drag of the elliptic wing: DeLaurier's suction deficit gives it; 3 %.
             assert!((r.cd_mean / cdi - 1.0).abs() < 0.03);
+            // Thin-airfoil theory: lift at the quarter chord, which here lies on the feathering
+            // axis through O's y-axis, plus the mean line's Cm_ac: Cm_O = Cm_ac − CL/4. The
+            // couple scales with U·V¼ instead of U², hence 1 % of CL/4.
+            let cm = cm_ac - r.cl_mean / 4.0;
+            println!("   Cm {:.5}, thin airfoil {cm:.5}", r.cm_mean);
+            assert!((r.cm_mean - cm).abs() < 0.01 * r.cl_mean.abs() / 4.0 + 1e-12);
         }
     }
 }
@@ -234,7 +240,7 @@ fn paper_tunnel(count: usize, viscous: bool, v0: f64) -> WindTunnel {
     p.count = count;
     p.viscous = viscous;
     WindTunnel {
-        theory: StripTheory::new(p, kin.span).unwrap(),
+        theory: StripTheory::new(p).unwrap(),
         kin,
         v0,
         alpha0: 2f64.to_radians(),
@@ -310,7 +316,7 @@ fn feather_step(mut p: StripParams, u: f64, step: f64) -> Vec<(f64, f64)> {
         ..kin0
     };
     p.viscous = false;
-    let th = StripTheory::new(p, kin0.span).unwrap();
+    let th = StripTheory::new(p).unwrap();
     let body = BodyMotion::wind_tunnel(u, 0.0);
     let mut d = vec![0.0; th.n_states()];
     let lift = |k: &WingKinematics<f64>, x: &[f64], d: &mut [f64]| {
@@ -434,7 +440,7 @@ fn a_wing_held_still_takes_no_power() {
         ..WingKinematics::paper()
     };
     let p = StripParams::new(&kin, SectionModel::clark_y().unwrap());
-    let th = StripTheory::new(p, kin.span).unwrap();
+    let th = StripTheory::new(p).unwrap();
     let body = BodyMotion::wind_tunnel(10.0, 0.1);
     let x = th.initial_states(0.0, &kin, &body);
     let mut d = vec![0.0; x.len()];
@@ -469,7 +475,7 @@ fn steady_two_d_section_reproduces_its_polar_and_separates_past_stall() {
             ..kin0
         };
         let wt = WindTunnel {
-            theory: StripTheory::new(p.clone(), kin.span).unwrap(),
+            theory: StripTheory::new(p.clone()).unwrap(),
             kin,
             v0: u,
             alpha0: 0.0,

@@ -117,13 +117,14 @@ pub struct BodyAcceleration {
     pub angular: Vector3<f64>,
 }
 
-/// A strip: its span station and width.
+/// A strip: its span station and width as fractions of the wing length, so that the strips
+/// follow `WingKinematics::span` at evaluation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Strip {
-    /// Span station of the strip centre from the wing root (m).
-    y: f64,
-    /// Width (m).
-    dy: f64,
+    /// Span station of the strip centre from the wing root, fraction of the span.
+    eta: f64,
+    /// Width, fraction of the span.
+    width: f64,
 }
 
 /// The modified strip theory: an ODE right-hand side with lag states per strip.
@@ -152,13 +153,11 @@ struct StripForce {
 }
 
 impl StripTheory {
-    /// Builds the strip theory for a wing of `span` (m), given the parameters.
-    pub fn new(params: StripParams, span: f64) -> Result<Self, String> {
+    /// Builds the strip theory from the parameters. The wing's span and chord are read from
+    /// the `WingKinematics` passed at each evaluation.
+    pub fn new(params: StripParams) -> Result<Self, String> {
         if params.count == 0 {
             return Err("strip.count must be at least 1".into());
-        }
-        if span.is_nan() || span <= 0.0 {
-            return Err(format!("wing.span must be positive, got {span}"));
         }
         if params.density.is_nan()
             || params.viscosity.is_nan()
@@ -175,11 +174,11 @@ impl StripTheory {
         if !(0.0..=1.0).contains(&params.suction_efficiency) {
             return Err("leading-edge suction efficiency must be in [0, 1]".into());
         }
-        let dy = span / params.count as f64;
+        let width = 1.0 / params.count as f64;
         let strips = (0..params.count)
             .map(|j| Strip {
-                y: (j as f64 + 0.5) * dy,
-                dy,
+                eta: (j as f64 + 0.5) * width,
+                width,
             })
             .collect();
         let lag = params.lag.unwrap_or_else(IndicialLag::theodorsen_fit);
@@ -280,7 +279,8 @@ impl StripTheory {
                 (acc.angular + pose.alpha_rel).dot(&e_p) + omega.dot(&pose.omega_rel.cross(&e_p));
             for (j, strip) in self.strips.iter().enumerate() {
                 let k = w * self.strips.len() + j;
-                let at = |s: f64| pose.position(&kin.wing_point(pose.side, s, strip.y, 0.0));
+                let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
+                let at = |s: f64| pose.position(&kin.wing_point(pose.side, s, y, 0.0));
                 let c = kin.chord;
                 let (p_q, p_m, p_t) = (at(0.25 * c), at(0.5 * c), at(0.75 * c));
                 let v_m = pose.inertial_velocity(&p_m, &body.velocity, &body.rates);
@@ -305,9 +305,9 @@ impl StripTheory {
                 let force_q = e_n * f.n_quarter - e_c * f.fx;
                 let force_m = e_n * f.n_mid;
                 let couple = e_p * f.m;
-                let force = (force_q + force_m) * strip.dy;
+                let force = (force_q + force_m) * dy;
                 loads.force += force;
-                loads.moment += (p_q.cross(&force_q) + p_m.cross(&force_m) + couple) * strip.dy;
+                loads.moment += (p_q.cross(&force_q) + p_m.cross(&force_m) + couple) * dy;
             }
             // Power the actuators deliver: −ω_rel · M_A, M_A = M_O − A × F.
             let m_a = loads.moment - pose.pivot.cross(&loads.force);
