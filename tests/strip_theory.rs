@@ -405,13 +405,14 @@ fn flapping_power_gives_garricks_plunge_efficiency() {
     // This checks the actuator power (−ω_rel·M_A) against the thrust by an energy argument.
     // Tolerance 1 %: the lag fit is good to 0.16 % in C(k).
     let th = two_d_theory(10);
+    let eps = 0.05;
     for r in read_csv("theodorsen/theodorsen_garrick_summary.csv") {
         if r["station"] != "strip_integral_0..s" || num(&r, "pitch_amp_deg") != 0.0 {
             continue;
         }
         let (u, f, g) = (num(&r, "V"), num(&r, "F"), num(&r, "G"));
         let kin = WingKinematics {
-            flap_amplitude: 0.05 * PHI0_DEG.to_radians(),
+            flap_amplitude: eps * PHI0_DEG.to_radians(),
             feather_mean: 0.0,
             feather_amplitude: 0.0,
             ..WingKinematics::paper()
@@ -426,9 +427,18 @@ fn flapping_power_gives_garricks_plunge_efficiency() {
         let eta =
             -res.cd_mean * 0.5 * 1.225 * u.powi(3) * 2.0 * kin.span * kin.chord / res.power_mean;
         let garrick = (f * f + g * g) / f;
-        println!("V {u}: efficiency {eta:.5}, Garrick (F²+G²)/F {garrick:.5}");
+        // The flapping wing's thrust and lift amplitude against the reference's strip
+        // integral of Theodorsen-Garrick over the span (per ε², per ε): 3 % and 2 %.
+        let (ct, amp) = (num(&r, "CT_mean_garrick"), num(&r, "CL_amp"));
+        let (ct_w, amp_w) = (-res.cd_mean / (eps * eps), res.cl_amplitude / eps);
+        println!(
+            "V {u}: efficiency {eta:.5}, Garrick (F²+G²)/F {garrick:.5}; CT {ct_w:.6} \
+             (strip-integrated Garrick {ct:.6}); CL amp {amp_w:.5} (Theodorsen {amp:.5})"
+        );
         assert!(res.power_mean > 0.0);
         assert!((eta / garrick - 1.0).abs() < 0.01);
+        assert!((ct_w / ct - 1.0).abs() < 0.03);
+        assert!((amp_w / amp - 1.0).abs() < 0.02);
     }
 }
 

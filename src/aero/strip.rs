@@ -57,6 +57,22 @@
 //!
 //! `aero.viscous = false` ([`StripParams::viscous`]): section lift slope 2π, the mean line's
 //! thin-airfoil α_L0 and Cm_ac, no friction, no stall, ηs = 1.
+//!
+//! # Verification (`tests/strip_theory.rs`)
+//! * 2-D limit, small-amplitude plunge and plunge + pitch (a = −1, −½) at all 48 reference
+//!   stations/speeds: lift amplitude within 0.13 %, phase within 0.05 deg of exact
+//!   Theodorsen; mean thrust within 0.3 % of Garrick; flapping efficiency T·U/P within 0.2 %
+//!   of Garrick's (F² + G²)/F.
+//! * Steady wing: CL within 0.7 % of lifting line 2πAR/(2+AR)(α − α_L0), CD within 2 % of
+//!   CL²/(πAR), Cm_O = Cm_ac − CL/4.
+//! * Step in feathering: lift builds up along Wagner's φ(s) (within 0.012 of R.T. Jones's).
+//! * Symmetric motion: mirrored loads to 1e-12; 20 → 40 strips changes the means < 0.1 %.
+//!
+//! # Limits
+//! Strips do not interact: no spanwise flow and a uniform finite-span factor κ instead of a
+//! lifting-line solution (no tip loss at the root gap, elliptic loading assumed). Static
+//! stall switch without dynamic-stall delay. Profile drag is the polar's minimum CD (no drag
+//! rise with angle below stall).
 
 use super::polar::{SectionConstants, SectionModel};
 use super::wagner::IndicialLag;
@@ -345,7 +361,8 @@ impl StripTheory {
             let q_uv = 0.5 * rho * big_u * v14 * c;
             let suction = eta_s * a * (g - 0.25 * c * f.theta_dot / big_u).powi(2) * q_uv;
             let camber = -a * a0 * g * q_uv;
-            let friction = sec.cd0 * 0.5 * rho * f.u * f.u * c;
+            // Opposes the chordwise flow, also when it reverses (u < 0).
+            let friction = sec.cd0 * 0.5 * rho * f.u * f.u.abs() * c;
             let m_ac = sec.cm_ac * q_uv * c;
             let m_app = -(rho * PI * c.powi(3) * big_u * f.theta_dot / 16.0
                 + rho * PI * c.powi(4) * f.theta_ddot / 128.0);
