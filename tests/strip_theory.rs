@@ -508,3 +508,47 @@ fn steady_two_d_section_reproduces_its_polar_and_separates_past_stall() {
         }
     }
 }
+
+#[test]
+fn two_d_pure_pitch_matches_theodorsen_formula() {
+    // Pure pitch θ = θ1 sin(ωt + 90°) about a ∈ {−1, −½, 0} (no heave): Theodorsen's lift
+    // L = πρb²(Uθ̇ − baθ̈) + 2πρUb C(k) [Uθ + b(½ − a)θ̇], evaluated here with C(k) = F + iG
+    // read from the reference summary at each speed. Tolerances as for plunge: 2 %, 2 deg.
+    let eps = 0.1;
+    let theta1 = 10f64.to_radians();
+    let w = 2.0 * PI * FREQ;
+    let b = CHORD / 2.0;
+    for r in read_csv("theodorsen/theodorsen_garrick_summary.csv") {
+        if r["station"] != "strip_integral_0..s" || num(&r, "pitch_amp_deg") != 0.0 {
+            continue;
+        }
+        let (u, f, g) = (num(&r, "V"), num(&r, "F"), num(&r, "G"));
+        for a in [-1.0, -0.5, 0.0] {
+            // Complex amplitude of θ: θ1 sin(ωt + π/2) = Re(θ1 e^{iωt}), so A = θ1.
+            let (ar, ai) = (theta1, 0.0);
+            // θ̇ = iωA, θ̈ = −ω²A.
+            let (dr, di) = (-w * ai, w * ar);
+            let (ddr, ddi) = (-w * w * ar, -w * w * ai);
+            let nc = (
+                PI * 1.225 * b * b * (u * dr - b * a * ddr),
+                PI * 1.225 * b * b * (u * di - b * a * ddi),
+            );
+            let (qr, qi) = (u * ar + b * (0.5 - a) * dr, u * ai + b * (0.5 - a) * di);
+            let k2 = 2.0 * PI * 1.225 * u * b;
+            let circ = (k2 * (f * qr - g * qi), k2 * (f * qi + g * qr));
+            let q = 0.5 * 1.225 * u * u * CHORD;
+            let (lr, li) = ((nc.0 + circ.0) / q, (nc.1 + circ.1) / q);
+            let amp = (lr * lr + li * li).sqrt();
+            // Phase against sin ωt (complex amplitude −i): arg(L1 · i).
+            let ph = (lr).atan2(-li).to_degrees();
+            let h = section_response(u, 0.0, theta1, a, eps);
+            let e_ph = wrap_deg(h.cl_phase_deg - ph);
+            println!(
+                "V {u:4} a {a:4.1}: CL amp {:.5} (Theodorsen {amp:.5}), phase {:7.2} ({ph:7.2})",
+                h.cl_amp, h.cl_phase_deg
+            );
+            assert!((h.cl_amp / amp - 1.0).abs() < 0.02);
+            assert!(e_ph.abs() < 2.0);
+        }
+    }
+}
