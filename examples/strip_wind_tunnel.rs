@@ -1,6 +1,7 @@
 //! Strip theory in the wind tunnel: the paper's case (Section 6: V = 8, 12, 14, 16 m/s) and
 //! the PteraSoftware reference case (`shared/reference/ptera/`), inviscid and viscous, with
 //! PteraSoftware's last-cycle numbers beside them when the reference data are at hand.
+//! "Scherer" rows use DeLaurier's own finite-span lag instead of the default Theodorsen fit.
 //!
 //! Run: `cargo run --release --example strip_wind_tunnel`
 
@@ -94,14 +95,14 @@ fn main() -> Result<(), String> {
         println!("   V   model                 CL_mean  CD_mean  CL_amp1  power_W");
         for v0 in [8.0, 12.0, 14.0, 16.0] {
             let mut p = StripParams::new(&kin, clark.clone());
+            let scherer = Some(IndicialLag::scherer(
+                p.aspect_ratio.unwrap_or(f64::INFINITY),
+            ));
             for (m, viscous, lag) in [
                 ("inviscid            ", false, None),
-                (
-                    "inviscid, Theo. lag ",
-                    false,
-                    Some(IndicialLag::theodorsen_fit()),
-                ),
+                ("inviscid, Scherer   ", false, scherer),
                 ("viscous             ", true, None),
+                ("viscous, Scherer    ", true, scherer),
             ] {
                 p.viscous = viscous;
                 p.lag = lag;
