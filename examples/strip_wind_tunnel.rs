@@ -74,11 +74,9 @@ fn main() -> Result<(), String> {
     };
     let cases = [
         (
-            "paper defaults (gamma_m 10 deg, gamma_0 = 0, axis c/4)",
-            WingKinematics::paper(),
-        ),
-        (
-            "PteraSoftware case (incidence 10 deg about the LE)",
+            "PteraSoftware case (incidence 10 deg about the LE) = paper defaults (gamma_m 10 deg,\n\
+             gamma_0 = 0): without feathering motion the axis only moves the wing by millimetres,\n\
+             so CL, CD and power are the same",
             ptera_kin,
         ),
         (
