@@ -76,7 +76,7 @@ fn main() -> Result<(), String> {
         (
             "PteraSoftware case (incidence 10 deg about the LE) = paper defaults (gamma_m 10 deg,\n\
              gamma_0 = 0): without feathering motion the axis only moves the wing by millimetres,\n\
-             so CL, CD and power are the same",
+             so CL, CD and power agree to the digits shown",
             ptera_kin,
         ),
         (
