@@ -214,7 +214,12 @@ impl StripTheory {
         &self.params
     }
 
-    /// Number of ODE states: lag states per strip, both wings (right wing first).
+    /// Number of ODE states: lag states per strip, both wings (right wing first; strip j of
+    /// wing w holds states `(w·count + j)·n_lag ..` with n_lag = 4 for the default lag).
+    ///
+    /// Stiffness: the fastest state decays at (2U/c)·b_max (b_max = 0.679 for the default
+    /// lag): 270 s⁻¹ at 16 m/s for the 0.08 m chord, so explicit RK4 needs h < 2.78/270 s ≈
+    /// 10 ms there (h ∝ c/U); the wind-tunnel runner's 1/400 of a period is far inside.
     pub fn n_states(&self) -> usize {
         2 * self.strips.len() * self.lag.n
     }
