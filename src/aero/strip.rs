@@ -293,11 +293,7 @@ impl StripTheory {
             let e_c = pose.chordwise();
             let e_n = pose.upper_normal();
             let e_p = e_n.cross(&e_c);
-            let omega = body.rates + pose.omega_rel;
-            let theta_dot = omega.dot(&e_p);
-            // dθ̇/dt: body-frame derivative of (Ω + ω_rel)·e_p, e_p turning with ω_rel.
-            let theta_ddot =
-                (acc.angular + pose.alpha_rel).dot(&e_p) + omega.dot(&pose.omega_rel.cross(&e_p));
+            let (theta_dot, theta_ddot) = pitch_rate(pose, body, acc, &e_p);
             for (j, strip) in self.strips.iter().enumerate() {
                 let k = w * self.strips.len() + j;
                 let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
@@ -405,6 +401,19 @@ struct SectionFlow {
     theta_dot: f64,
     /// Pitch acceleration.
     theta_ddot: f64,
+}
+
+/// Pitch rate θ̇ = (Ω + ω_rel)·e_p of the wing's sections (leading edge up) and its rate:
+/// the body-frame derivative of the product, e_p turning with ω_rel (rad/s, rad/s²).
+fn pitch_rate(
+    pose: &WingPose<f64>,
+    body: &BodyMotion,
+    acc: &BodyAcceleration,
+    e_p: &Vector3<f64>,
+) -> (f64, f64) {
+    let omega = body.rates + pose.omega_rel;
+    let rate = (acc.angular + pose.alpha_rel).dot(e_p) + omega.dot(&pose.omega_rel.cross(e_p));
+    (omega.dot(e_p), rate)
 }
 
 /// d/dt (v·e_n) of a wing point `p` (body axes), analytic: body-frame derivatives of the
@@ -569,5 +578,50 @@ impl WindTunnel {
             res.power_mean = res.loads[from..].iter().map(|l| l.power).sum::<f64>() / m;
         }
         res
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn upwash_and_pitch_rates_match_finite_differences_of_the_kinematics() {
+        // Flapping, feathering, body rates and an accelerating body: the analytic d/dt of
+        // −v·e_n at a wing point against a central difference of the same expression.
+        let kin = WingKinematics {
+            feather_amplitude: 15f64.to_radians(),
+            ..WingKinematics::paper()
+        };
+        let acc = BodyAcceleration {
+            linear: Vector3::new(0.3, -0.2, 1.1),
+            angular: Vector3::new(0.5, -0.7, 0.2),
+        };
+        let body_at = |t: f64| BodyMotion {
+            velocity: Vector3::new(9.0, 0.4, 1.0) + acc.linear * t,
+            rates: Vector3::new(0.3, -0.2, 0.1) + acc.angular * t,
+        };
+        let upwash = |t: f64, side: usize| {
+            let pose = kin.poses(t)[side];
+            let b = body_at(t);
+            let p = pose.position(&kin.wing_point(pose.side, 0.04, 0.13, 0.0));
+            let v = pose.inertial_velocity(&p, &b.velocity, &b.rates);
+            (-v.dot(&pose.upper_normal()), pose, b, p, v)
+        };
+        let (t, h) = (0.0371, 1e-6);
+        for side in 0..2 {
+            let fd = (upwash(t + h, side).0 - upwash(t - h, side).0) / (2.0 * h);
+            let (_, pose, b, p, v) = upwash(t, side);
+            let an = -upwash_rate(&pose, &b, &acc, &p, &v, &pose.upper_normal());
+            assert!((fd - an).abs() < 1e-6 * an.abs().max(1.0), "{fd} vs {an}");
+            let rate = |t: f64| {
+                let (_, pose, b, _, _) = upwash(t, side);
+                let e_p = pose.upper_normal().cross(&pose.chordwise());
+                pitch_rate(&pose, &b, &acc, &e_p)
+            };
+            let fd = (rate(t + h).0 - rate(t - h).0) / (2.0 * h);
+            let an = rate(t).1;
+            assert!((fd - an).abs() < 1e-6 * an.abs().max(1.0), "{fd} vs {an}");
+        }
     }
 }
