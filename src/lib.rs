@@ -12,4 +12,5 @@
 //! lines at the root leading edge.
 
 pub mod aero;
+pub mod dynamics;
 pub mod kinematics;
