@@ -118,6 +118,40 @@ pub fn accelerations<T: RealField + Copy>(
     (v_dot, omega_dot)
 }
 
+/// Mechanical power (W) the wing actuators deliver against the wings' inertia and weight,
+/// `Σ_k τ_k · ω_k,rel`, for the motion `(v, ω)` and the accelerations `(v̇, ω̇)` from
+/// [`accelerations`]. The actuator torque on wing k about its pivot A_k follows from Euler's
+/// equation of the wing alone about A_k (the joint force at A_k has no moment there):
+/// `τ_k = (r_k − A_k) × m_k (a_k − g) + I_k ω̇_k,abs + ω_k × I_k ω_k − M_aero,A_k`; its reaction
+/// acts on the body, so the net power is `τ_k · ω_k,rel`. This function returns the part without
+/// `M_aero`; the plant's `power` output is this plus the aerodynamic power of [`Loads::power`].
+pub fn wing_inertial_power<T: RealField + Copy>(
+    parts: &[PartMotion<T>],
+    v: &Vector3<T>,
+    omega: &Vector3<T>,
+    v_dot: &Vector3<T>,
+    omega_dot: &Vector3<T>,
+    gravity: &Vector3<T>,
+) -> T {
+    let two = T::one() + T::one();
+    let mut power = T::zero();
+    for p in parts {
+        let a = v_dot
+            + omega.cross(v)
+            + omega_dot.cross(&p.r)
+            + omega.cross(&omega.cross(&p.r))
+            + omega.cross(&p.r_dot) * two
+            + p.r_ddot;
+        let w_abs = omega + p.omega_rel;
+        let w_dot_abs = omega_dot + p.alpha_rel + omega.cross(&p.omega_rel);
+        let tau = (p.r - p.pivot).cross(&((a - gravity) * p.mass))
+            + p.inertia_cg * w_dot_abs
+            + w_abs.cross(&(p.inertia_cg * w_abs));
+        power += tau.dot(&p.omega_rel);
+    }
+    power
+}
+
 /// Gravity vector in body axes for the attitude `q` (earth z down, magnitude `g`).
 pub fn gravity_body<T: RealField + Copy>(q: &Quaternion<T>, g: T) -> Vector3<T> {
     dcm(q).transpose() * Vector3::new(T::zero(), T::zero(), g)

@@ -84,6 +84,9 @@ pub struct MassModel {
 pub struct PartMotion<T: RealField + Copy> {
     /// Mass (kg).
     pub mass: T,
+    /// Point, fixed in the body, about which the part turns relative to the body (m, from O):
+    /// the pivot A of a wing; O for the body itself.
+    pub pivot: Vector3<T>,
     /// CG position from O (m).
     pub r: Vector3<T>,
     /// CG velocity relative to the body, `ṙ` (m/s).
@@ -123,6 +126,7 @@ impl MassModel {
     pub fn parts<T: RealField + Copy>(&self, poses: &[WingPose<T>; 2]) -> [PartMotion<T>; 3] {
         let body = PartMotion {
             mass: nalgebra::convert(self.body.mass),
+            pivot: Vector3::zeros(),
             r: self.body.cg_vec(),
             r_dot: Vector3::zeros(),
             r_ddot: Vector3::zeros(),
@@ -149,6 +153,7 @@ impl MassModel {
         let wr = pose.omega_rel;
         PartMotion {
             mass: m,
+            pivot: pose.pivot,
             r: pose.pivot + d,
             r_dot: wr.cross(&d),
             r_ddot: pose.alpha_rel.cross(&d) + wr.cross(&wr.cross(&d)),
@@ -218,6 +223,7 @@ mod tests {
                 let p = pose.position(&k.wing_point(side, s, y, 0.0));
                 pts.push(PartMotion {
                     mass: dm,
+                    pivot: Vector3::zeros(),
                     r: p,
                     r_dot: Vector3::zeros(),
                     r_ddot: Vector3::zeros(),

@@ -1,7 +1,9 @@
 //! Whole-system checks of the equations of motion against independent results
 //! (conservation laws computed from the motion, analytic solutions, a second formulation).
 
-use super::eom::{accelerations, momenta, state_derivative, Wrench};
+use super::eom::{
+    accelerations, gravity_body, momenta, state_derivative, wing_inertial_power, Wrench,
+};
 use super::integrator::rk4_step;
 use super::mass::{MassModel, PartMass, SystemMass};
 use super::state::{EulerAngles, RigidBodyState, StateVector};
@@ -488,4 +490,54 @@ fn dual_numbers_differentiate_the_same_equations() {
         assert!(err < 1e-6, "{ad} vs {fd}");
         assert!(ad.amax() > 0.0);
     }
+}
+
+#[test]
+fn actuator_power_balances_the_mechanical_energy() {
+    // No aerodynamics, gravity on, heavy flapping-feathering wings: the work of the wing
+    // actuators equals the change of kinetic plus potential energy, E = T − m g z_G (NED).
+    // Energy from `momenta` (independent of the power formula), ∫P dt by Simpson's rule on the
+    // RK4 samples (h = T/1000): both errors ~1e-12 of the energy swing; tolerance 1e-8 relative
+    // to ∫|P| dt.
+    let g = 9.80665;
+    let kin = flapping_kin();
+    let mm = heavy_wing_model(&kin, 0.005);
+    let parts = |t: f64| mm.parts(&kin.poses(t));
+    let m_tot = SystemMass::of(&parts(0.0)).mass;
+    let energy = |t: f64, s: &RigidBodyState<f64>| {
+        let m = momenta(&parts(t), s);
+        m.kinetic_energy - m_tot * g * m.cg.z
+    };
+    let power = |t: f64, s: &RigidBodyState<f64>| {
+        let p = parts(t);
+        let (v, w) = (s.velocity(), s.rates());
+        let gb = gravity_body(&s.quaternion(), g);
+        let (vd, wd) = accelerations(&p, &v, &w, &gb, &Wrench::zero());
+        wing_inertial_power(&p, &v, &w, &vd, &wd, &gb)
+    };
+    let s0 = initial_state();
+    let n = 2000;
+    let h = kin.period() / 1000.0;
+    let (mut pw, mut en) = (Vec::with_capacity(n + 1), Vec::with_capacity(n + 1));
+    run(
+        s0,
+        h,
+        n,
+        |t, s| state_derivative(&parts(t), s, &Wrench::zero(), g),
+        |t, s| {
+            pw.push(power(t, s));
+            en.push(energy(t, s));
+        },
+    );
+    // Compare the running Simpson integral with E(t) − E(0) at every even sample, so that a
+    // periodic error (which would cancel over whole cycles) is caught too.
+    let abs_work: f64 = pw.iter().map(|p| p.abs()).sum::<f64>() * h;
+    let (mut work, mut worst) = (0.0f64, 0.0f64);
+    for j in (2..=n).step_by(2) {
+        work += (pw[j - 2] + 4.0 * pw[j - 1] + pw[j]) * h / 3.0;
+        worst = worst.max((work - (en[j] - en[0])).abs());
+    }
+    let err = worst / abs_work;
+    println!("actuator work vs ΔE: max deviation {worst:.2e} J of ∫|P| {abs_work:.3e} J (rel. {err:.1e})");
+    assert!(err < 1e-8);
 }
