@@ -77,6 +77,23 @@ impl<T: RealField + Copy> RigidBodyState<T> {
         }
     }
 
+    /// Wings-level symmetric flight at `altitude` (m) over the origin, heading north: airspeed
+    /// `speed` (m/s) at angle of attack `alpha`, pitch angle `theta` (rad), no rates — the
+    /// plant's initial state from `V0`, `alpha0`, `theta0`, `altitude0`.
+    pub fn symmetric_flight(altitude: T, speed: T, alpha: T, theta: T) -> Self {
+        let z = T::zero();
+        Self::new(
+            Vector3::new(z, z, -altitude),
+            EulerAngles {
+                phi: z,
+                theta,
+                psi: z,
+            },
+            Vector3::new(speed * alpha.cos(), z, speed * alpha.sin()),
+            Vector3::zeros(),
+        )
+    }
+
     /// Position of O, earth axes (m).
     pub fn position(&self) -> Vector3<T> {
         Vector3::from(self.position)

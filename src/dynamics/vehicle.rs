@@ -48,13 +48,12 @@ pub struct Controls<T> {
 
 impl Default for VehicleParams {
     /// A 55.5 g MAV around the paper's wing (see `docs/vehicle.md` for every number). The
-    /// flapping is 12 Hz, ±30 deg rather than the paper's 5 Hz, ±20 deg: a first estimate of
-    /// what level flight needs (Strouhal number 2 f b sin δ0 / V ≈ 0.3 at 8 m/s instead of 0.09,
-    /// thrust scaled from the PteraSoftware reference as St²), to be confirmed with the
-    /// strip-theory thrust.
+    /// flapping is 10 Hz, ±30 deg rather than the paper's 5 Hz, ±20 deg, with which no
+    /// plausible vehicle of this wing flies level: with the strip theory it trims at 9–12 m/s
+    /// (at 10 m/s: α = θ ≈ −8.7°, δ_H ≈ 3.9°, γ0 ≈ 17.5°; `examples/trim_estimate.rs`).
     fn default() -> Self {
         let wing = WingKinematics {
-            frequency: 12.0,
+            frequency: 10.0,
             flap_amplitude: 30f64.to_radians(),
             ..WingKinematics::paper()
         };
@@ -171,7 +170,6 @@ mod tests {
     //! aerodynamics is the strip theory / panel method): they size the airframe, they do not
     //! validate aerodynamics.
     use super::*;
-    use crate::dynamics::state::EulerAngles;
     use crate::dynamics::SystemMass;
 
     /// Stand-in cycle-averaged wing: CL = a_w (α + γm + α0), a_w = 2πA/(A+2) (A = 5), camber
@@ -196,16 +194,7 @@ mod tests {
     /// z, + down) in level flight at speed `speed`, angle of attack = pitch angle `alpha`,
     /// elevator `dh`; also the required thrust (drag along the flight path).
     fn level_flight(p: &VehicleParams, speed: f64, alpha: f64, dh: f64) -> (f64, f64, f64) {
-        let s = RigidBodyState::new(
-            Vector3::zeros(),
-            EulerAngles {
-                phi: 0.0,
-                theta: alpha,
-                psi: 0.0,
-            },
-            Vector3::new(speed * alpha.cos(), 0.0, speed * alpha.sin()),
-            Vector3::zeros(),
-        );
+        let s = RigidBodyState::symmetric_flight(0.0, speed, alpha, alpha);
         let v = s.velocity();
         let (wing, cl, _) = stand_in_wing(p, &v);
         let total = wing + p.airframe_loads(&s, dh, cl);
