@@ -34,7 +34,7 @@
 use super::mass::{PartMotion, SystemMass};
 use super::state::{dcm, quaternion_rate, RigidBodyState, StateDerivative};
 use crate::aero::Loads;
-use nalgebra::{Quaternion, RealField, Vector3};
+use nalgebra::{Matrix3, Matrix6, Quaternion, RealField, Vector3, Vector6};
 
 /// External force and moment about O, body axes (gravity excluded: the EOM adds it per part).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -82,10 +82,10 @@ impl<T: RealField + Copy> From<&Loads> for Wrench<T> {
     }
 }
 
-/// Body-frame accelerations `(v̇, ω̇)` of O's velocity and of the body rates (see the module
-/// docs). `v`, `omega`: velocity of O and body rates; `gravity`: gravity vector in body axes
-/// (m/s²); `ext`: external loads about O. Returns NaNs if the inertia is not positive definite.
-pub fn accelerations<T: RealField + Copy>(
+/// The generalized forces `(F', M')` of the module docs: external loads and gravity minus the
+/// inertial loads that do not depend on the unknowns (transport, centripetal, Coriolis,
+/// relative and gyroscopic terms of every part).
+pub fn generalized_forces<T: RealField + Copy>(
     parts: &[PartMotion<T>],
     v: &Vector3<T>,
     omega: &Vector3<T>,
@@ -110,12 +110,65 @@ pub fn accelerations<T: RealField + Copy>(
             + p.inertia_cg * (p.alpha_rel + omega.cross(&p.omega_rel))
             + w_abs.cross(&(p.inertia_cg * w_abs));
     }
+    (f, m)
+}
+
+/// The 6×6 mass matrix `[[m E, −[S]×], [[S]×, I_O]]` of the unknowns `[v̇; ω̇]`.
+pub fn mass_matrix<T: RealField + Copy>(parts: &[PartMotion<T>]) -> Matrix6<T> {
+    let sys = SystemMass::of(parts);
+    let s = sys.static_moment.cross_matrix();
+    let mut mm = Matrix6::zeros();
+    mm.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * sys.mass));
+    mm.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
+    mm.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+    mm.fixed_view_mut::<3, 3>(3, 3).copy_from(&sys.inertia_o);
+    mm
+}
+
+/// Body-frame accelerations `(v̇, ω̇)` of O's velocity and of the body rates (see the module
+/// docs). `v`, `omega`: velocity of O and body rates; `gravity`: gravity vector in body axes
+/// (m/s²); `ext`: external loads about O. Returns NaNs if the inertia is not positive definite.
+pub fn accelerations<T: RealField + Copy>(
+    parts: &[PartMotion<T>],
+    v: &Vector3<T>,
+    omega: &Vector3<T>,
+    gravity: &Vector3<T>,
+    ext: &Wrench<T>,
+) -> (Vector3<T>, Vector3<T>) {
+    let sys = SystemMass::of(parts);
+    let (f, m) = generalized_forces(parts, v, omega, gravity, ext);
+    // Block elimination: the Schur complement of m E is I_G.
     let omega_dot = match sys.inertia_cg.cholesky() {
         Some(ch) => ch.solve(&(m - sys.cg.cross(&f))),
         None => Vector3::repeat(T::zero() / T::zero()),
     };
     let v_dot = (f + sys.static_moment.cross(&omega_dot)) / sys.mass;
     (v_dot, omega_dot)
+}
+
+/// As [`accelerations`], with external loads that depend linearly on the accelerations:
+/// `ext_total = ext − A [v̇; ω̇]` with the (6×6, body axes, about O) added-mass matrix `A` of,
+/// e.g., the wings' apparent mass. Solves `(M + A) [v̇; ω̇] = [F'; M']` by LU (A need not be
+/// symmetric). Returns NaNs if singular.
+pub fn accelerations_with_added_mass<T: RealField + Copy>(
+    parts: &[PartMotion<T>],
+    v: &Vector3<T>,
+    omega: &Vector3<T>,
+    gravity: &Vector3<T>,
+    ext: &Wrench<T>,
+    added_mass: &Matrix6<T>,
+) -> (Vector3<T>, Vector3<T>) {
+    let (f, m) = generalized_forces(parts, v, omega, gravity, ext);
+    let rhs = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
+    let x = (mass_matrix(parts) + added_mass)
+        .lu()
+        .solve(&rhs)
+        .unwrap_or_else(|| Vector6::repeat(T::zero() / T::zero()));
+    (
+        Vector3::new(x[0], x[1], x[2]),
+        Vector3::new(x[3], x[4], x[5]),
+    )
 }
 
 /// Mechanical power (W) the wing actuators deliver against the wings' inertia and weight,

@@ -2,7 +2,8 @@
 //! (conservation laws computed from the motion, analytic solutions, a second formulation).
 
 use super::eom::{
-    accelerations, gravity_body, momenta, state_derivative, wing_inertial_power, Wrench,
+    accelerations, accelerations_with_added_mass, gravity_body, mass_matrix, momenta,
+    state_derivative, wing_inertial_power, Wrench,
 };
 use super::integrator::rk4_step;
 use super::mass::{MassModel, PartMass, SystemMass};
@@ -540,4 +541,53 @@ fn actuator_power_balances_the_mechanical_energy() {
     let err = worst / abs_work;
     println!("actuator work vs ΔE: max deviation {worst:.2e} J of ∫|P| {abs_work:.3e} J (rel. {err:.1e})");
     assert!(err < 1e-8);
+}
+
+#[test]
+fn full_6x6_solve_agrees_with_block_elimination_and_added_mass_acts_as_mass() {
+    // Second solution method: LU of the assembled 6×6 system against the Schur-complement
+    // elimination, at a state with every term active (heavy wings in motion, rates, gravity):
+    // round-off only, 1e-12 relative. Then a translational added mass a·E on a body whose CG is
+    // at O with no rotation must give v̇ = F/(m + a) + m g/(m + a) exactly (1e-14).
+    let kin = flapping_kin();
+    let mm = heavy_wing_model(&kin, 0.005);
+    let parts = mm.parts(&kin.poses(0.021));
+    let v = Vector3::new(8.0, 0.5, -1.0);
+    let w = Vector3::new(1.5, -0.7, 2.2);
+    let g = Vector3::new(-1.0, 0.5, 9.7);
+    let ext = Wrench {
+        force: Vector3::new(0.05, -0.1, -0.4),
+        moment: Vector3::new(2e-3, 1e-3, -5e-4),
+    };
+    let (vd, wd) = accelerations(&parts, &v, &w, &g, &ext);
+    let zero = nalgebra::Matrix6::zeros();
+    let (vd2, wd2) = accelerations_with_added_mass(&parts, &v, &w, &g, &ext, &zero);
+    assert!((vd - vd2).norm() < 1e-12 * vd.norm() && (wd - wd2).norm() < 1e-12 * wd.norm());
+    let mmat = mass_matrix(&parts);
+    assert!((mmat - mmat.transpose()).norm() == 0.0 && mmat.cholesky().is_some());
+
+    let point = MassModel {
+        body: PartMass {
+            mass: 0.05,
+            cg: [0.0; 3],
+            inertia: [[1e-4, 0.0, 0.0], [0.0, 2e-4, 0.0], [0.0, 0.0, 3e-4]],
+        },
+        wing: PartMass::flat_plate_wing(&kin, 0.0),
+    };
+    let parts = point.parts(&kin.poses(0.0));
+    let a = 0.002;
+    let mut added = nalgebra::Matrix6::zeros();
+    for i in 0..3 {
+        added[(i, i)] = a;
+    }
+    let z = Vector3::zeros();
+    let (vd, wd) = accelerations_with_added_mass(&parts, &v, &z, &g, &ext, &added);
+    let expect = (ext.force + g * 0.05) / (0.05 + a);
+    assert!(
+        (vd - expect).norm() < 1e-14 * expect.norm(),
+        "{vd} vs {expect}"
+    );
+    // No static moment and no rotation: the moment equation is I ω̇ = M_O.
+    let wd_ref = point.body.inertia_mat::<f64>().try_inverse().unwrap() * ext.moment;
+    assert!((wd - wd_ref).norm() < 1e-12 * wd_ref.norm());
 }
