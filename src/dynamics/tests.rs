@@ -214,7 +214,6 @@ fn massless_wings_accelerations_match_textbook_cg_equations() {
     let wd_ref = i_g.try_inverse().unwrap() * (m_g - w.cross(&(i_g * w)));
     let a_g = ext.force / sys.mass + g;
     let vd_ref = a_g - w.cross(&v) - wd_ref.cross(&r) - w.cross(&w.cross(&r));
-    println!("ω̇ {wd} vs {wd_ref}");
     assert!((wd - wd_ref).norm() < 1e-12 * wd_ref.norm());
     assert!((vd - vd_ref).norm() < 1e-12 * vd_ref.norm());
 }
