@@ -12,4 +12,5 @@
 //! lines at the root leading edge.
 
 pub mod aero;
+pub mod control;
 pub mod kinematics;

@@ -1,0 +1,12 @@
+//! Nonlinear inverse dynamics (NID, feedback linearization) flight controller (paper, Section 7,
+//! Eqs. 4-9).
+//!
+//! * [`affine`]: control-affine systems x' = F(x) + G(x) u, y = h(x) (Eqs. 4-5);
+//! * [`lie`]: Lie derivatives by forward-mode AD, relative degree (Eqs. 7, 9);
+//! * [`nid`]: the decoupling law u = D⁻¹(v − N) with the linear error dynamics of Eq. 8;
+//! * [`longitudinal`]: the controller's cycle-averaged model of the vehicle's longitudinal motion.
+
+pub mod affine;
+pub mod lie;
+#[cfg(test)]
+mod test_systems;
