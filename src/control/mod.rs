@@ -8,5 +8,7 @@
 
 pub mod affine;
 pub mod lie;
+pub mod longitudinal;
+pub mod spline;
 #[cfg(test)]
 mod test_systems;

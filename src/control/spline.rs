@@ -1,0 +1,151 @@
+//! Smooth one-dimensional tables for the controller's model coefficients.
+//!
+//! The cycle-averaged aerodynamic coefficients come from strip-theory runs on a small grid of
+//! airspeeds. The NID law differentiates the model up to twice (relative degree 2), so a
+//! piecewise-linear table would make `L_F² h` jump at every knot; a natural cubic spline is C²
+//! and keeps the Lie derivatives continuous. Outside the grid the spline continues linearly
+//! with its end slope (its curvature is zero there, so this stays C²).
+
+use super::affine::AdScalar;
+
+/// A natural cubic spline y(v) through `(knots[i], values[i])`, evaluated at any
+/// [`AdScalar`] so that dual numbers flow through it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Spline {
+    knots: Vec<f64>,
+    /// Per interval i: y = a + b t + c t² + d t³ with t = v − knots[i].
+    coefs: Vec<[f64; 4]>,
+}
+
+impl Spline {
+    /// A constant (the one-knot table).
+    pub fn constant(value: f64) -> Self {
+        Self {
+            knots: vec![0.0],
+            coefs: vec![[value, 0.0, 0.0, 0.0]],
+        }
+    }
+
+    /// The natural cubic spline through the points. Knots must be strictly increasing.
+    ///
+    /// # Panics
+    /// If the lengths differ, the table is empty or the knots are not strictly increasing.
+    pub fn natural(knots: &[f64], values: &[f64]) -> Self {
+        assert_eq!(
+            knots.len(),
+            values.len(),
+            "spline: knots and values differ in length"
+        );
+        assert!(!knots.is_empty(), "spline: empty table");
+        assert!(
+            knots.windows(2).all(|w| w[1] > w[0]),
+            "spline: knots must increase"
+        );
+        let n = knots.len();
+        if n == 1 {
+            return Self::constant(values[0]);
+        }
+        // Second derivatives m_i from the tridiagonal system with m_0 = m_{n-1} = 0
+        // (Thomas algorithm).
+        let h: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
+        let mut m = vec![0.0; n];
+        if n > 2 {
+            let k = n - 2;
+            let mut diag = vec![0.0; k];
+            let mut rhs = vec![0.0; k];
+            for i in 0..k {
+                diag[i] = 2.0 * (h[i] + h[i + 1]);
+                rhs[i] = 6.0
+                    * ((values[i + 2] - values[i + 1]) / h[i + 1]
+                        - (values[i + 1] - values[i]) / h[i]);
+            }
+            for i in 1..k {
+                let w = h[i] / diag[i - 1];
+                diag[i] -= w * h[i];
+                rhs[i] -= w * rhs[i - 1];
+            }
+            m[k] = rhs[k - 1] / diag[k - 1];
+            for i in (1..k).rev() {
+                m[i] = (rhs[i - 1] - h[i] * m[i + 1]) / diag[i - 1];
+            }
+        }
+        let coefs = (0..n - 1)
+            .map(|i| {
+                let b = (values[i + 1] - values[i]) / h[i] - h[i] * (2.0 * m[i] + m[i + 1]) / 6.0;
+                [values[i], b, m[i] / 2.0, (m[i + 1] - m[i]) / (6.0 * h[i])]
+            })
+            .collect();
+        Self {
+            knots: knots.to_vec(),
+            coefs,
+        }
+    }
+
+    /// The table's value at `v`.
+    pub fn eval<T: AdScalar>(&self, v: T) -> T {
+        let n = self.knots.len();
+        if n == 1 {
+            return T::from(self.coefs[0][0]);
+        }
+        let vr = v.re();
+        let (i, t) = if vr <= self.knots[0] {
+            // Linear continuation below the first knot.
+            let [a, b, _, _] = self.coefs[0];
+            return (v - self.knots[0]) * b + a;
+        } else if vr >= self.knots[n - 1] {
+            let [a, b, c, d] = self.coefs[n - 2];
+            let hl = self.knots[n - 1] - self.knots[n - 2];
+            let y_end = a + hl * (b + hl * (c + hl * d));
+            let slope_end = b + hl * (2.0 * c + 3.0 * d * hl);
+            return (v - self.knots[n - 1]) * slope_end + y_end;
+        } else {
+            let i = self.knots.partition_point(|&k| k <= vr) - 1;
+            (i, v - self.knots[i])
+        };
+        let [a, b, c, d] = self.coefs[i];
+        ((t * d + c) * t + b) * t + a
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual64;
+
+    /// Interpolates its knots, reproduces a straight line exactly (natural end conditions are
+    /// exact for lines) and approximates sin to O(h⁴) in the interior with a continuous first
+    /// derivative across knots.
+    #[test]
+    fn natural_spline_properties() {
+        let knots: Vec<f64> = (0..9).map(|i| 4.0 + 1.5 * i as f64).collect();
+        let line: Vec<f64> = knots.iter().map(|v| 0.3 - 0.02 * v).collect();
+        let s = Spline::natural(&knots, &line);
+        for v in [2.0f64, 4.0, 5.3, 9.99, 16.0, 20.0] {
+            assert!((s.eval(v) - (0.3 - 0.02 * v)).abs() < 1e-14);
+        }
+        let sines: Vec<f64> = knots.iter().map(|v| (v / 3.0).sin()).collect();
+        let s = Spline::natural(&knots, &sines);
+        for (k, y) in knots.iter().zip(&sines) {
+            assert!((s.eval(*k) - y).abs() < 1e-14);
+        }
+        // Away from the ends (whose natural condition f'' = 0 is not sin's) the error is
+        // O(h⁴): halving the spacing must cut the mid-range error by ≈ 16 (accept > 10).
+        let mid_error = |h: f64| {
+            let knots: Vec<f64> = (0..=(12.0 / h) as usize)
+                .map(|i| 4.0 + h * i as f64)
+                .collect();
+            let vals: Vec<f64> = knots.iter().map(|v| (v / 3.0).sin()).collect();
+            let s = Spline::natural(&knots, &vals);
+            (0..200)
+                .map(|i| 8.5 + 3.0 * i as f64 / 200.0)
+                .map(|v| (s.eval(v) - (v / 3.0).sin()).abs())
+                .fold(0.0, f64::max)
+        };
+        let (e1, e2) = (mid_error(1.5), mid_error(0.75));
+        assert!(e1 / e2 > 10.0 && e1 < 1e-3, "{e1} {e2}");
+        let slope = |v: f64| s.eval(Dual64::new(v, 1.0)).eps;
+        for k in &knots[1..8] {
+            assert!((slope(k - 1e-9) - slope(k + 1e-9)).abs() < 1e-7);
+        }
+    }
+}
