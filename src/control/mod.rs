@@ -9,6 +9,7 @@
 pub mod affine;
 pub mod lie;
 pub mod longitudinal;
+pub mod nid;
 pub mod spline;
 #[cfg(test)]
 mod test_systems;

@@ -61,3 +61,20 @@ pub fn fd_lie<const N: usize, const P: usize>(
     }
     out
 }
+
+/// x1' = x3 u1 + u2, x2' = u1 + x3 u2, x3' = 0, y = (x1, x2): D = [[x3, 1], [1, x3]] is
+/// singular at x3 = ±1. Row-scaled, its singular values are (x3 + 1)/√(x3² + 1) and
+/// |x3 − 1|/√(x3² + 1).
+pub struct Crossed;
+
+impl ControlAffine<3, 2, 2> for Crossed {
+    fn f<T: AdScalar>(&self, _x: &SVector<T, 3>) -> SVector<T, 3> {
+        SVector::zeros()
+    }
+    fn g<T: AdScalar>(&self, x: &SVector<T, 3>) -> SMatrix<T, 3, 2> {
+        SMatrix::from([[x[2], T::one(), T::zero()], [T::one(), x[2], T::zero()]])
+    }
+    fn h<T: AdScalar>(&self, x: &SVector<T, 3>) -> SVector<T, 2> {
+        SVector::from([x[0], x[1]])
+    }
+}
