@@ -7,9 +7,11 @@
 //! * [`longitudinal`]: the controller's cycle-averaged model of the vehicle's longitudinal motion.
 
 pub mod affine;
+pub mod altitude_hold;
 pub mod lie;
 pub mod longitudinal;
 pub mod nid;
+pub mod ripple_filter;
 pub mod spline;
 #[cfg(test)]
 mod test_systems;

@@ -1,0 +1,195 @@
+//! Removing the flapping-frequency ripple from the measurements.
+//!
+//! The plant's outputs oscillate at the flapping frequency f and its harmonics, while the
+//! controller's model is cycle-averaged. Two filters:
+//! * **cycle average**: the moving average over one flapping period T = 1/f. Its transfer
+//!   function has zeros at f, 2f, 3f, … so it removes the ripple completely for periodic
+//!   flapping; its lag is T/2 (a pure delay for slow signals);
+//! * **first order**: `τ ẏ = x − y`, discretized exactly for inputs held over each step,
+//!   attenuating the ripple by ≈ 1/(2π f τ) at a lag τ.
+//!
+//! Both accept a variable step, since an FMU master may change the communication step.
+
+use std::collections::VecDeque;
+
+/// Which filter, with its time constant.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum RippleFilterKind {
+    /// Pass the measurements through.
+    None,
+    /// First-order low pass with time constant τ (s).
+    FirstOrder {
+        /// τ (s).
+        time_constant: f64,
+    },
+    /// Moving average over the last `period` seconds (set it to one flapping period 1/f).
+    CycleAverage {
+        /// Averaging window (s).
+        period: f64,
+    },
+}
+
+/// A filter over a fixed number of channels; its state is serializable (FMU state).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RippleFilter {
+    kind: RippleFilterKind,
+    /// First order: the output. Cycle average: unused.
+    output: Vec<f64>,
+    /// Cycle average: (duration, values) of the samples in the window, newest first.
+    window: VecDeque<(f64, Vec<f64>)>,
+    initialized: bool,
+}
+
+impl RippleFilter {
+    /// A filter of `kind` over `channels` signals.
+    pub fn new(kind: RippleFilterKind, channels: usize) -> Self {
+        Self {
+            kind,
+            output: vec![0.0; channels],
+            window: VecDeque::new(),
+            initialized: false,
+        }
+    }
+
+    /// The filter's kind.
+    pub fn kind(&self) -> RippleFilterKind {
+        self.kind
+    }
+
+    /// Forget the past: the next sample initializes the filter (no start-up transient).
+    pub fn reset(&mut self) {
+        self.window.clear();
+        self.initialized = false;
+    }
+
+    /// Feed the sample `x` that holds for the `dt` seconds up to now; returns the filtered
+    /// signals in `x`.
+    pub fn update(&mut self, x: &mut [f64], dt: f64) {
+        assert_eq!(
+            x.len(),
+            self.output.len(),
+            "ripple filter: wrong channel count"
+        );
+        match self.kind {
+            RippleFilterKind::None => {}
+            RippleFilterKind::FirstOrder { time_constant } => {
+                if !self.initialized {
+                    self.output.copy_from_slice(x);
+                    self.initialized = true;
+                } else {
+                    let a = 1.0 - (-dt / time_constant).exp();
+                    for (y, xi) in self.output.iter_mut().zip(x.iter_mut()) {
+                        *y += a * (*xi - *y);
+                        *xi = *y;
+                    }
+                }
+            }
+            RippleFilterKind::CycleAverage { period } => {
+                if !self.initialized {
+                    self.initialized = true;
+                    self.window.clear();
+                }
+                self.window.push_front((dt.max(0.0), x.to_vec()));
+                let mut total: f64 = self.window.iter().map(|s| s.0).sum();
+                while let Some(oldest) = self.window.back() {
+                    if self.window.len() > 1 && total - oldest.0 >= period {
+                        total -= oldest.0;
+                        self.window.pop_back();
+                    } else {
+                        break;
+                    }
+                }
+                if total <= 0.0 {
+                    return; // only zero-length samples: nothing to average yet
+                }
+                // The oldest sample counts only for the part inside the window.
+                let span = total.min(period);
+                let excess = total - span;
+                x.iter_mut().for_each(|xi| *xi = 0.0);
+                let last = self.window.len() - 1;
+                for (k, (w, s)) in self.window.iter().enumerate() {
+                    let w = if k == last { w - excess } else { *w };
+                    for (xi, si) in x.iter_mut().zip(s) {
+                        *xi += w * si / span;
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// A constant plus a 5 Hz ripple and its second harmonic, sampled 40 times per period:
+    /// the one-period average of equally spaced samples of a harmonic of order < 40 is zero,
+    /// so after the first period the output is the constant to rounding (1e-12).
+    #[test]
+    fn cycle_average_removes_the_flapping_ripple() {
+        let f = 5.0;
+        let dt = 1.0 / (40.0 * f);
+        let mut filt = RippleFilter::new(RippleFilterKind::CycleAverage { period: 1.0 / f }, 2);
+        for k in 0..400 {
+            let t = k as f64 * dt;
+            let ripple = 0.3 * (2.0 * PI * f * t + 0.4).sin() + 0.1 * (4.0 * PI * f * t).cos();
+            let mut x = [2.0 + ripple, -1.0 + 2.0 * ripple];
+            filt.update(&mut x, dt);
+            if k >= 40 {
+                assert!(
+                    (x[0] - 2.0).abs() < 1e-12 && (x[1] + 1.0).abs() < 1e-12,
+                    "{k}: {x:?}"
+                );
+            }
+        }
+    }
+
+    /// A slow ramp through the average comes out delayed by half the window (exact for the
+    /// rectangle rule on a ramp: the average of samples t−T+dt … t is the ramp at t − (T−dt)/2),
+    /// also with steps that do not divide the window.
+    #[test]
+    fn cycle_average_delays_a_ramp_by_half_a_period() {
+        let period = 0.2;
+        let dt = 0.013;
+        let mut filt = RippleFilter::new(RippleFilterKind::CycleAverage { period }, 1);
+        for k in 1..200 {
+            let t = k as f64 * dt;
+            let mut x = [3.0 * t];
+            filt.update(&mut x, dt);
+            if t > period + dt {
+                // Each sample stands for its interval (t_k − dt, t_k]; the window is (t − T, t].
+                // Exact value: (1/T) Σ w_k · 3 t_k over the window.
+                let mut expect = 0.0;
+                let mut remaining = period;
+                let mut j = k;
+                while remaining > 1e-15 {
+                    let w = remaining.min(dt);
+                    expect += w * 3.0 * (j as f64 * dt) / period;
+                    remaining -= w;
+                    j -= 1;
+                }
+                assert!((x[0] - expect).abs() < 1e-12, "{t}: {} vs {expect}", x[0]);
+                // and it is close to a half-period delay
+                assert!((x[0] - 3.0 * (t - period / 2.0)).abs() < 3.0 * dt);
+            }
+        }
+    }
+
+    /// First order: step response 1 − exp(−t/τ) exactly at the samples, for variable steps.
+    #[test]
+    fn first_order_step_response() {
+        let tau = 0.05;
+        let mut filt = RippleFilter::new(RippleFilterKind::FirstOrder { time_constant: tau }, 1);
+        let mut x = [0.0];
+        filt.update(&mut x, 0.0);
+        let mut t = 0.0;
+        for k in 0..300 {
+            let dt = if k % 2 == 0 { 1e-3 } else { 2.5e-3 };
+            t += dt;
+            let mut x = [1.0];
+            filt.update(&mut x, dt);
+            assert!((x[0] - (1.0 - (-t / tau).exp())).abs() < 1e-13);
+        }
+    }
+}
