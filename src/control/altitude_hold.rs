@@ -52,8 +52,41 @@ impl AltitudeHold {
         }
     }
 
-    /// The pitch command for this step, then the integrator advanced over `dt`.
-    /// Returns (θ_cmd, whether θ_cmd is at a limit).
+    /// The pitch command from the present integrator.
+    pub fn command(
+        &self,
+        altitude_ref: f64,
+        altitude: f64,
+        climb_rate: f64,
+        theta_ff: f64,
+    ) -> PitchCommand {
+        let p = &self.params;
+        let error = altitude_ref - altitude;
+        let raw = theta_ff + p.kp * error + p.ki * self.integral - p.kd * climb_rate;
+        PitchCommand {
+            theta: raw.clamp(p.theta_min, p.theta_max),
+            raw,
+            error,
+        }
+    }
+
+    /// Advance the integrator over `dt` after `cmd` was applied, unless anti-windup blocks it.
+    pub fn integrate(&mut self, cmd: &PitchCommand, dt: f64, pitch: PitchSaturation) {
+        let p = &self.params;
+        // Integrating e raises θ_cmd if k_i e > 0.
+        let push_up = p.ki * cmd.error > 0.0;
+        let push_down = p.ki * cmd.error < 0.0;
+        let blocked = (cmd.raw >= p.theta_max && push_up)
+            || (cmd.raw <= p.theta_min && push_down)
+            || (pitch.nose_up && push_up)
+            || (pitch.nose_down && push_down);
+        if !(p.anti_windup && blocked) {
+            self.integral += cmd.error * dt;
+        }
+    }
+
+    /// [`command`](Self::command) then [`integrate`](Self::integrate): returns (θ_cmd,
+    /// whether it is at a limit).
     pub fn update(
         &mut self,
         altitude_ref: f64,
@@ -63,22 +96,27 @@ impl AltitudeHold {
         dt: f64,
         pitch: PitchSaturation,
     ) -> (f64, bool) {
-        let p = &self.params;
-        let e = altitude_ref - altitude;
-        let raw = theta_ff + p.kp * e + p.ki * self.integral - p.kd * climb_rate;
-        let cmd = raw.clamp(p.theta_min, p.theta_max);
-        let limited = cmd != raw;
-        // Integrating e raises θ_cmd if k_i e > 0.
-        let push_up = p.ki * e > 0.0;
-        let push_down = p.ki * e < 0.0;
-        let blocked = (raw >= p.theta_max && push_up)
-            || (raw <= p.theta_min && push_down)
-            || (pitch.nose_up && push_up)
-            || (pitch.nose_down && push_down);
-        if !(p.anti_windup && blocked) {
-            self.integral += e * dt;
-        }
-        (cmd, limited)
+        let cmd = self.command(altitude_ref, altitude, climb_rate, theta_ff);
+        self.integrate(&cmd, dt, pitch);
+        (cmd.theta, cmd.is_limited())
+    }
+}
+
+/// One output of the altitude loop.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PitchCommand {
+    /// The limited pitch command θ_cmd (rad).
+    pub theta: f64,
+    /// The command before limiting (rad).
+    pub raw: f64,
+    /// The altitude error h_ref − h (m).
+    pub error: f64,
+}
+
+impl PitchCommand {
+    /// True if the pitch limit is active.
+    pub fn is_limited(&self) -> bool {
+        self.theta != self.raw
     }
 }
 

@@ -8,9 +8,11 @@
 
 pub mod affine;
 pub mod altitude_hold;
+pub mod autopilot;
 pub mod lie;
 pub mod longitudinal;
 pub mod nid;
+pub mod predictor;
 pub mod ripple_filter;
 pub mod spline;
 #[cfg(test)]

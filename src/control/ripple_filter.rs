@@ -56,6 +56,17 @@ impl RippleFilter {
         self.kind
     }
 
+    /// The delay the filter adds to slow signals (s): half the filled window for the cycle
+    /// average (exact for ramps), 0 for the others (the first-order lag is not a delay).
+    pub fn delay(&self) -> f64 {
+        match self.kind {
+            RippleFilterKind::CycleAverage { period } => {
+                0.5 * self.window.iter().map(|s| s.0).sum::<f64>().min(period)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// Forget the past: the next sample initializes the filter (no start-up transient).
     pub fn reset(&mut self) {
         self.window.clear();

@@ -1,0 +1,551 @@
+//! The longitudinal NID autopilot of the `NidController` FMU (paper, Section 7;
+//! `design/interface.md`, Controller): measurements → ripple filter → altitude loop (θ_ref) →
+//! NID law on the cycle-averaged model (γ0, δ_H) with limits.
+//!
+//! The FMU owns one [`LongitudinalAutopilot`], calls [`LongitudinalAutopilot::step`] once per
+//! communication step with the plant's outputs, and logs [`AutopilotOutput::inversion`] when
+//! it is a warning. [`AutopilotState`] is the complete mutable state (serde) for the FMU-state
+//! calls.
+
+use super::altitude_hold::{AltitudeHold, AltitudeHoldParams, PitchSaturation};
+use super::lie::RelativeDegreeError;
+use super::longitudinal::{LongitudinalModel, ALPHA, ALTITUDE, FEATHER, TAIL, THETA, V};
+use super::nid::{
+    first_order_gains, second_order_gains, ControlLimits, Inversion, NidLaw, SingularityGuard,
+};
+use super::predictor::ControlHistory;
+use super::ripple_filter::{RippleFilter, RippleFilterKind};
+use nalgebra::SVector;
+
+/// Largest RK4 step of the delay prediction (s): 1/100 of the short-period time scale.
+const PREDICTION_STEP: f64 = 0.005;
+
+/// The controller's parameters (the FMU's parameters other than the internal model).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AutopilotParams {
+    /// Airspeed error time constant τ_V (s): ė_V = −e_V/τ_V (Eq. 8, r = 1).
+    pub airspeed_time_constant: f64,
+    /// Pitch error natural frequency ω_θ (rad/s) (Eq. 8, r = 2).
+    pub pitch_frequency: f64,
+    /// Pitch error damping ratio ζ_θ.
+    pub pitch_damping: f64,
+    /// Outer altitude loop.
+    pub altitude: AltitudeHoldParams,
+    /// Control limits (γ0, δ_H), rad; pitch has priority when one saturates.
+    pub limits: ControlLimits<2>,
+    /// Measurement filter against the flapping ripple.
+    pub filter: RippleFilterKind,
+    /// Predict the present state from the cycle average with the model and the recent
+    /// controls ([`super::predictor`]), compensating the average's half-period delay.
+    pub predict_filter_delay: bool,
+    /// Near-singularity threshold for D.
+    pub guard: SingularityGuard,
+    /// Threshold of the relative-degree test at initialization.
+    pub relative_degree_threshold: f64,
+}
+
+impl AutopilotParams {
+    /// Defaults for flapping at `flap_frequency` (Hz): error dynamics well inside the
+    /// bandwidth the cycle average leaves (its lag is half a period, 0.1 s at 5 Hz), an
+    /// altitude loop a decade slower than pitch, limits from `design/model.md`.
+    pub fn defaults(flap_frequency: f64) -> Self {
+        Self {
+            airspeed_time_constant: 1.0,
+            pitch_frequency: 3.0,
+            pitch_damping: 0.8,
+            altitude: AltitudeHoldParams {
+                kp: 0.05,
+                ki: 0.005,
+                kd: 0.0,
+                theta_min: -12f64.to_radians(),
+                theta_max: 12f64.to_radians(),
+                anti_windup: true,
+            },
+            limits: ControlLimits {
+                min: [0.0, -15f64.to_radians()],
+                max: [25f64.to_radians(), 15f64.to_radians()],
+                priority: [1, 0],
+            },
+            filter: RippleFilterKind::CycleAverage {
+                period: 1.0 / flap_frequency,
+            },
+            predict_filter_delay: true,
+            guard: SingularityGuard::default(),
+            relative_degree_threshold: 1e-9,
+        }
+    }
+}
+
+/// The measured plant outputs (SI, rad), named as the FMU inputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measurement {
+    /// Airspeed V (m/s).
+    pub v: f64,
+    /// Angle of attack α (rad).
+    pub alpha: f64,
+    /// Pitch angle θ (rad).
+    pub theta: f64,
+    /// Pitch rate q (rad/s).
+    pub q: f64,
+    /// Altitude (m).
+    pub altitude: f64,
+}
+
+/// The commands: `V_ref` (m/s) and `altitude_ref` (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reference {
+    /// Commanded airspeed (m/s).
+    pub airspeed: f64,
+    /// Commanded altitude (m).
+    pub altitude: f64,
+}
+
+/// One step's result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AutopilotOutput {
+    /// γ0 (rad), the FMU output `featherAmplitude`.
+    pub feather_amplitude: f64,
+    /// δ_H (rad), the FMU output `tailDeflection`.
+    pub tail_deflection: f64,
+    /// Pitch command of the altitude loop (rad).
+    pub theta_ref: f64,
+    /// How D was inverted; a warning to log unless `Exact`. With `NonFinite` the previous
+    /// control is held.
+    pub inversion: Inversion,
+    /// Controls at their limits (γ0, δ_H).
+    pub saturated: [bool; 2],
+    /// The pitch command is at its limit.
+    pub pitch_limited: bool,
+}
+
+/// The autopilot's mutable state (serde, for FMU get/set/serialize state).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AutopilotState {
+    /// Measurement filter.
+    pub filter: RippleFilter,
+    /// Altitude loop with its integrator.
+    pub altitude: AltitudeHold,
+    /// Last applied control (γ0, δ_H).
+    pub last_control: [f64; 2],
+    /// Controls applied over the filter's delay, for the prediction.
+    pub history: ControlHistory,
+}
+
+/// Why the autopilot could not be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AutopilotError {
+    /// The internal model has no level trim at the requested speed.
+    NoTrim {
+        /// Requested airspeed (m/s).
+        airspeed: f64,
+    },
+    /// The relative degrees are not (1, 2) at the trim.
+    RelativeDegree(RelativeDegreeError),
+}
+
+impl std::fmt::Display for AutopilotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NoTrim { airspeed } => {
+                write!(f, "no level trim of the controller model at {airspeed} m/s")
+            }
+            Self::RelativeDegree(e) => write!(f, "relative degree: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for AutopilotError {}
+
+/// The longitudinal NID autopilot.
+#[derive(Clone, Debug)]
+pub struct LongitudinalAutopilot {
+    law: NidLaw<LongitudinalModel, 5, 2>,
+    params: AutopilotParams,
+    /// Pitch of the level trim at the design speed: the altitude loop's feed-forward (rad).
+    theta_trim: f64,
+    /// +1 if increasing δ_H pitches nose up (sign of D_θ,δH at the trim), −1 otherwise.
+    tail_nose_up_sign: f64,
+    state: AutopilotState,
+}
+
+impl LongitudinalAutopilot {
+    /// Build the autopilot around `model`, trimmed in level flight at `trim_airspeed` (m/s):
+    /// the relative degrees are detected there and must be (1, 2) (airspeed, pitch).
+    pub fn new(
+        model: LongitudinalModel,
+        params: AutopilotParams,
+        trim_airspeed: f64,
+    ) -> Result<Self, AutopilotError> {
+        let (x_trim, u_trim) = model
+            .trim(trim_airspeed, 0.0)
+            .ok_or(AutopilotError::NoTrim {
+                airspeed: trim_airspeed,
+            })?;
+        let gains = [
+            first_order_gains(params.airspeed_time_constant),
+            second_order_gains(params.pitch_frequency, params.pitch_damping),
+        ];
+        let mut law = NidLaw::new(
+            model,
+            &x_trim,
+            gains,
+            Some([1, 2]),
+            params.relative_degree_threshold,
+        )
+        .map_err(AutopilotError::RelativeDegree)?;
+        law.guard = params.guard;
+        let d = law.linearize(&x_trim).d;
+        let state = AutopilotState {
+            filter: RippleFilter::new(params.filter, 5),
+            altitude: AltitudeHold::new(params.altitude),
+            last_control: [u_trim[FEATHER], u_trim[TAIL]],
+            history: ControlHistory::default(),
+        };
+        Ok(Self {
+            law,
+            params,
+            theta_trim: x_trim[THETA],
+            tail_nose_up_sign: d[(1, TAIL)].signum(),
+            state,
+        })
+    }
+
+    /// The NID law and its internal model.
+    pub fn law(&self) -> &NidLaw<LongitudinalModel, 5, 2> {
+        &self.law
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &AutopilotParams {
+        &self.params
+    }
+
+    /// The mutable state (for FMU get-state).
+    pub fn state(&self) -> &AutopilotState {
+        &self.state
+    }
+
+    /// Restore a state (FMU set-state).
+    pub fn set_state(&mut self, state: AutopilotState) {
+        self.state = state;
+    }
+
+    /// One control update with the measurement `m` that holds for the `dt` seconds since the
+    /// previous one (0 at the first call).
+    pub fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> AutopilotOutput {
+        let mut x = [m.v, m.alpha, m.theta, m.q, m.altitude];
+        self.state.filter.update(&mut x, dt);
+        let mut x = SVector::<f64, 5>::from(x);
+        if self.params.predict_filter_delay {
+            let delay = self.state.filter.delay();
+            let last = self.state.last_control;
+            self.state.history.push(dt, &last, delay);
+            if delay > 0.0 {
+                x = self.state.history.predict::<_, 5, 2, 2>(
+                    self.law.system(),
+                    &x,
+                    delay,
+                    PREDICTION_STEP,
+                );
+            }
+        }
+        let climb_rate = x[V] * (x[THETA] - x[ALPHA]).sin();
+        let pitch_cmd =
+            self.state
+                .altitude
+                .command(r.altitude, x[ALTITUDE], climb_rate, self.theta_trim);
+        let y_d = SVector::from([r.airspeed, pitch_cmd.theta]);
+        let cmd = self.law.control(&x, &y_d, Some(&self.params.limits));
+        let u = if cmd.inversion == Inversion::NonFinite {
+            self.state.last_control
+        } else {
+            [cmd.u[FEATHER], cmd.u[TAIL]]
+        };
+        // Tail saturation as the altitude loop sees it: at the limit that points nose up/down.
+        let lim = &self.params.limits;
+        let at_max = cmd.saturated[TAIL] && u[TAIL] >= lim.max[TAIL];
+        let at_min = cmd.saturated[TAIL] && u[TAIL] <= lim.min[TAIL];
+        let up_is_max = self.tail_nose_up_sign > 0.0;
+        let pitch = PitchSaturation {
+            nose_up: if up_is_max { at_max } else { at_min },
+            nose_down: if up_is_max { at_min } else { at_max },
+        };
+        self.state.altitude.integrate(&pitch_cmd, dt, pitch);
+        self.state.last_control = u;
+        AutopilotOutput {
+            feather_amplitude: u[FEATHER],
+            tail_deflection: u[TAIL],
+            theta_ref: pitch_cmd.theta,
+            inversion: cmd.inversion,
+            saturated: cmd.saturated,
+            pitch_limited: pitch_cmd.is_limited(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::affine::rk4_step;
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Additive flapping ripple on the measurements: (amplitudes of V, α, θ), frequency (Hz).
+    #[derive(Clone, Copy)]
+    struct Ripple {
+        amplitude: [f64; 3],
+        frequency: f64,
+    }
+
+    struct Run {
+        t: Vec<f64>,
+        x: Vec<SVector<f64, 5>>,
+        out: Vec<AutopilotOutput>,
+    }
+
+    /// The closed loop with the controller's own model as the plant (RK4, 1 ms) and the
+    /// controller sampled every `dt_ctrl` (zero-order hold).
+    fn fly(
+        ap: &mut LongitudinalAutopilot,
+        x0: SVector<f64, 5>,
+        r: Reference,
+        t_end: f64,
+        dt_ctrl: f64,
+        ripple: Option<Ripple>,
+    ) -> Run {
+        let plant = ap.law().system().clone();
+        let substeps = (dt_ctrl / 1e-3).round() as usize;
+        let h = dt_ctrl / substeps as f64;
+        let mut run = Run {
+            t: vec![],
+            x: vec![],
+            out: vec![],
+        };
+        let mut x = x0;
+        let n = (t_end / dt_ctrl).round() as usize;
+        for k in 0..=n {
+            let t = k as f64 * dt_ctrl;
+            let mut m = Measurement {
+                v: x[V],
+                alpha: x[ALPHA],
+                theta: x[THETA],
+                q: x[3],
+                altitude: x[ALTITUDE],
+            };
+            if let Some(rp) = ripple {
+                let w = 2.0 * PI * rp.frequency;
+                m.v += rp.amplitude[0] * (w * t + 0.3).sin();
+                m.alpha += rp.amplitude[1] * (w * t + 1.1).sin();
+                m.theta += rp.amplitude[2] * (w * t).sin();
+                m.q += rp.amplitude[2] * w * (w * t).cos();
+            }
+            let out = ap.step(&m, &r, if k == 0 { 0.0 } else { dt_ctrl });
+            run.t.push(t);
+            run.x.push(x);
+            run.out.push(out);
+            let u = SVector::from([out.feather_amplitude, out.tail_deflection]);
+            for _ in 0..substeps {
+                x = rk4_step(&plant, &x, &u, h);
+            }
+        }
+        run
+    }
+
+    fn autopilot(
+        anti_windup: bool,
+        filter: RippleFilterKind,
+    ) -> (LongitudinalAutopilot, SVector<f64, 5>) {
+        autopilot_with(anti_windup, filter, true)
+    }
+
+    fn autopilot_with(
+        anti_windup: bool,
+        filter: RippleFilterKind,
+        predict: bool,
+    ) -> (LongitudinalAutopilot, SVector<f64, 5>) {
+        let model = LongitudinalModel::placeholder();
+        let (x_trim, _) = model.trim(8.0, 10.0).unwrap();
+        let mut params = AutopilotParams::defaults(5.0);
+        params.altitude.anti_windup = anti_windup;
+        params.filter = filter;
+        params.predict_filter_delay = predict;
+        (
+            LongitudinalAutopilot::new(model, params, 8.0).unwrap(),
+            x_trim,
+        )
+    }
+
+    /// The default autopilot with the cycle average and prediction, and a nearby command.
+    fn averaging_autopilot() -> (LongitudinalAutopilot, SVector<f64, 5>, Reference) {
+        let (ap, x0) = autopilot(true, RippleFilterKind::CycleAverage { period: 0.2 });
+        (
+            ap,
+            x0,
+            Reference {
+                airspeed: 8.3,
+                altitude: 14.0,
+            },
+        )
+    }
+
+    /// A 40 m climb command is beyond the authority of the altitude loop: its pitch command
+    /// sits at the 12 deg limit for most of the climb. With conditional integration the
+    /// altitude overshoot stays below 2 % of the step (the PI loop's own overshoot from the
+    /// linear range, ≈ 1 %); a plain integrator winds up during the climb and overshoots by
+    /// more than five times as much (≈ 75 %, saturating the feathering on the way back).
+    #[test]
+    fn altitude_step_beyond_authority_recovers_without_windup() {
+        let r = Reference {
+            airspeed: 8.0,
+            altitude: 50.0,
+        };
+        let mut peak = [0.0; 2];
+        for (i, aw) in [true, false].into_iter().enumerate() {
+            let (mut ap, x0) = autopilot(aw, RippleFilterKind::None);
+            let run = fly(&mut ap, x0, r, 150.0, 0.01, None);
+            let pitch_limited = run.out.iter().filter(|o| o.pitch_limited).count();
+            let feather_sat = run.out.iter().filter(|o| o.saturated[FEATHER]).count();
+            let h_max = run.x.iter().map(|x| x[ALTITUDE]).fold(f64::MIN, f64::max);
+            let last = run.x.last().unwrap();
+            peak[i] = h_max - r.altitude;
+            println!(
+                "anti-windup {aw}: overshoot {:.2} m of 40, pitch limited {:.1} s, feathering saturated {:.1} s, final h = {:.2} m, V = {:.2} m/s",
+                peak[i], pitch_limited as f64 * 0.01, feather_sat as f64 * 0.01, last[ALTITUDE], last[V]
+            );
+            assert!(pitch_limited > 500, "the step must exceed the authority");
+            assert!(run.out.iter().all(|o| !o.inversion.is_warning()));
+            let v_min = run.x.iter().map(|x| x[V]).fold(f64::MAX, f64::min);
+            println!("  lowest airspeed in the climb {v_min:.2} m/s");
+            if aw {
+                assert!(
+                    (last[ALTITUDE] - r.altitude).abs() < 0.1
+                        && (last[V] - r.airspeed).abs() < 0.01
+                );
+            }
+        }
+        assert!(peak[0] < 0.02 * 40.0, "with anti-windup: {}", peak[0]);
+        assert!(
+            peak[1] > 5.0 * peak[0].max(0.05),
+            "without: {} vs {}",
+            peak[1],
+            peak[0]
+        );
+    }
+
+    /// Measurements carrying a 5 Hz ripple (±0.3 m/s, ±2 deg in α, ±1 deg in θ and the
+    /// matching ±0.55 rad/s in q) sampled 20 times per period, on the model as the plant.
+    /// * Unfiltered, the ripple goes straight into the tail (≈ 9 deg peak to peak) and biases
+    ///   the airspeed.
+    /// * The one-period average removes the ripple exactly (the samples of every harmonic
+    ///   below the 20th sum to zero over a period), and with the delay prediction the loop
+    ///   settles on the commands: tail ripple < 1/100 of the unfiltered one,
+    ///   |ΔV| < 0.01 m/s, |Δh| < 0.05 m after 80 s.
+    /// * Without the prediction the average's 0.1 s delay in the cancellation of the fast
+    ///   pitch dynamics sustains an oscillation (> 1 deg peak to peak): why the predictor exists.
+    #[test]
+    fn cycle_average_removes_the_ripple_from_the_controls() {
+        let ripple = Ripple {
+            amplitude: [0.3, 2f64.to_radians(), 1f64.to_radians()],
+            frequency: 5.0,
+        };
+        let r = Reference {
+            airspeed: 8.5,
+            altitude: 12.0,
+        };
+        let average = RippleFilterKind::CycleAverage { period: 0.2 };
+        let mut spread = [0.0; 3];
+        let cases = [
+            (average, true),
+            (RippleFilterKind::None, false),
+            (average, false),
+        ];
+        for (i, (filter, predict)) in cases.into_iter().enumerate() {
+            let (mut ap, x0) = autopilot_with(true, filter, predict);
+            let run = fly(&mut ap, x0, r, 80.0, 0.01, Some(ripple));
+            let tail = run
+                .out
+                .iter()
+                .zip(&run.t)
+                .filter(|(_, t)| **t > 60.0)
+                .map(|(o, _)| o.tail_deflection);
+            let (lo, hi) = tail.fold((f64::MAX, f64::MIN), |(a, b), d| (a.min(d), b.max(d)));
+            spread[i] = hi - lo;
+            let last = run.x.last().unwrap();
+            println!(
+                "{filter:?}, prediction {predict}: δH peak-to-peak {:.4} deg, final V = {:.4} m/s, h = {:.4} m",
+                spread[i].to_degrees(), last[V], last[ALTITUDE]
+            );
+            if i == 0 {
+                assert!(
+                    (last[V] - r.airspeed).abs() < 0.01
+                        && (last[ALTITUDE] - r.altitude).abs() < 0.05
+                );
+            }
+        }
+        assert!(spread[0] < spread[1] / 100.0, "{spread:?}");
+        assert!(spread[2] > 1f64.to_radians(), "{spread:?}");
+    }
+
+    /// The complete state round-trips through postcard: a restored copy continues exactly.
+    #[test]
+    fn state_round_trip_continues_identically() {
+        let (mut ap, x0, r) = averaging_autopilot();
+        fly(&mut ap, x0, r, 3.0, 0.01, None);
+        let bytes = postcard::to_allocvec(ap.state()).unwrap();
+        let mut copy = ap.clone();
+        copy.set_state(AutopilotState {
+            last_control: [0.0; 2],
+            ..ap.state().clone()
+        });
+        copy.set_state(postcard::from_bytes(&bytes).unwrap());
+        let m = Measurement {
+            v: 8.1,
+            alpha: 0.05,
+            theta: 0.07,
+            q: 0.01,
+            altitude: 10.5,
+        };
+        for _ in 0..50 {
+            assert_eq!(ap.step(&m, &r, 0.01), copy.step(&m, &r, 0.01));
+        }
+    }
+
+    /// One control update (filter + altitude loop + NID with its Lie derivatives and SVD) must
+    /// take microseconds. The bound, 100 µs, leaves a wide margin for a loaded shared machine;
+    /// the printed time is the measurement.
+    #[test]
+    fn control_update_takes_microseconds() {
+        let (mut ap, x0, r) = averaging_autopilot();
+        let m = Measurement {
+            v: x0[V],
+            alpha: x0[ALPHA],
+            theta: x0[THETA],
+            q: 0.0,
+            altitude: x0[ALTITUDE],
+        };
+        let n = 20_000;
+        let start = std::time::Instant::now();
+        let mut sink = 0.0;
+        for k in 0..n {
+            let mk = Measurement {
+                q: 1e-4 * (k % 7) as f64,
+                ..m
+            };
+            sink += ap.step(&mk, &r, 1e-3).tail_deflection;
+        }
+        let per = start.elapsed().as_secs_f64() / n as f64;
+        // The NID law alone (Lie derivatives to second order, D, SVD, limits).
+        let x = SVector::from([m.v, m.alpha, m.theta, 0.01, m.altitude]);
+        let y_d = SVector::from([8.3, 0.05]);
+        let start = std::time::Instant::now();
+        for _ in 0..n {
+            sink += ap.law().control(&x, &y_d, Some(&ap.params().limits)).u[1];
+        }
+        let law = start.elapsed().as_secs_f64() / n as f64;
+        println!(
+            "one control update: {:.2} µs, of which the NID law {:.2} µs (checksum {sink:.3e})",
+            per * 1e6,
+            law * 1e6
+        );
+        assert!(per < 100e-6);
+    }
+}
