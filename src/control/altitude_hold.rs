@@ -52,7 +52,7 @@ impl AltitudeHold {
         }
     }
 
-    /// The pitch command from the present integrator.
+    /// The pitch command from the present integrator, with the feed-forward `theta_ff` (rad).
     pub fn command(
         &self,
         altitude_ref: f64,

@@ -17,6 +17,11 @@ use super::predictor::ControlHistory;
 use super::ripple_filter::{RippleFilter, RippleFilterKind};
 use nalgebra::SVector;
 
+/// `e` minus its dead zone ± `margin`: 0 inside, continuous outside.
+fn dead_zone(e: f64, margin: f64) -> f64 {
+    e - e.clamp(-margin, margin)
+}
+
 /// Largest RK4 step of the delay prediction (s): 1/100 of the short-period time scale.
 const PREDICTION_STEP: f64 = 0.005;
 
@@ -31,6 +36,13 @@ pub struct AutopilotParams {
     pub pitch_damping: f64,
     /// Outer altitude loop.
     pub altitude: AltitudeHoldParams,
+    /// Speed protection: pitch command bias k_v·dz(V − V_ref) (rad per m/s) with a dead
+    /// zone of ± `speed_margin`, so that a climb (descent) that needs more thrust than the
+    /// feathering has (or less than zero) trades altitude rate for airspeed instead of
+    /// stalling (overspeeding). 0 turns it off.
+    pub speed_protection_gain: f64,
+    /// Dead zone of the speed protection (m/s).
+    pub speed_margin: f64,
     /// Control limits (γ0, δ_H), rad; pitch has priority when one saturates.
     pub limits: ControlLimits<2>,
     /// Measurement filter against the flapping ripple.
@@ -61,6 +73,8 @@ impl AutopilotParams {
                 theta_max: 12f64.to_radians(),
                 anti_windup: true,
             },
+            speed_protection_gain: 0.2,
+            speed_margin: 0.3,
             limits: ControlLimits {
                 min: [0.0, -15f64.to_radians()],
                 max: [25f64.to_radians(), 15f64.to_radians()],
@@ -107,7 +121,7 @@ pub struct AutopilotOutput {
     pub feather_amplitude: f64,
     /// δ_H (rad), the FMU output `tailDeflection`.
     pub tail_deflection: f64,
-    /// Pitch command of the altitude loop (rad).
+    /// Pitch command of the altitude loop and speed protection (rad).
     pub theta_ref: f64,
     /// How D was inverted; a warning to log unless `Exact`. With `NonFinite` the previous
     /// control is held.
@@ -250,11 +264,17 @@ impl LongitudinalAutopilot {
             }
         }
         let climb_rate = x[V] * (x[THETA] - x[ALPHA]).sin();
+        let speed_bias = self.params.speed_protection_gain
+            * dead_zone(x[V] - r.airspeed, self.params.speed_margin);
         let pitch_cmd =
             self.state
                 .altitude
                 .command(r.altitude, x[ALTITUDE], climb_rate, self.theta_trim);
-        let y_d = SVector::from([r.airspeed, pitch_cmd.theta]);
+        // The protection acts on the limited command, so it overrides a saturated altitude
+        // loop.
+        let alt = &self.params.altitude;
+        let theta_ref = (pitch_cmd.theta + speed_bias).clamp(alt.theta_min, alt.theta_max);
+        let y_d = SVector::from([r.airspeed, theta_ref]);
         let cmd = self.law.control(&x, &y_d, Some(&self.params.limits));
         let u = if cmd.inversion == Inversion::NonFinite {
             self.state.last_control
@@ -266,16 +286,17 @@ impl LongitudinalAutopilot {
         let at_max = cmd.saturated[TAIL] && u[TAIL] >= lim.max[TAIL];
         let at_min = cmd.saturated[TAIL] && u[TAIL] <= lim.min[TAIL];
         let up_is_max = self.tail_nose_up_sign > 0.0;
+        // The speed protection overriding the altitude loop counts as a limit too.
         let pitch = PitchSaturation {
-            nose_up: if up_is_max { at_max } else { at_min },
-            nose_down: if up_is_max { at_min } else { at_max },
+            nose_up: (if up_is_max { at_max } else { at_min }) || speed_bias < 0.0,
+            nose_down: (if up_is_max { at_min } else { at_max }) || speed_bias > 0.0,
         };
         self.state.altitude.integrate(&pitch_cmd, dt, pitch);
         self.state.last_control = u;
         AutopilotOutput {
             feather_amplitude: u[FEATHER],
             tail_deflection: u[TAIL],
-            theta_ref: pitch_cmd.theta,
+            theta_ref,
             inversion: cmd.inversion,
             saturated: cmd.saturated,
             pitch_limited: pitch_cmd.is_limited(),
@@ -483,6 +504,46 @@ mod tests {
         }
         assert!(spread[0] < spread[1] / 100.0, "{spread:?}");
         assert!(spread[2] > 1f64.to_radians(), "{spread:?}");
+    }
+
+    /// A climb that needs more thrust than the feathering has (limited to 18 deg here, 4 deg
+    /// above trim): with the speed protection the vehicle trades climb rate for airspeed,
+    /// never falls more than 1 m/s below the dead zone, and arrives (|Δh| < 0.1 m,
+    /// |ΔV| < 0.01 m/s after 200 s); with it off, pitch priority holds the nose up while the
+    /// speed decays below 5 m/s and the vehicle sinks instead of climbing.
+    #[test]
+    fn thrust_limited_climb_trades_climb_rate_for_airspeed() {
+        let r = Reference {
+            airspeed: 8.0,
+            altitude: 40.0,
+        };
+        for gain in [0.2, 0.0] {
+            let model = LongitudinalModel::placeholder();
+            let (x0, _) = model.trim(8.0, 10.0).unwrap();
+            let mut params = AutopilotParams::defaults(5.0);
+            params.filter = RippleFilterKind::None;
+            params.limits.max[FEATHER] = 18f64.to_radians();
+            params.speed_protection_gain = gain;
+            let mut ap = LongitudinalAutopilot::new(model, params, 8.0).unwrap();
+            let run = fly(&mut ap, x0, r, 200.0, 0.01, None);
+            let v_min = run.x.iter().map(|x| x[V]).fold(f64::MAX, f64::min);
+            let sat = run.out.iter().filter(|o| o.saturated[FEATHER]).count();
+            let last = run.x.last().unwrap();
+            println!(
+                "speed protection {gain}: lowest V {v_min:.2} m/s, feathering saturated {:.1} s, final h = {:.2} m, V = {:.2} m/s",
+                sat as f64 * 0.01, last[ALTITUDE], last[V]
+            );
+            if gain > 0.0 {
+                assert!(sat > 1000, "the climb must be thrust-limited");
+                assert!(v_min > r.airspeed - params.speed_margin - 1.0);
+                assert!(
+                    (last[ALTITUDE] - r.altitude).abs() < 0.1
+                        && (last[V] - r.airspeed).abs() < 0.01
+                );
+            } else {
+                assert!(v_min < 5.0 && last[ALTITUDE] < x0[ALTITUDE]);
+            }
+        }
     }
 
     /// The complete state round-trips through postcard: a restored copy continues exactly.
