@@ -479,6 +479,44 @@ mod tests {
         assert!(dev_t < 1e-6 * peak_t);
     }
 
+    /// As sampled by an FMU master: the law evaluated every 1 ms and held (zero-order hold)
+    /// while RK4 integrates the model in 0.1 ms steps. The hold delays the control by half a
+    /// sample, which matters in proportion to the fastest dynamics the law cancels: the
+    /// placeholder's pitch damping (Cmq q̄Sc²/(2V I_yy) ≈ 40 1/s) gives ≈ 40·dt/2 ≈ 2 % of the
+    /// control's transient, ≈ 0.9 % of the pitch error (printed). The design's 1 % of each
+    /// error's peak holds at 1 ms; a lighter or faster vehicle needs a shorter step.
+    #[test]
+    fn sampled_law_follows_the_designed_dynamics_within_one_percent() {
+        let (law, x_trim, _) = vehicle_law();
+        let mut x = x_trim;
+        x[V] += 1.2;
+        x[THETA] += 0.12;
+        x[Q] = -0.5;
+        let y_d = SVector::from([8.0, x_trim[THETA] + 0.03]);
+        let (p_v, p_t) = (law.gains()[0], law.gains()[1]);
+        let omega = p_t[0].sqrt();
+        let zeta = p_t[1] / (2.0 * omega);
+        let (e_v0, e_t0, de_t0) = (x[V] - y_d[0], x[THETA] - y_d[1], x[Q]);
+        let (mut dev_v, mut dev_t, mut peak_t) = (0.0f64, 0.0f64, 0.0f64);
+        for k in 0..=3000 {
+            let t = k as f64 * 1e-3;
+            let e_t = second_order(e_t0, de_t0, omega, zeta, t);
+            dev_v = dev_v.max((x[V] - y_d[0] - e_v0 * (-p_v[0] * t).exp()).abs());
+            dev_t = dev_t.max((x[THETA] - y_d[1] - e_t).abs());
+            peak_t = peak_t.max(e_t.abs());
+            let u = law.control(&x, &y_d, None).u;
+            for _ in 0..10 {
+                x = super::super::affine::rk4_step(law.system(), &x, &u, 1e-4);
+            }
+        }
+        println!(
+            "sampled NID (1 ms hold): max deviation {:.3} % (V), {:.3} % (θ) of the peak error",
+            100.0 * dev_v / e_v0.abs(),
+            100.0 * dev_t / peak_t
+        );
+        assert!(dev_v < 0.01 * e_v0.abs() && dev_t < 0.01 * peak_t);
+    }
+
     /// The same for the pendulum, whose output y = x1 + x1³/3 is nonlinear: its error obeys
     /// ë + P_1 ė + P_0 e = 0 exactly, with ė(0) = L_F h(x0).
     #[test]
