@@ -4,7 +4,14 @@
 //! * [`affine`]: control-affine systems x' = F(x) + G(x) u, y = h(x) (Eqs. 4-5);
 //! * [`lie`]: Lie derivatives by forward-mode AD, relative degree (Eqs. 7, 9);
 //! * [`nid`]: the decoupling law u = D⁻¹(v − N) with the linear error dynamics of Eq. 8;
-//! * [`longitudinal`]: the controller's cycle-averaged model of the vehicle's longitudinal motion.
+//! * [`longitudinal`]: the controller's cycle-averaged model of the vehicle's longitudinal
+//!   motion, affine in (γ0, δ_H), with coefficient tables in airspeed ([`spline`]);
+//! * [`ripple_filter`], [`predictor`]: removing the flapping ripple from the measurements and
+//!   compensating the delay that costs;
+//! * [`altitude_hold`]: the outer altitude → pitch loop with anti-windup;
+//! * [`autopilot`]: all of it assembled as the `NidController` FMU will run it.
+//!
+//! Design notes and the proposed FMU parameter names: `docs/nid-controller.md`.
 
 pub mod affine;
 pub mod altitude_hold;
