@@ -30,10 +30,21 @@ const PREDICTION_STEP: f64 = 0.005;
 pub struct AutopilotParams {
     /// Airspeed error time constant τ_V (s): ė_V = −e_V/τ_V (Eq. 8, r = 1).
     pub airspeed_time_constant: f64,
+    /// Integral gain k_I (1/s²) on the airspeed error, beyond Eq. 8: it removes the steady
+    /// error a mismatch between the cycle-averaged model and the plant leaves (Eq. 8 is
+    /// proportional). The airspeed error then obeys ë + ė/τ_V + k_I e = 0 on the model. 0 turns
+    /// it off.
+    pub airspeed_integral_gain: f64,
     /// Pitch error natural frequency ω_θ (rad/s) (Eq. 8, r = 2).
     pub pitch_frequency: f64,
     /// Pitch error damping ratio ζ_θ.
     pub pitch_damping: f64,
+    /// Integral gain k_Iθ (1/s³) on the pitch error, beyond Eq. 8: a pitching-moment
+    /// mismatch ΔCm leaves a pitch error ΔCm q̄Sc/(I_yy ω²) under Eq. 8 alone, large for a
+    /// light vehicle (q̄Sc/I_yy ≈ 1000 rad/s² for the placeholder). On the model the pitch
+    /// error then obeys e''' + 2ζω ë + ω² ė + k_Iθ e = 0 (stable for k_Iθ < 2ζω³). 0 turns it
+    /// off.
+    pub pitch_integral_gain: f64,
     /// Outer altitude loop.
     pub altitude: AltitudeHoldParams,
     /// Speed protection: pitch command bias k_v·dz(V − V_ref) (rad per m/s) with a dead
@@ -63,8 +74,10 @@ impl AutopilotParams {
     pub fn defaults(flap_frequency: f64) -> Self {
         Self {
             airspeed_time_constant: 1.0,
-            pitch_frequency: 3.0,
+            airspeed_integral_gain: 0.2,
+            pitch_frequency: 6.0,
             pitch_damping: 0.8,
+            pitch_integral_gain: 20.0,
             altitude: AltitudeHoldParams {
                 kp: 0.05,
                 ki: 0.005,
@@ -139,6 +152,10 @@ pub struct AutopilotState {
     pub filter: RippleFilter,
     /// Altitude loop with its integrator.
     pub altitude: AltitudeHold,
+    /// ∫(V_ref − V) dt (m).
+    pub airspeed_integral: f64,
+    /// ∫(θ_ref − θ) dt (rad s).
+    pub pitch_integral: f64,
     /// Last applied control (γ0, δ_H).
     pub last_control: [f64; 2],
     /// Controls applied over the filter's delay, for the prediction.
@@ -179,6 +196,8 @@ pub struct LongitudinalAutopilot {
     theta_trim: f64,
     /// +1 if increasing δ_H pitches nose up (sign of D_θ,δH at the trim), −1 otherwise.
     tail_nose_up_sign: f64,
+    /// +1 if increasing γ0 accelerates (sign of D_V,γ0 at the trim), −1 otherwise.
+    feather_thrust_sign: f64,
     state: AutopilotState,
 }
 
@@ -212,6 +231,8 @@ impl LongitudinalAutopilot {
         let state = AutopilotState {
             filter: RippleFilter::new(params.filter, 5),
             altitude: AltitudeHold::new(params.altitude),
+            airspeed_integral: 0.0,
+            pitch_integral: 0.0,
             last_control: [u_trim[FEATHER], u_trim[TAIL]],
             history: ControlHistory::default(),
         };
@@ -220,6 +241,7 @@ impl LongitudinalAutopilot {
             params,
             theta_trim: x_trim[THETA],
             tail_nose_up_sign: d[(1, TAIL)].signum(),
+            feather_thrust_sign: d[(0, FEATHER)].signum(),
             state,
         })
     }
@@ -274,7 +296,14 @@ impl LongitudinalAutopilot {
         // loop.
         let alt = &self.params.altitude;
         let theta_ref = (pitch_cmd.theta + speed_bias).clamp(alt.theta_min, alt.theta_max);
-        let y_d = SVector::from([r.airspeed, theta_ref]);
+        // Integral action enters as a setpoint shift: P_0 (V_ref + k_I/P_0 ∫e − V).
+        let p0 = 1.0 / self.params.airspeed_time_constant;
+        let v_d =
+            r.airspeed + self.params.airspeed_integral_gain / p0 * self.state.airspeed_integral;
+        let p0_theta = self.params.pitch_frequency.powi(2);
+        let theta_d =
+            theta_ref + self.params.pitch_integral_gain / p0_theta * self.state.pitch_integral;
+        let y_d = SVector::from([v_d, theta_d]);
         let cmd = self.law.control(&x, &y_d, Some(&self.params.limits));
         let u = if cmd.inversion == Inversion::NonFinite {
             self.state.last_control
@@ -287,11 +316,31 @@ impl LongitudinalAutopilot {
         let at_min = cmd.saturated[TAIL] && u[TAIL] <= lim.min[TAIL];
         let up_is_max = self.tail_nose_up_sign > 0.0;
         // The speed protection overriding the altitude loop counts as a limit too.
+        let tail_up = if up_is_max { at_max } else { at_min };
+        let tail_down = if up_is_max { at_min } else { at_max };
         let pitch = PitchSaturation {
-            nose_up: (if up_is_max { at_max } else { at_min }) || speed_bias < 0.0,
-            nose_down: (if up_is_max { at_min } else { at_max }) || speed_bias > 0.0,
+            nose_up: tail_up || speed_bias < 0.0,
+            nose_down: tail_down || speed_bias > 0.0,
         };
         self.state.altitude.integrate(&pitch_cmd, dt, pitch);
+        // Pitch integrator: stop when the tail sits at the limit the error pushes to.
+        let e_theta = theta_ref - x[THETA];
+        if !((e_theta > 0.0 && tail_up) || (e_theta < 0.0 && tail_down)) {
+            self.state.pitch_integral += e_theta * dt;
+        }
+        // Airspeed integrator: stop when the feathering sits at the limit the error pushes to.
+        let e_v = r.airspeed - x[V];
+        let more_thrust_is_max = self.feather_thrust_sign > 0.0;
+        let f_max = cmd.saturated[FEATHER] && u[FEATHER] >= lim.max[FEATHER];
+        let f_min = cmd.saturated[FEATHER] && u[FEATHER] <= lim.min[FEATHER];
+        let (at_more, at_less) = if more_thrust_is_max {
+            (f_max, f_min)
+        } else {
+            (f_min, f_max)
+        };
+        if !((e_v > 0.0 && at_more) || (e_v < 0.0 && at_less)) {
+            self.state.airspeed_integral += e_v * dt;
+        }
         self.state.last_control = u;
         AutopilotOutput {
             feather_amplitude: u[FEATHER],
@@ -307,6 +356,7 @@ impl LongitudinalAutopilot {
 #[cfg(test)]
 mod tests {
     use super::super::affine::rk4_step;
+    use super::super::spline::Spline;
     use super::*;
     use std::f64::consts::PI;
 
@@ -323,17 +373,18 @@ mod tests {
         out: Vec<AutopilotOutput>,
     }
 
-    /// The closed loop with the controller's own model as the plant (RK4, 1 ms) and the
-    /// controller sampled every `dt_ctrl` (zero-order hold).
+    /// The closed loop with `plant` (default: the controller's own model) integrated by RK4 in
+    /// 1 ms steps and the controller sampled every `dt_ctrl` (zero-order hold).
     fn fly(
         ap: &mut LongitudinalAutopilot,
+        plant: Option<&LongitudinalModel>,
         x0: SVector<f64, 5>,
         r: Reference,
         t_end: f64,
         dt_ctrl: f64,
         ripple: Option<Ripple>,
     ) -> Run {
-        let plant = ap.law().system().clone();
+        let plant = plant.cloned().unwrap_or_else(|| ap.law().system().clone());
         let substeps = (dt_ctrl / 1e-3).round() as usize;
         let h = dt_ctrl / substeps as f64;
         let mut run = Run {
@@ -422,7 +473,7 @@ mod tests {
         let mut peak = [0.0; 2];
         for (i, aw) in [true, false].into_iter().enumerate() {
             let (mut ap, x0) = autopilot(aw, RippleFilterKind::None);
-            let run = fly(&mut ap, x0, r, 150.0, 0.01, None);
+            let run = fly(&mut ap, None, x0, r, 150.0, 0.01, None);
             let pitch_limited = run.out.iter().filter(|o| o.pitch_limited).count();
             let feather_sat = run.out.iter().filter(|o| o.saturated[FEATHER]).count();
             let h_max = run.x.iter().map(|x| x[ALTITUDE]).fold(f64::MIN, f64::max);
@@ -481,7 +532,7 @@ mod tests {
         ];
         for (i, (filter, predict)) in cases.into_iter().enumerate() {
             let (mut ap, x0) = autopilot_with(true, filter, predict);
-            let run = fly(&mut ap, x0, r, 80.0, 0.01, Some(ripple));
+            let run = fly(&mut ap, None, x0, r, 80.0, 0.01, Some(ripple));
             let tail = run
                 .out
                 .iter()
@@ -525,7 +576,7 @@ mod tests {
             params.limits.max[FEATHER] = 18f64.to_radians();
             params.speed_protection_gain = gain;
             let mut ap = LongitudinalAutopilot::new(model, params, 8.0).unwrap();
-            let run = fly(&mut ap, x0, r, 200.0, 0.01, None);
+            let run = fly(&mut ap, None, x0, r, 200.0, 0.01, None);
             let v_min = run.x.iter().map(|x| x[V]).fold(f64::MAX, f64::min);
             let sat = run.out.iter().filter(|o| o.saturated[FEATHER]).count();
             let last = run.x.last().unwrap();
@@ -546,11 +597,71 @@ mod tests {
         }
     }
 
+    /// The plant differs from the controller's model (20 % more profile drag, 10 % less
+    /// thrust per feathering angle, 20 % less static stability, a Cm0 offset of 0.005). Eq. 8
+    /// alone is proportional: without the airspeed integrator a steady airspeed error
+    /// (> 0.1 m/s) remains; without the pitch integrator the pitch lags its command by
+    /// ≈ 0.005·q̄Sc/(I_yy ω²) ≈ 0.14 rad from the Cm0 error alone (> 0.05 rad checked), which
+    /// here pushes the altitude loop into its pitch limit. With both integrators the vehicle
+    /// settles on the commands (|ΔV| < 0.01 m/s, |θ_ref − θ| < 1e-3, |Δh| < 0.05 m after
+    /// 120 s). The 20 % error in Cmα is what makes the
+    /// pitch bandwidth matter: the law cancels Cmα q̄Sc/I_yy ≈ 500 rad/s², so a 20 % error is
+    /// an unmodelled 100 rad/s² per rad, beyond ω² = 9 at ω = 3 rad/s (diverges) but not
+    /// at the default 6 rad/s.
+    #[test]
+    fn integral_action_removes_the_model_mismatch_error() {
+        let mut plant = LongitudinalModel::placeholder();
+        let a = &mut plant.aero;
+        a.cd0 = Spline::constant(a.cd0.eval(0.0) * 1.2);
+        a.ct_gamma0 = Spline::constant(a.ct_gamma0.eval(0.0) * 0.9);
+        a.cm_alpha = Spline::constant(a.cm_alpha.eval(0.0) * 0.8);
+        a.cm0 = Spline::constant(a.cm0.eval(0.0) + 0.005);
+        let r = Reference {
+            airspeed: 8.0,
+            altitude: 15.0,
+        };
+        let (_, u_plant) = plant.trim(r.airspeed, 0.0).unwrap();
+        println!(
+            "plant trim: γ0 = {:.2} deg, δH = {:.2} deg",
+            u_plant[0].to_degrees(),
+            u_plant[1].to_degrees()
+        );
+        assert!(
+            u_plant[0] < 22f64.to_radians(),
+            "the mismatched plant must be flyable with margin"
+        );
+        for (k_v, k_theta) in [(0.2, 20.0), (0.0, 20.0), (0.2, 0.0)] {
+            let model = LongitudinalModel::placeholder();
+            let (x0, _) = model.trim(8.0, 10.0).unwrap();
+            let mut params = AutopilotParams::defaults(5.0);
+            params.filter = RippleFilterKind::None;
+            params.airspeed_integral_gain = k_v;
+            params.pitch_integral_gain = k_theta;
+            let mut ap = LongitudinalAutopilot::new(model, params, 8.0).unwrap();
+            let run = fly(&mut ap, Some(&plant), x0, r, 120.0, 0.01, None);
+            let last = run.x.last().unwrap();
+            let out = run.out.last().unwrap();
+            let pitch_error = out.theta_ref - last[THETA];
+            println!(
+                "model mismatch, k_IV = {k_v}, k_Iθ = {k_theta}: final V = {:.4} m/s, h = {:.4} m, θ_ref − θ = {:.4} rad, γ0 = {:.2} deg",
+                last[V], last[ALTITUDE], pitch_error, out.feather_amplitude.to_degrees()
+            );
+            if k_v > 0.0 && k_theta > 0.0 {
+                assert!((last[ALTITUDE] - r.altitude).abs() < 0.05);
+                assert!((last[V] - r.airspeed).abs() < 0.01 && pitch_error.abs() < 1e-3);
+            } else if k_v == 0.0 {
+                assert!((last[V] - r.airspeed).abs() > 0.1);
+            } else {
+                assert!(pitch_error.abs() > 0.05);
+            }
+        }
+    }
+
     /// The complete state round-trips through postcard: a restored copy continues exactly.
     #[test]
     fn state_round_trip_continues_identically() {
         let (mut ap, x0, r) = averaging_autopilot();
-        fly(&mut ap, x0, r, 3.0, 0.01, None);
+        fly(&mut ap, None, x0, r, 3.0, 0.01, None);
         let bytes = postcard::to_allocvec(ap.state()).unwrap();
         let mut copy = ap.clone();
         copy.set_state(AutopilotState {
