@@ -271,7 +271,12 @@ impl LongitudinalAutopilot {
     pub fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> AutopilotOutput {
         let mut x = [m.v, m.alpha, m.theta, m.q, m.altitude];
         self.state.filter.update(&mut x, dt);
-        let mut x = SVector::<f64, 5>::from(x);
+        // The slow loops (altitude, speed protection, integrators) use the filtered state
+        // x̄: delayed by T/2, which they do not notice, but unbiased in steady state. The NID
+        // law, which cancels fast dynamics, uses the prediction x (biased by the model error
+        // over T/2, which the integrators then see through x̄ and remove).
+        let x_avg = SVector::<f64, 5>::from(x);
+        let mut x = x_avg;
         if self.params.predict_filter_delay {
             let delay = self.state.filter.delay();
             let last = self.state.last_control;
@@ -279,19 +284,19 @@ impl LongitudinalAutopilot {
             if delay > 0.0 {
                 x = self.state.history.predict::<_, 5, 2, 2>(
                     self.law.system(),
-                    &x,
+                    &x_avg,
                     delay,
                     PREDICTION_STEP,
                 );
             }
         }
-        let climb_rate = x[V] * (x[THETA] - x[ALPHA]).sin();
+        let climb_rate = x_avg[V] * (x_avg[THETA] - x_avg[ALPHA]).sin();
         let speed_bias = self.params.speed_protection_gain
-            * dead_zone(x[V] - r.airspeed, self.params.speed_margin);
+            * dead_zone(x_avg[V] - r.airspeed, self.params.speed_margin);
         let pitch_cmd =
             self.state
                 .altitude
-                .command(r.altitude, x[ALTITUDE], climb_rate, self.theta_trim);
+                .command(r.altitude, x_avg[ALTITUDE], climb_rate, self.theta_trim);
         // The protection acts on the limited command, so it overrides a saturated altitude
         // loop.
         let alt = &self.params.altitude;
@@ -324,12 +329,12 @@ impl LongitudinalAutopilot {
         };
         self.state.altitude.integrate(&pitch_cmd, dt, pitch);
         // Pitch integrator: stop when the tail sits at the limit the error pushes to.
-        let e_theta = theta_ref - x[THETA];
+        let e_theta = theta_ref - x_avg[THETA];
         if !((e_theta > 0.0 && tail_up) || (e_theta < 0.0 && tail_down)) {
             self.state.pitch_integral += e_theta * dt;
         }
         // Airspeed integrator: stop when the feathering sits at the limit the error pushes to.
-        let e_v = r.airspeed - x[V];
+        let e_v = r.airspeed - x_avg[V];
         let more_thrust_is_max = self.feather_thrust_sign > 0.0;
         let f_max = cmd.saturated[FEATHER] && u[FEATHER] >= lim.max[FEATHER];
         let f_min = cmd.saturated[FEATHER] && u[FEATHER] <= lim.min[FEATHER];
@@ -366,6 +371,12 @@ mod tests {
         amplitude: [f64; 3],
         frequency: f64,
     }
+
+    /// The measurement ripple of the closed-loop tests.
+    const RIPPLE: Ripple = Ripple {
+        amplitude: [0.3, 2.0 * PI / 180.0, PI / 180.0],
+        frequency: 5.0,
+    };
 
     struct Run {
         t: Vec<f64>,
@@ -515,10 +526,6 @@ mod tests {
     ///   pitch dynamics sustains an oscillation (> 1 deg peak to peak): why the predictor exists.
     #[test]
     fn cycle_average_removes_the_ripple_from_the_controls() {
-        let ripple = Ripple {
-            amplitude: [0.3, 2f64.to_radians(), 1f64.to_radians()],
-            frequency: 5.0,
-        };
         let r = Reference {
             airspeed: 8.5,
             altitude: 12.0,
@@ -532,7 +539,7 @@ mod tests {
         ];
         for (i, (filter, predict)) in cases.into_iter().enumerate() {
             let (mut ap, x0) = autopilot_with(true, filter, predict);
-            let run = fly(&mut ap, None, x0, r, 80.0, 0.01, Some(ripple));
+            let run = fly(&mut ap, None, x0, r, 80.0, 0.01, Some(RIPPLE));
             let tail = run
                 .out
                 .iter()
@@ -598,16 +605,17 @@ mod tests {
     }
 
     /// The plant differs from the controller's model (20 % more profile drag, 10 % less
-    /// thrust per feathering angle, 20 % less static stability, a Cm0 offset of 0.005). Eq. 8
-    /// alone is proportional: without the airspeed integrator a steady airspeed error
-    /// (> 0.1 m/s) remains; without the pitch integrator the pitch lags its command by
-    /// ≈ 0.005·q̄Sc/(I_yy ω²) ≈ 0.14 rad from the Cm0 error alone (> 0.05 rad checked), which
-    /// here pushes the altitude loop into its pitch limit. With both integrators the vehicle
-    /// settles on the commands (|ΔV| < 0.01 m/s, |θ_ref − θ| < 1e-3, |Δh| < 0.05 m after
-    /// 120 s). The 20 % error in Cmα is what makes the
-    /// pitch bandwidth matter: the law cancels Cmα q̄Sc/I_yy ≈ 500 rad/s², so a 20 % error is
-    /// an unmodelled 100 rad/s² per rad, beyond ω² = 9 at ω = 3 rad/s (diverges) but not
-    /// at the default 6 rad/s.
+    /// thrust per feathering angle, 20 % less static stability, a Cm0 offset of 0.005), and
+    /// its measurements carry the flapping ripple; the controller runs as by default (cycle
+    /// average with delay prediction). Eq. 8 alone is proportional: without the airspeed
+    /// integrator a steady airspeed error (> 0.1 m/s) remains; without the pitch integrator
+    /// the pitch settles off its command (> 0.02 rad; the Cm0 error alone would give
+    /// 0.005·q̄Sc/(I_yy ω²) ≈ 0.14 rad without prediction). With both the vehicle settles on
+    /// the commands (|ΔV| < 0.01 m/s, |θ_ref − θ| < 1e-3, |Δh| < 0.05 m after 120 s) and the
+    /// tail stays free of ripple (< 0.01 deg peak to peak). The 20 % error in Cmα is what
+    /// makes the pitch bandwidth matter: the law cancels Cmα q̄Sc/I_yy ≈ 500 rad/s², so a 20 %
+    /// error is an unmodelled 100 rad/s² per rad, far beyond ω² = 9 at ω = 3 rad/s (which
+    /// diverged when tried without the filter) but tolerated at the default 6 rad/s.
     #[test]
     fn integral_action_removes_the_model_mismatch_error() {
         let mut plant = LongitudinalModel::placeholder();
@@ -634,25 +642,29 @@ mod tests {
             let model = LongitudinalModel::placeholder();
             let (x0, _) = model.trim(8.0, 10.0).unwrap();
             let mut params = AutopilotParams::defaults(5.0);
-            params.filter = RippleFilterKind::None;
             params.airspeed_integral_gain = k_v;
             params.pitch_integral_gain = k_theta;
             let mut ap = LongitudinalAutopilot::new(model, params, 8.0).unwrap();
-            let run = fly(&mut ap, Some(&plant), x0, r, 120.0, 0.01, None);
+            let run = fly(&mut ap, Some(&plant), x0, r, 120.0, 0.01, Some(RIPPLE));
+            let tail = run.out.iter().zip(&run.t).filter(|(_, t)| **t > 100.0);
+            let (lo, hi) = tail.fold((f64::MAX, f64::MIN), |(a, b), (o, _)| {
+                (a.min(o.tail_deflection), b.max(o.tail_deflection))
+            });
             let last = run.x.last().unwrap();
             let out = run.out.last().unwrap();
             let pitch_error = out.theta_ref - last[THETA];
             println!(
-                "model mismatch, k_IV = {k_v}, k_Iθ = {k_theta}: final V = {:.4} m/s, h = {:.4} m, θ_ref − θ = {:.4} rad, γ0 = {:.2} deg",
-                last[V], last[ALTITUDE], pitch_error, out.feather_amplitude.to_degrees()
+                "model mismatch, k_IV = {k_v}, k_Iθ = {k_theta}: final V = {:.4} m/s, h = {:.4} m, θ_ref − θ = {:.4} rad, γ0 = {:.2} deg, δH p-p {:.4} deg",
+                last[V], last[ALTITUDE], pitch_error, out.feather_amplitude.to_degrees(), (hi - lo).to_degrees()
             );
             if k_v > 0.0 && k_theta > 0.0 {
                 assert!((last[ALTITUDE] - r.altitude).abs() < 0.05);
                 assert!((last[V] - r.airspeed).abs() < 0.01 && pitch_error.abs() < 1e-3);
+                assert!(hi - lo < 0.01f64.to_radians());
             } else if k_v == 0.0 {
                 assert!((last[V] - r.airspeed).abs() > 0.1);
             } else {
-                assert!(pitch_error.abs() > 0.05);
+                assert!(pitch_error.abs() > 0.02);
             }
         }
     }
