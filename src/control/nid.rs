@@ -315,7 +315,7 @@ where
             if free.is_empty() {
                 return;
             }
-            let rows: Vec<usize> = limits.priority[..free.len()].to_vec();
+            let rows = rows_for(d, &free, &limits.priority);
             let sub = DMatrix::from_fn(rows.len(), free.len(), |a, b| d[(rows[a], free[b])]);
             let sub_rhs = DVector::from_fn(rows.len(), |a, _| {
                 let i = rows[a];
@@ -335,6 +335,41 @@ where
         }
     }
 }
+
+/// The outputs the `free` controls should serve: in priority order, those over which the free
+/// controls have real authority (the part of the output's D row in the free columns is at
+/// least [`AUTHORITY_FRACTION`] of the whole row), topped up in priority order. Without the
+/// authority test a saturated tail would hand the pitch output to the feathering, which
+/// barely moves it, and drive the feathering into its limit too.
+fn rows_for<const M: usize>(
+    d: &SMatrix<f64, M, M>,
+    free: &[usize],
+    priority: &[usize; M],
+) -> Vec<usize> {
+    let authority = |i: usize| {
+        let total = d.row(i).norm();
+        let part = free.iter().map(|&j| d[(i, j)].powi(2)).sum::<f64>().sqrt();
+        total > 0.0 && part >= AUTHORITY_FRACTION * total
+    };
+    let mut rows: Vec<usize> = priority
+        .iter()
+        .copied()
+        .filter(|&i| authority(i))
+        .take(free.len())
+        .collect();
+    for &i in priority {
+        if rows.len() == free.len() {
+            break;
+        }
+        if !rows.contains(&i) {
+            rows.push(i);
+        }
+    }
+    rows
+}
+
+/// See [`rows_for`].
+const AUTHORITY_FRACTION: f64 = 0.1;
 
 /// Solve the square system `d u = rhs` through the SVD of the row-scaled matrix; below the
 /// guard's inverse condition number use damped least squares with `λ² = τ²σ_max² − σ_min²`
@@ -605,6 +640,32 @@ mod tests {
         let cmd = law.control(&x, &SVector::from([8.0, 0.0]), None);
         assert_eq!(cmd.inversion, Inversion::NonFinite);
         assert!(cmd.u.iter().all(|u| *u == 0.0));
+    }
+
+    /// With the tail saturated (limits tighter than a pitch command needs), the feathering
+    /// keeps serving the airspeed, over which it has the authority, instead of the higher-
+    /// priority pitch: the airspeed error follows ė = −P_0 e (to 1e-6 of its initial value)
+    /// and the feathering never saturates.
+    #[test]
+    fn airspeed_keeps_its_dynamics_while_the_tail_saturates() {
+        let (law, x_trim, u_trim) = vehicle_law();
+        let limits = ControlLimits {
+            min: [0.0, u_trim[TAIL] - 0.002],
+            max: [25f64.to_radians(), u_trim[TAIL] + 0.002],
+            priority: [1, 0],
+        };
+        let mut x0 = x_trim;
+        x0[V] += 0.5;
+        let y_d = SVector::from([8.0, x_trim[THETA] + 0.2]);
+        let p0 = law.gains()[0][0];
+        let (mut dev, mut tail_sat) = (0.0f64, 0);
+        simulate(&law, x0, &y_d, Some(&limits), 1e-3, 1000, |t, x, cmd| {
+            tail_sat += usize::from(cmd.saturated[TAIL]);
+            assert!(!cmd.saturated[FEATHER], "t = {t}: {cmd:?}");
+            dev = dev.max((x[V] - y_d[0] - 0.5 * (-p0 * t).exp()).abs());
+        });
+        println!("saturated tail: {tail_sat} of 1001 samples, max |e_V − analytic| = {dev:.2e}");
+        assert!(tail_sat > 500 && dev < 1e-6 * 0.5);
     }
 
     /// With the feathering amplitude saturated (a speed command beyond its authority), pitch,
