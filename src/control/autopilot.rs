@@ -267,29 +267,29 @@ impl LongitudinalAutopilot {
     }
 
     /// One control update with the measurement `m` that holds for the `dt` seconds since the
-    /// previous one (0 at the first call).
+    /// previous one (0 at the first call). A non-finite measurement leaves the state untouched
+    /// and holds the previous control (reported as [`Inversion::NonFinite`]).
     pub fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> AutopilotOutput {
-        let mut x = [m.v, m.alpha, m.theta, m.q, m.altitude];
-        self.state.filter.update(&mut x, dt);
-        // The slow loops (altitude, speed protection, integrators) use the filtered state
-        // x̄: delayed by T/2, which they do not notice, but unbiased in steady state. The NID
-        // law, which cancels fast dynamics, uses the prediction x (biased by the model error
-        // over T/2, which the integrators then see through x̄ and remove).
-        let x_avg = SVector::<f64, 5>::from(x);
-        let mut x = x_avg;
-        if self.params.predict_filter_delay {
-            let delay = self.state.filter.delay();
-            let last = self.state.last_control;
-            self.state.history.push(dt, &last, delay);
-            if delay > 0.0 {
-                x = self.state.history.predict::<_, 5, 2, 2>(
-                    self.law.system(),
-                    &x_avg,
-                    delay,
-                    PREDICTION_STEP,
-                );
-            }
+        let raw = [m.v, m.alpha, m.theta, m.q, m.altitude];
+        if !raw
+            .iter()
+            .chain([r.airspeed, r.altitude, dt].iter())
+            .all(|v| v.is_finite())
+        {
+            let u = self.state.last_control;
+            return AutopilotOutput {
+                feather_amplitude: u[FEATHER],
+                tail_deflection: u[TAIL],
+                theta_ref: f64::NAN,
+                inversion: Inversion::NonFinite,
+                saturated: [false; 2],
+                pitch_limited: false,
+            };
         }
+        let (x_avg, x) = self.estimate(raw, dt);
+
+        // Outer loop on x̄, with the speed protection acting on the limited command, so that
+        // it overrides a saturated altitude loop.
         let climb_rate = x_avg[V] * (x_avg[THETA] - x_avg[ALPHA]).sin();
         let speed_bias = self.params.speed_protection_gain
             * dead_zone(x_avg[V] - r.airspeed, self.params.speed_margin);
@@ -297,53 +297,40 @@ impl LongitudinalAutopilot {
             self.state
                 .altitude
                 .command(r.altitude, x_avg[ALTITUDE], climb_rate, self.theta_trim);
-        // The protection acts on the limited command, so it overrides a saturated altitude
-        // loop.
         let alt = &self.params.altitude;
         let theta_ref = (pitch_cmd.theta + speed_bias).clamp(alt.theta_min, alt.theta_max);
-        // Integral action enters as a setpoint shift: P_0 (V_ref + k_I/P_0 ∫e − V).
-        let p0 = 1.0 / self.params.airspeed_time_constant;
-        let v_d =
-            r.airspeed + self.params.airspeed_integral_gain / p0 * self.state.airspeed_integral;
-        let p0_theta = self.params.pitch_frequency.powi(2);
-        let theta_d =
-            theta_ref + self.params.pitch_integral_gain / p0_theta * self.state.pitch_integral;
-        let y_d = SVector::from([v_d, theta_d]);
-        let cmd = self.law.control(&x, &y_d, Some(&self.params.limits));
+
+        // Integral action enters as setpoint shifts: P_0 (y_ref + k_I/P_0 ∫e − y).
+        let p = &self.params;
+        let v_d = r.airspeed
+            + p.airspeed_integral_gain * p.airspeed_time_constant * self.state.airspeed_integral;
+        let theta_d = theta_ref
+            + p.pitch_integral_gain / p.pitch_frequency.powi(2) * self.state.pitch_integral;
+        let cmd = self
+            .law
+            .control(&x, &SVector::from([v_d, theta_d]), Some(&p.limits));
         let u = if cmd.inversion == Inversion::NonFinite {
             self.state.last_control
         } else {
             [cmd.u[FEATHER], cmd.u[TAIL]]
         };
-        // Tail saturation as the altitude loop sees it: at the limit that points nose up/down.
-        let lim = &self.params.limits;
-        let at_max = cmd.saturated[TAIL] && u[TAIL] >= lim.max[TAIL];
-        let at_min = cmd.saturated[TAIL] && u[TAIL] <= lim.min[TAIL];
-        let up_is_max = self.tail_nose_up_sign > 0.0;
-        // The speed protection overriding the altitude loop counts as a limit too.
-        let tail_up = if up_is_max { at_max } else { at_min };
-        let tail_down = if up_is_max { at_min } else { at_max };
+
+        // Conditional integration: no integrator pushes into the limit its actuator sits at.
+        let (tail_up, tail_down) = self.at_limits(&cmd.saturated, &u, TAIL, self.tail_nose_up_sign);
+        let (more_thrust, less_thrust) =
+            self.at_limits(&cmd.saturated, &u, FEATHER, self.feather_thrust_sign);
         let pitch = PitchSaturation {
+            // The speed protection overriding the altitude loop counts as a limit too.
             nose_up: tail_up || speed_bias < 0.0,
             nose_down: tail_down || speed_bias > 0.0,
         };
         self.state.altitude.integrate(&pitch_cmd, dt, pitch);
-        // Pitch integrator: stop when the tail sits at the limit the error pushes to.
         let e_theta = theta_ref - x_avg[THETA];
         if !((e_theta > 0.0 && tail_up) || (e_theta < 0.0 && tail_down)) {
             self.state.pitch_integral += e_theta * dt;
         }
-        // Airspeed integrator: stop when the feathering sits at the limit the error pushes to.
         let e_v = r.airspeed - x_avg[V];
-        let more_thrust_is_max = self.feather_thrust_sign > 0.0;
-        let f_max = cmd.saturated[FEATHER] && u[FEATHER] >= lim.max[FEATHER];
-        let f_min = cmd.saturated[FEATHER] && u[FEATHER] <= lim.min[FEATHER];
-        let (at_more, at_less) = if more_thrust_is_max {
-            (f_max, f_min)
-        } else {
-            (f_min, f_max)
-        };
-        if !((e_v > 0.0 && at_more) || (e_v < 0.0 && at_less)) {
+        if !((e_v > 0.0 && more_thrust) || (e_v < 0.0 && less_thrust)) {
             self.state.airspeed_integral += e_v * dt;
         }
         self.state.last_control = u;
@@ -354,6 +341,46 @@ impl LongitudinalAutopilot {
             inversion: cmd.inversion,
             saturated: cmd.saturated,
             pitch_limited: pitch_cmd.is_limited(),
+        }
+    }
+
+    /// The filtered state x̄ and the prediction x of the present state.
+    ///
+    /// The slow loops (altitude, speed protection, integrators) use x̄: delayed by T/2,
+    /// which they do not notice, but unbiased in steady state. The NID law, which cancels fast
+    /// dynamics, uses x (biased by the model error over T/2, which the integrators then see
+    /// through x̄ and remove).
+    fn estimate(&mut self, mut raw: [f64; 5], dt: f64) -> (SVector<f64, 5>, SVector<f64, 5>) {
+        self.state.filter.update(&mut raw, dt);
+        let x_avg = SVector::<f64, 5>::from(raw);
+        if !self.params.predict_filter_delay {
+            return (x_avg, x_avg);
+        }
+        let delay = self.state.filter.delay();
+        let last = self.state.last_control;
+        self.state.history.push(dt, &last, delay);
+        if delay <= 0.0 {
+            return (x_avg, x_avg);
+        }
+        let x = self.state.history.predict::<_, 5, 2, 2>(
+            self.law.system(),
+            &x_avg,
+            delay,
+            PREDICTION_STEP,
+        );
+        (x_avg, x)
+    }
+
+    /// Whether control `j` sits at the limit that raises its output (`sign` > 0: the upper
+    /// one) and at the one that lowers it.
+    fn at_limits(&self, saturated: &[bool; 2], u: &[f64; 2], j: usize, sign: f64) -> (bool, bool) {
+        let lim = &self.params.limits;
+        let at_max = saturated[j] && u[j] >= lim.max[j];
+        let at_min = saturated[j] && u[j] <= lim.min[j];
+        if sign > 0.0 {
+            (at_max, at_min)
+        } else {
+            (at_min, at_max)
         }
     }
 }
@@ -667,6 +694,29 @@ mod tests {
                 assert!(pitch_error.abs() > 0.02);
             }
         }
+    }
+
+    /// A NaN from the plant neither reaches the control nor poisons the filter: the previous
+    /// control is held, flagged, and the next finite measurement gives what it would have.
+    #[test]
+    fn non_finite_measurement_holds_the_control() {
+        let (mut ap, x0, r) = averaging_autopilot();
+        fly(&mut ap, None, x0, r, 1.0, 0.01, None);
+        let mut twin = ap.clone();
+        let m = Measurement {
+            v: 8.1,
+            alpha: 0.05,
+            theta: 0.07,
+            q: 0.01,
+            altitude: 10.5,
+        };
+        let held = ap.step(&Measurement { q: f64::NAN, ..m }, &r, 0.01);
+        assert_eq!(held.inversion, Inversion::NonFinite);
+        assert_eq!(
+            [held.feather_amplitude, held.tail_deflection],
+            twin.state().last_control
+        );
+        assert_eq!(ap.step(&m, &r, 0.01), twin.step(&m, &r, 0.01));
     }
 
     /// The complete state round-trips through postcard: a restored copy continues exactly.
