@@ -484,6 +484,15 @@ mod tests {
         )
     }
 
+    /// A measurement near the trim.
+    const SAMPLE: Measurement = Measurement {
+        v: 8.1,
+        alpha: 0.05,
+        theta: 0.07,
+        q: 0.01,
+        altitude: 10.5,
+    };
+
     /// The default autopilot with the cycle average and prediction, and a nearby command.
     fn averaging_autopilot() -> (LongitudinalAutopilot, SVector<f64, 5>, Reference) {
         let (ap, x0) = autopilot(true, RippleFilterKind::CycleAverage { period: 0.2 });
@@ -703,13 +712,7 @@ mod tests {
         let (mut ap, x0, r) = averaging_autopilot();
         fly(&mut ap, None, x0, r, 1.0, 0.01, None);
         let mut twin = ap.clone();
-        let m = Measurement {
-            v: 8.1,
-            alpha: 0.05,
-            theta: 0.07,
-            q: 0.01,
-            altitude: 10.5,
-        };
+        let m = SAMPLE;
         let held = ap.step(&Measurement { q: f64::NAN, ..m }, &r, 0.01);
         assert_eq!(held.inversion, Inversion::NonFinite);
         assert_eq!(
@@ -731,13 +734,7 @@ mod tests {
             ..ap.state().clone()
         });
         copy.set_state(postcard::from_bytes(&bytes).unwrap());
-        let m = Measurement {
-            v: 8.1,
-            alpha: 0.05,
-            theta: 0.07,
-            q: 0.01,
-            altitude: 10.5,
-        };
+        let m = SAMPLE;
         for _ in 0..50 {
             assert_eq!(ap.step(&m, &r, 0.01), copy.step(&m, &r, 0.01));
         }
