@@ -12,5 +12,6 @@
 //! lines at the root leading edge.
 
 pub mod aero;
+pub mod control;
 pub mod dynamics;
 pub mod kinematics;
