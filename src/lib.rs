@@ -12,4 +12,11 @@
 //! lines at the root leading edge.
 
 pub mod aero;
+pub mod fmi;
 pub mod kinematics;
+pub mod models;
+
+/// Re-exported for [`export_fmi2!`]: the cdylib shells need the C types without depending on
+/// libc themselves.
+#[doc(hidden)]
+pub use libc;

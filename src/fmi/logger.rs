@@ -1,0 +1,346 @@
+//! Logging through the master's callback.
+//!
+//! Messages are formatted in Rust and handed to the C logger as the single argument of the
+//! format `"%s"`, so a `%` inside a message (a percentage, a user's instance name) is never
+//! read as a conversion.
+//!
+//! # Semantics (our reading of FMI 2.0 §2.1.5 and §2.2.4)
+//! * Messages with status `fmi2Error` or `fmi2Fatal` are **always** passed to the logger, even
+//!   with `loggingOn = false`: the standard requires the FMU to tell the master why a call
+//!   failed, and `loggingOn` switches *debug* logging.
+//! * Every other message (warnings, discards, events, calls) is passed only while debug logging
+//!   is on and its category is enabled.
+//! * `fmi2Instantiate(..., loggingOn)` switches debug logging for all categories except
+//!   `logCalls` (which is noisy and must be asked for by name or with `logAll`).
+//! * `fmi2SetDebugLogging(on, 0, NULL)` switches all categories except `logCalls`;
+//!   `fmi2SetDebugLogging(true, n, cats)` enables exactly the named categories (`logAll`
+//!   enables all); `fmi2SetDebugLogging(false, n, cats)` disables the named ones. An unknown
+//!   category name is an `fmi2Error` and changes nothing.
+
+use super::types::{fmi2ComponentEnvironment, fmi2Status, fmi2String};
+use std::cell::RefCell;
+use std::ffi::CString;
+
+/// The log categories, declared in `LogCategories` (names after FMI 2.0 §2.2.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    Events,
+    StatusWarning,
+    StatusDiscard,
+    StatusError,
+    StatusFatal,
+    Calls,
+    All,
+}
+
+impl Category {
+    /// In the order of `LogCategories`.
+    pub const ALL: [Category; 7] = [
+        Category::Events,
+        Category::StatusWarning,
+        Category::StatusDiscard,
+        Category::StatusError,
+        Category::StatusFatal,
+        Category::Calls,
+        Category::All,
+    ];
+
+    /// The category name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::Events => "logEvents",
+            Category::StatusWarning => "logStatusWarning",
+            Category::StatusDiscard => "logStatusDiscard",
+            Category::StatusError => "logStatusError",
+            Category::StatusFatal => "logStatusFatal",
+            Category::Calls => "logCalls",
+            Category::All => "logAll",
+        }
+    }
+
+    /// The `description` attribute.
+    pub fn description(self) -> &'static str {
+        match self {
+            Category::Events => "Model events: initialization, parameter changes, cycle completion",
+            Category::StatusWarning => "Messages of calls that return fmi2Warning",
+            Category::StatusDiscard => "Messages of calls that return fmi2Discard",
+            Category::StatusError => "Messages of calls that return fmi2Error (always logged)",
+            Category::StatusFatal => "Messages of calls that return fmi2Fatal (always logged)",
+            Category::Calls => "Every FMI function call (verbose)",
+            Category::All => "Selects all categories in fmi2SetDebugLogging",
+        }
+    }
+
+    fn bit(self) -> u32 {
+        1 << self as u32
+    }
+
+    fn of_status(status: fmi2Status) -> Category {
+        match status {
+            fmi2Status::fmi2Warning => Category::StatusWarning,
+            fmi2Status::fmi2Discard => Category::StatusDiscard,
+            fmi2Status::fmi2Error => Category::StatusError,
+            fmi2Status::fmi2Fatal => Category::StatusFatal,
+            fmi2Status::fmi2OK | fmi2Status::fmi2Pending => Category::Events,
+        }
+    }
+}
+
+/// The default category set of `loggingOn = true`: everything but the per-call trace.
+fn default_categories() -> u32 {
+    Category::ALL
+        .iter()
+        .filter(|c| **c != Category::Calls)
+        .map(|c| c.bit())
+        .sum()
+}
+
+/// The master's variadic logger function.
+pub type CLoggerFn = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
+
+/// One message kept by a memory sink.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LogRecord {
+    pub status: fmi2Status,
+    pub category: &'static str,
+    pub message: String,
+}
+
+/// Where messages go.
+enum Sink {
+    /// The master's callback and its environment pointer.
+    C {
+        logger: CLoggerFn,
+        env: fmi2ComponentEnvironment,
+    },
+    /// Kept in memory (model tests).
+    Memory(RefCell<Vec<LogRecord>>),
+}
+
+/// The logger of one instance.
+pub struct Logger {
+    sink: Sink,
+    instance_name: CString,
+    logging_on: bool,
+    enabled: u32,
+}
+
+/// A C string for a message: an interior NUL would cut it short, so it is written out.
+pub(crate) fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\\0")).expect("NULs replaced")
+}
+
+impl Logger {
+    /// A logger that forwards to the master's callback.
+    pub fn to_c(
+        logger: CLoggerFn,
+        env: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        Logger {
+            sink: Sink::C { logger, env },
+            instance_name: c_string(instance_name),
+            logging_on,
+            enabled: default_categories(),
+        }
+    }
+
+    /// A logger that keeps messages in memory, for tests of models and of the layer.
+    pub fn memory(instance_name: &str, logging_on: bool) -> Self {
+        Logger {
+            sink: Sink::Memory(RefCell::new(Vec::new())),
+            instance_name: c_string(instance_name),
+            logging_on,
+            enabled: default_categories(),
+        }
+    }
+
+    /// The instance name given to `fmi2Instantiate`.
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("?")
+    }
+
+    /// The messages a memory logger kept (empty for a C logger).
+    pub fn records(&self) -> Vec<LogRecord> {
+        match &self.sink {
+            Sink::Memory(r) => r.borrow().clone(),
+            Sink::C { .. } => Vec::new(),
+        }
+    }
+
+    /// Whether a message of this status and category would be passed on.
+    pub fn enabled(&self, status: fmi2Status, category: Category) -> bool {
+        matches!(status, fmi2Status::fmi2Error | fmi2Status::fmi2Fatal)
+            || (self.logging_on && self.enabled & category.bit() != 0)
+    }
+
+    /// Logs `message` with `status` in `category` if enabled.
+    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+        if !self.enabled(status, category) {
+            return;
+        }
+        match &self.sink {
+            Sink::Memory(r) => r.borrow_mut().push(LogRecord {
+                status,
+                category: category.name(),
+                message: message.to_owned(),
+            }),
+            Sink::C { logger, env } => {
+                let cat = c_string(category.name());
+                let msg = c_string(message);
+                // SAFETY: the master promised a valid logger for the lifetime of the instance;
+                // every pointer passed is a live NUL-terminated string, and the format "%s"
+                // consumes exactly the one `char*` argument we pass.
+                unsafe {
+                    (*logger)(
+                        *env,
+                        self.instance_name.as_ptr(),
+                        status,
+                        cat.as_ptr(),
+                        c"%s".as_ptr(),
+                        msg.as_ptr(),
+                    )
+                }
+            }
+        }
+    }
+
+    /// Logs with the category of the status (`logStatusError` for `fmi2Error`, ...).
+    pub fn status(&self, status: fmi2Status, message: &str) {
+        self.log(status, Category::of_status(status), message)
+    }
+
+    /// An `fmi2Error` message (always logged).
+    pub fn error(&self, message: &str) {
+        self.status(fmi2Status::fmi2Error, message)
+    }
+
+    /// An `fmi2Warning` message.
+    pub fn warning(&self, message: &str) {
+        self.status(fmi2Status::fmi2Warning, message)
+    }
+
+    /// An informational message in `logEvents`.
+    pub fn event(&self, message: &str) {
+        self.log(fmi2Status::fmi2OK, Category::Events, message)
+    }
+
+    /// `fmi2SetDebugLogging`: see the module documentation for the semantics.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+        let mut mask = 0;
+        for name in categories {
+            let cat = Category::ALL
+                .iter()
+                .find(|c| c.name() == *name)
+                .ok_or_else(|| {
+                    let known: Vec<_> = Category::ALL.iter().map(|c| c.name()).collect();
+                    format!(
+                        "unknown log category {name:?}; the categories are {}",
+                        known.join(", ")
+                    )
+                })?;
+            mask |= if *cat == Category::All {
+                Category::ALL.iter().map(|c| c.bit()).sum()
+            } else {
+                cat.bit()
+            };
+        }
+        match (on, categories.is_empty()) {
+            (_, true) => {
+                self.logging_on = on;
+                self.enabled = default_categories();
+            }
+            (true, false) => {
+                self.logging_on = true;
+                self.enabled = mask;
+            }
+            (false, false) => self.enabled &= !mask,
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CStr;
+
+    #[test]
+    fn errors_are_always_logged_debug_messages_only_when_on() {
+        let mut log = Logger::memory("x", false);
+        log.warning("w1");
+        log.error("e1");
+        log.set_debug_logging(true, &[]).unwrap();
+        log.warning("w2");
+        log.log(fmi2Status::fmi2OK, Category::Calls, "c1");
+        log.set_debug_logging(true, &["logCalls"]).unwrap();
+        log.warning("w3");
+        log.log(fmi2Status::fmi2OK, Category::Calls, "c2");
+        log.set_debug_logging(true, &["logAll"]).unwrap();
+        log.event("e2");
+        log.set_debug_logging(false, &["logEvents"]).unwrap();
+        log.event("e3");
+        log.warning("w4");
+        let msgs: Vec<_> = log.records().into_iter().map(|r| r.message).collect();
+        assert_eq!(msgs, ["e1", "w2", "c2", "e2", "w4"]);
+        let err = log.set_debug_logging(true, &["logNonsense"]).unwrap_err();
+        assert!(err.contains("logNonsense"), "{err}");
+        log.warning("w5");
+        assert_eq!(
+            log.records().last().unwrap().message,
+            "w5",
+            "unknown category changed nothing"
+        );
+    }
+
+    /// What the C side receives, captured by a test logger in `env`.
+    #[derive(Default)]
+    struct Captured {
+        format: String,
+        arg: String,
+        category: String,
+    }
+
+    /// A stand-in for a master's logger. It is declared with one fixed `char*` after the
+    /// format because stable Rust cannot define a variadic function; on the platform C ABI
+    /// (x86-64 System V, AArch64) a variadic call with one pointer argument passes it exactly
+    /// where this function reads it.
+    unsafe extern "C" fn capture(
+        env: fmi2ComponentEnvironment,
+        _name: fmi2String,
+        _status: fmi2Status,
+        category: fmi2String,
+        format: fmi2String,
+        arg: fmi2String,
+    ) {
+        let c = unsafe { &mut *(env as *mut Captured) };
+        let s = |p| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+        c.format = s(format);
+        c.arg = s(arg);
+        c.category = s(category);
+    }
+
+    pub(crate) fn capture_fn() -> CLoggerFn {
+        // SAFETY: see `capture`; only the ABI of the call matters, and it matches.
+        unsafe { std::mem::transmute::<unsafe extern "C" fn(_, _, _, _, _, _), CLoggerFn>(capture) }
+    }
+
+    #[test]
+    fn percent_signs_reach_the_master_verbatim() {
+        let mut captured = Captured::default();
+        let env = &mut captured as *mut Captured as fmi2ComponentEnvironment;
+        let log = Logger::to_c(capture_fn(), env, "inst%n", true);
+        log.error("100% of %s and %n are literal\0here");
+        assert_eq!(captured.format, "%s");
+        assert_eq!(captured.arg, "100% of %s and %n are literal\\0here");
+        assert_eq!(captured.category, "logStatusError");
+    }
+}

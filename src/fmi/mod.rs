@@ -1,0 +1,129 @@
+//! The generic FMI 2.0 co-simulation layer: the only place in the project with `unsafe`.
+//!
+//! A model implements [`FmuModel`] (its variable table, its start-up and its step) and a cdylib
+//! crate exports it with one line, `animalopter::export_fmi2!(Model);`, which defines exactly
+//! the 34 `fmi2*` C functions of FMI 2.0 CS. Everything an FMU must get right regardless of the
+//! model (`shared/design/fmi2-checklist.md`) lives here once:
+//! * [`ffi`]: the C entry points: pointer checks, panic containment, the state mask;
+//! * [`instance`]: the state machine, value get/set with validation, steps, FMU states;
+//! * [`variables`]: the declarative variable table and the value store;
+//! * [`description`]: `modelDescription.xml`, the documentation and the GUID, generated from
+//!   the table;
+//! * [`logger`], [`uri`], [`fmu_state`], [`hash`], [`units`], [`types`]: the parts.
+
+pub mod description;
+pub mod ffi;
+pub mod fmu_state;
+pub mod hash;
+pub mod instance;
+pub mod logger;
+pub mod state_machine;
+pub mod types;
+pub mod units;
+pub mod uri;
+pub mod variables;
+
+pub use description::{documentation_html, guid, model_description_xml};
+pub use logger::{Category, Logger};
+pub use state_machine::State;
+pub use variables::{
+    Causality, EnumerationType, Initial, Value, Values, VarId, VarType, Variability, Variable,
+    VariableTable,
+};
+
+use serde::{de::DeserializeOwned, Serialize};
+use std::path::PathBuf;
+
+/// `DefaultExperiment` of the model description.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    /// s
+    pub start_time: f64,
+    /// s
+    pub stop_time: f64,
+    /// Communication step size the model is meant for (s).
+    pub step_size: f64,
+    /// Relative tolerance of internal solvers, if it matters.
+    pub tolerance: Option<f64>,
+}
+
+/// What `fmi2Instantiate` knows, handed to [`FmuModel::instantiate`].
+pub struct InstantiateContext<'a> {
+    pub instance_name: &'a str,
+    /// The unpacked `resources/` directory, if the master gave a resource location.
+    pub resources: Option<PathBuf>,
+    /// For messages during instantiation.
+    pub logger: &'a Logger,
+}
+
+/// Whether outputs are asked for during initialization (from start values and parameters) or
+/// during the simulation (from the model's state).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Initialization,
+    Simulation,
+}
+
+/// The outcome of one communication step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepResult {
+    Ok,
+    /// The step was taken, but something is doubtful.
+    Warning(String),
+    /// The step could not be taken (the state is left at the start of the step); the master may
+    /// retry with a smaller step or stop. Leads to StepFailed.
+    Discard(String),
+    /// The model cannot continue. Leads to the Error state.
+    Error(String),
+}
+
+/// A model the layer can export as an FMI 2.0 co-simulation FMU.
+///
+/// The layer owns time, the state machine and the value store ([`Values`], indexed by the
+/// variable table); the model owns its physical state. The model's struct is cloned for
+/// `fmi2GetFMUstate` and serialized with postcard for `fmi2SerializeFMUstate`, so everything it
+/// needs to continue bit-identically must be in it.
+pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// `CoSimulation/@modelIdentifier`, also the name of the shared library.
+    const MODEL_IDENTIFIER: &'static str;
+    /// `fmiModelDescription/@modelName`.
+    const MODEL_NAME: &'static str;
+    /// `fmiModelDescription/@description`: one sentence.
+    const DESCRIPTION: &'static str;
+    /// An HTML fragment for `documentation/index.html`: what the model is and the paper it
+    /// implements. (The variable table is appended by [`documentation_html`].)
+    const DOCUMENTATION: &'static str;
+
+    /// The variable table, built once (a `OnceLock` of immutable data is fine).
+    fn variables() -> &'static VariableTable;
+
+    /// `DefaultExperiment`.
+    fn default_experiment() -> DefaultExperiment;
+
+    /// Creates the model (e.g. loads data from the resources). `Err` makes `fmi2Instantiate`
+    /// return NULL, with the message logged.
+    fn instantiate(ctx: &InstantiateContext) -> Result<Self, String>;
+
+    /// `fmi2EnterInitializationMode`: parameters and inputs have their start values or what the
+    /// master set in Instantiated.
+    fn enter_initialization(
+        &mut self,
+        _t: f64,
+        _values: &Values,
+        _log: &Logger,
+    ) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: fix the initial state from the final parameters and inputs.
+    fn exit_initialization(&mut self, t: f64, values: &Values, log: &Logger) -> Result<(), String>;
+
+    /// Writes the outputs (and other calculated variables) into `values`. Called lazily, before
+    /// a `fmi2Get*` when something changed (a step, a set input): in
+    /// [`Phase::Initialization`] from parameters and inputs (outputs with initial=calculated are
+    /// read there), in [`Phase::Simulation`] from the state at time `t` and the current inputs.
+    fn calculate_outputs(&mut self, phase: Phase, t: f64, values: &mut Values);
+
+    /// Advances the model from `t` to `t + h` with the inputs in `values`.
+    fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult;
+}
