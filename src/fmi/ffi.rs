@@ -50,6 +50,11 @@ fn tag<M: FmuModel>() -> u64 {
     fnv1a64(M::MODEL_IDENTIFIER.as_bytes())
 }
 
+/// Distinguishes FMU states of different interfaces, even of models with the same identifier.
+fn state_tag<M: FmuModel>(inst: &Instance<M>) -> u64 {
+    fnv1a64(inst.guid.as_bytes())
+}
+
 /// The pointer as a `T` with our magic and tag, or `None`.
 ///
 /// # Safety
@@ -652,12 +657,12 @@ unsafe fn store_state<M: FmuModel>(
         if old.is_null() {
             *state = Box::into_raw(Box::new(SavedState {
                 magic: STATE_MAGIC,
-                tag: tag::<M>(),
+                tag: state_tag(inst),
                 core,
             })) as fmi2FMUstate;
             return fmi2OK;
         }
-        match checked::<SavedState<M>>(old, STATE_MAGIC, tag::<M>()) {
+        match checked::<SavedState<M>>(old, STATE_MAGIC, state_tag(inst)) {
             Some(s) => {
                 (*s).core = core;
                 fmi2OK
@@ -677,7 +682,7 @@ unsafe fn saved<'a, M: FmuModel>(
     state: fmi2FMUstate,
 ) -> Result<&'a mut SavedState<M>, fmi2Status> {
     // SAFETY: by contract.
-    match unsafe { checked::<SavedState<M>>(state, STATE_MAGIC, tag::<M>()) } {
+    match unsafe { checked::<SavedState<M>>(state, STATE_MAGIC, state_tag(inst)) } {
         // SAFETY: a live state created by this library.
         Some(s) => Ok(unsafe { &mut *s }),
         None => Err(inst.fail(func, "FMUstate is NULL or not a state of this FMU")),

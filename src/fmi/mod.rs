@@ -127,3 +127,6 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Advances the model from `t` to `t + h` with the inputs in `values`.
     fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult;
 }
+
+#[cfg(test)]
+mod tests;

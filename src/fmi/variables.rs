@@ -845,7 +845,8 @@ mod tests {
     /// Each rule of checklist §4 is enforced: break one at a time and the validator names it.
     #[test]
     fn illegal_tables_are_rejected() {
-        let cases: Vec<(&str, Box<dyn Fn(T) -> Option<Variable>>)> = vec![
+        type Alteration = Box<dyn Fn(T) -> Option<Variable>>;
+        let cases: Vec<(&str, Alteration)> = vec![
             (
                 "illegal combination",
                 Box::new(|v| {
