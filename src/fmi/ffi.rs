@@ -5,10 +5,13 @@
 //! 1. checks the component pointer (non-null, aligned, carries our magic number and the tag of
 //!    this model) and returns `fmi2Error` if not: there is no logger to tell;
 //! 2. checks the state mask ([`Call::allowed`]); a call in the wrong state is logged with the
-//!    function name and the state and returns `fmi2Error`, changing nothing;
+//!    function name and the state and returns `fmi2Error`;
 //! 3. checks every pointer argument for NULL before reading it;
 //! 4. runs the body inside `catch_unwind`: a panic becomes `fmi2Fatal`, is logged with its
-//!    message, and puts the instance in the Fatal state. Nothing unwinds into C.
+//!    message, and puts the instance in the Fatal state. Nothing unwinds into C;
+//! 5. moves the instance to the Error state whenever it returns `fmi2Error` (FMI 2.0 §2.1.3),
+//!    with values and model unchanged: only Reset, SetFMUstate, FreeInstance, SetDebugLogging,
+//!    the getters and the FMU-state functions are allowed there.
 
 use super::fmu_state;
 use super::hash::fnv1a64;
@@ -97,10 +100,19 @@ unsafe fn with<M: FmuModel>(
         let inst = unsafe { &mut (*h).inst };
         inst.trace(call.name());
         let state = inst.core.state;
-        if !call.allowed().contains(state) {
-            return inst.fail(call.name(), &format!("not allowed in state {state:?}"));
+        let status = if call.allowed().contains(state) {
+            body(inst)
+        } else {
+            inst.fail(call.name(), &format!("not allowed in state {state:?}"))
+        };
+        // FMI 2.0 §2.1.3: after fmi2Error "the simulation cannot be continued with this FMU
+        // instance" until fmi2SetFMUstate or fmi2Reset: every call that returns it, for any
+        // reason, leads to the Error state (fmusdk does the same). The values and the model
+        // are left as they were, so a saved state or Reset recovers.
+        if status == fmi2Error && inst.core.state != State::Fatal {
+            inst.core.state = State::Error;
         }
-        body(inst)
+        status
     }));
     result.unwrap_or_else(|payload| {
         // SAFETY: as above; the panicking borrow has ended.
@@ -867,7 +879,9 @@ pub unsafe fn do_step<M: FmuModel>(
 }
 
 /// The common body of the `fmi2Get*Status` functions; `answer` returns the value for the
-/// kinds this FMU knows, `None` for the others.
+/// kinds this FMU knows, `None` for the others. A defined kind this FMU cannot give returns
+/// `fmi2Discard` (FMI 2.0 §4.2.3: "If a status is required which cannot be retrieved by the
+/// slave it returns fmi2Discard"); a kind outside the enumeration is an `fmi2Error`.
 ///
 /// # Safety
 /// FMI 2.0 pointer contract.
@@ -884,15 +898,24 @@ unsafe fn get_status_of<M: FmuModel, T>(
             if value.is_null() {
                 return inst.fail(call.name(), "value is NULL");
             }
+            if !(FMI2_DO_STEP_STATUS..=FMI2_TERMINATED).contains(&kind) {
+                return inst.fail(call.name(), &format!("{kind} is not an fmi2StatusKind"));
+            }
             match answer(inst, kind) {
                 Some(v) => {
                     value.write(v);
                     fmi2OK
                 }
-                None => inst.fail(
-                    call.name(),
-                    &format!("status kind {kind} is not available (this FMU never runs a step asynchronously)"),
-                ),
+                None => {
+                    inst.logger.status(
+                        fmi2Discard,
+                        &format!(
+                            "{}: status kind {kind} is not available from this FMU (it never runs a step asynchronously)",
+                            call.name()
+                        ),
+                    );
+                    fmi2Discard
+                }
             }
         })
     }

@@ -397,7 +397,8 @@ impl<M: FmuModel> Fmu<M> {
 const MASK_MSG: &str = "not allowed in state";
 
 /// Checklist §3: every entry point, called in every state, is refused exactly when its mask
-/// says so (fmi2Error with the function and state named), and runs otherwise.
+/// says so (fmi2Error with the function and state named, then the Error state), and runs
+/// otherwise.
 #[test]
 fn every_call_in_every_state_follows_the_mask() {
     let states = [
@@ -441,20 +442,19 @@ fn every_call_in_every_state_follows_the_mask() {
                     call.name(),
                     f.messages()
                 );
-                if state != State::Fatal {
-                    assert_eq!(f.state(), state, "a refused call changed the state");
-                }
+                let after = if state == State::Fatal {
+                    State::Fatal
+                } else {
+                    State::Error
+                };
+                assert_eq!(f.state(), after, "an fmi2Error leads to Error");
             }
             checked += 1;
-            SAVED.with(|s| {
-                for (c, mut st) in s.borrow_mut().drain(..) {
-                    if c == f.c as usize {
-                        f.force_free(st);
-                        st = null_mut();
-                        let _ = st;
-                    }
-                }
-            });
+            let saved: Vec<_> = SAVED.with(|s| s.borrow_mut().drain(..).collect());
+            for (c, st) in saved {
+                assert_eq!(c, f.c as usize);
+                f.force_free(st);
+            }
         }
     }
     assert_eq!(checked, 9 * 30);
@@ -509,11 +509,10 @@ fn a_run_through_the_state_machine() {
     assert_eq!(f.get_r(PV::X.vr()).1, 0.0);
 }
 
+/// Bad step arguments are refused with a reason; the instance goes to Error (FMI 2.0 §2.1.3)
+/// with its time and values intact, and SetFMUstate recovers it.
 #[test]
 fn bad_step_arguments_are_refused_and_change_nothing() {
-    let f = Fmu::<P0>::in_state(State::StepComplete);
-    assert_eq!(f.step(0.0, 0.1), fmi2OK);
-    let x = f.get_r(PV::X.vr()).1;
     for (t, h, why) in [
         (0.1, 0.0, "not a finite positive"),
         (0.1, -0.1, "not a finite positive"),
@@ -522,14 +521,29 @@ fn bad_step_arguments_are_refused_and_change_nothing() {
         (0.3, 0.1, "is not the current time"),
         (f64::NAN, 0.1, "is not the current time"),
     ] {
+        let f = Fmu::<P0>::in_state(State::StepComplete);
+        assert_eq!(f.step(0.0, 0.1), fmi2OK);
+        let mut st = null_mut();
+        assert_eq!(unsafe { get_fmu_state::<P0>(f.c, &mut st) }, fmi2OK);
+        let x = f.get_r(PV::X.vr()).1;
         assert_eq!(f.step(t, h), fmi2Error);
         assert!(f.last_error().contains(why), "{}", f.last_error());
+        assert_eq!(f.state(), State::Error);
+        assert_eq!(
+            f.get_r(PV::X.vr()).1,
+            x,
+            "readable for debugging, unchanged"
+        );
+        assert_eq!(f.handle().core.time, 0.1);
+        assert_eq!(unsafe { set_fmu_state::<P0>(f.c, st) }, fmi2OK);
         assert_eq!(f.state(), State::StepComplete);
-        assert_eq!(f.get_r(PV::X.vr()).1, x);
+        assert_eq!(f.step(0.1, 0.1), fmi2OK);
+        assert_eq!(unsafe { free_fmu_state::<P0>(f.c, &mut st) }, fmi2OK);
     }
     // A master's accumulated time, off by an ulp or so, is accepted.
-    let t = 0.1f64 + 1e-17;
-    assert_eq!(f.step(t, 0.1), fmi2OK);
+    let f = Fmu::<P0>::in_state(State::StepComplete);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
+    assert_eq!(f.step(0.1f64 + 1e-17, 0.1), fmi2OK);
 }
 
 #[test]
@@ -557,7 +571,6 @@ fn a_model_error_and_a_panic() {
 
 #[test]
 fn set_validation_refuses_and_keeps_the_value() {
-    let f = Fmu::<P0>::in_state(State::InitializationMode);
     let k = PV::K.vr();
     for (vr, x, why) in [
         (k, f64::NAN, "not finite"),
@@ -568,26 +581,34 @@ fn set_validation_refuses_and_keeps_the_value() {
         (PV::Count.vr(), 1.0, "is a Integer, not a Real"),
         (4711, 1.0, "unknown value reference 4711"),
     ] {
+        let f = Fmu::<P0>::in_state(State::InitializationMode);
         assert_eq!(f.set_r(vr, x), fmi2Error, "{vr} = {x}");
         assert!(f.last_error().contains(why), "{why}: {}", f.last_error());
+        assert!(f.last_error().starts_with("fmi2SetReal"));
+        assert_eq!(f.get_r(k).1, 2.0, "value unchanged");
     }
-    assert!(f.last_error().contains("fmi2SetReal"));
-    assert_eq!(f.get_r(k).1, 2.0, "value unchanged");
-    // All-or-nothing: one bad value in a batch stores none of them.
-    let vrs = [PV::Gain.vr(), k];
-    assert_eq!(
-        unsafe { set_real::<P0>(f.c, vrs.as_ptr(), 2, [1.0, 99.0].as_ptr()) },
-        fmi2Error
-    );
-    assert_eq!(f.get_r(PV::Gain.vr()).1, 3.0);
     // The refusal names the variable, the value and the rule.
+    let f = Fmu::<P0>::in_state(State::InitializationMode);
     assert_eq!(f.set_r(k, 10.5), fmi2Error);
     let e = f.last_error();
     assert!(
         e.contains("`k`") && e.contains("10.5") && e.contains("outside [0, 10]"),
         "{e}"
     );
-    // Enumerations are Integers and must be an item.
+    // All-or-nothing: one bad value in a batch stores none of them.
+    let f = Fmu::<P0>::in_state(State::InitializationMode);
+    let vrs = [PV::Gain.vr(), k];
+    assert_eq!(
+        unsafe { set_real::<P0>(f.c, vrs.as_ptr(), 2, [1.0, 99.0].as_ptr()) },
+        fmi2Error
+    );
+    assert_eq!(f.get_r(PV::Gain.vr()).1, 3.0);
+    // Enumerations are Integers and must be an item; Integers respect their limits.
+    let f = Fmu::<P0>::in_state(State::InitializationMode);
+    assert_eq!(
+        unsafe { set_integer::<P0>(f.c, &PV::Mode.vr(), 1, &2) },
+        fmi2OK
+    );
     assert_eq!(
         unsafe { set_integer::<P0>(f.c, &PV::Mode.vr(), 1, &3) },
         fmi2Error
@@ -597,15 +618,18 @@ fn set_validation_refuses_and_keeps_the_value() {
         "{}",
         f.last_error()
     );
-    assert_eq!(
-        unsafe { set_integer::<P0>(f.c, &PV::Mode.vr(), 1, &2) },
-        fmi2OK
-    );
+    let f = Fmu::<P0>::in_state(State::InitializationMode);
     assert_eq!(
         unsafe { set_integer::<P0>(f.c, &PV::Count.vr(), 1, &10) },
         fmi2Error
     );
-    // Strings: set, read back, NULL refused.
+    assert!(
+        f.last_error().contains("outside [1, 9]"),
+        "{}",
+        f.last_error()
+    );
+    // Strings: set, read back (a % is just a character), NULL refused.
+    let f = Fmu::<P0>::in_state(State::InitializationMode);
     assert_eq!(
         unsafe { set_string::<P0>(f.c, &PV::Label.vr(), 1, &c"50% done".as_ptr()) },
         fmi2OK
@@ -617,17 +641,19 @@ fn set_validation_refuses_and_keeps_the_value() {
     );
     assert_eq!(unsafe { CStr::from_ptr(s) }, c"50% done");
     assert_eq!(
-        unsafe { set_string::<P0>(f.c, &PV::Label.vr(), 1, &null()) },
-        fmi2Error
-    );
-    // NULL arrays with n > 0.
-    assert_eq!(unsafe { set_real::<P0>(f.c, null(), 1, &1.0) }, fmi2Error);
-    assert_eq!(unsafe { get_real::<P0>(f.c, &k, 1, null_mut()) }, fmi2Error);
-    assert_eq!(
         unsafe { get_real::<P0>(f.c, null(), 0, null_mut()) },
         fmi2OK,
         "n = 0 needs no arrays"
     );
+    assert_eq!(
+        unsafe { set_string::<P0>(f.c, &PV::Label.vr(), 1, &null()) },
+        fmi2Error
+    );
+    // NULL arrays with n > 0.
+    let f = Fmu::<P0>::in_state(State::InitializationMode);
+    assert_eq!(unsafe { set_real::<P0>(f.c, null(), 1, &1.0) }, fmi2Error);
+    let f = Fmu::<P0>::in_state(State::InitializationMode);
+    assert_eq!(unsafe { get_real::<P0>(f.c, &k, 1, null_mut()) }, fmi2Error);
 }
 
 #[test]
@@ -645,6 +671,9 @@ fn what_may_be_set_depends_on_the_state() {
     );
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.exit(), fmi2OK);
+    assert_eq!(f.set_r(PV::Gain.vr(), -1.0), fmi2OK, "tunable parameter");
+    assert_eq!(f.set_r(PV::U.vr(), 2.0), fmi2OK, "input");
+    assert_eq!(f.get_r(PV::Y.vr()).1, -2.0);
     assert_eq!(
         f.set_r(PV::K.vr(), 3.0),
         fmi2Error,
@@ -652,9 +681,6 @@ fn what_may_be_set_depends_on_the_state() {
     );
     assert!(f.last_error().contains("fixed"), "{}", f.last_error());
     assert_eq!(f.get_r(PV::K.vr()).1, 1.0);
-    assert_eq!(f.set_r(PV::Gain.vr(), -1.0), fmi2OK, "tunable parameter");
-    assert_eq!(f.set_r(PV::U.vr(), 2.0), fmi2OK, "input");
-    assert_eq!(f.get_r(PV::Y.vr()).1, -2.0);
 }
 
 #[test]
@@ -883,9 +909,12 @@ fn bad_serialized_states_are_refused() {
         fmi2Error
     );
     assert!(f.last_error().contains("less than"));
-    // Nothing of that touched the instance.
-    assert_eq!(f.state(), State::StepComplete);
+    // Nothing of that touched the instance's values; it is in Error (every fmi2Error leads
+    // there) and a good state brings it back.
+    assert_eq!(f.state(), State::Error);
     assert_eq!(f.get_r(PV::X.vr()).1, x);
+    assert_eq!(unsafe { set_fmu_state::<P0>(f.c, st) }, fmi2OK);
+    assert_eq!(f.state(), State::StepComplete);
     unsafe {
         assert_eq!(free_fmu_state::<P0>(f.c, &mut st), fmi2OK);
         assert_eq!(free_fmu_state::<Probe<1>>(other.c, &mut st1), fmi2OK);
@@ -895,20 +924,6 @@ fn bad_serialized_states_are_refused() {
 #[test]
 fn set_debug_logging_checks_categories() {
     let f = Fmu::<P0>::in_state(State::StepComplete);
-    let cats = [c"logEvents".as_ptr(), c"logBogus".as_ptr()];
-    assert_eq!(
-        unsafe { set_debug_logging::<P0>(f.c, 1, 2, cats.as_ptr()) },
-        fmi2Error
-    );
-    assert!(f.last_error().contains("logBogus"));
-    assert_eq!(
-        unsafe { set_debug_logging::<P0>(f.c, 1, 1, cats.as_ptr()) },
-        fmi2OK
-    );
-    assert_eq!(
-        unsafe { set_debug_logging::<P0>(f.c, 1, 1, null()) },
-        fmi2Error
-    );
     let calls = [c"logCalls".as_ptr()];
     assert_eq!(
         unsafe { set_debug_logging::<P0>(f.c, 1, 1, calls.as_ptr()) },
@@ -921,6 +936,42 @@ fn set_debug_logging_checks_categories() {
         "{}",
         f.messages()
     );
+    let cats = [c"logEvents".as_ptr(), c"logBogus".as_ptr()];
+    assert_eq!(
+        unsafe { set_debug_logging::<P0>(f.c, 1, 1, cats.as_ptr()) },
+        fmi2OK
+    );
+    assert_eq!(
+        unsafe { set_debug_logging::<P0>(f.c, 1, 2, cats.as_ptr()) },
+        fmi2Error
+    );
+    assert!(f.last_error().contains("logBogus"));
+    let f = Fmu::<P0>::in_state(State::StepComplete);
+    assert_eq!(
+        unsafe { set_debug_logging::<P0>(f.c, 1, 1, null()) },
+        fmi2Error
+    );
+}
+
+/// Status kinds this FMU cannot give are fmi2Discard (FMI 2.0 §4.2.3), not an error.
+#[test]
+fn unavailable_status_kinds_are_discarded() {
+    let f = Fmu::<P0>::in_state(State::StepComplete);
+    let (mut st, mut i, mut s) = (fmi2OK, 0, null());
+    assert_eq!(
+        unsafe { get_status::<P0>(f.c, FMI2_DO_STEP_STATUS, &mut st) },
+        fmi2Discard
+    );
+    assert_eq!(
+        unsafe { get_integer_status::<P0>(f.c, FMI2_DO_STEP_STATUS, &mut i) },
+        fmi2Discard
+    );
+    assert_eq!(
+        unsafe { get_string_status::<P0>(f.c, FMI2_PENDING_STATUS, &mut s) },
+        fmi2Discard
+    );
+    assert_eq!(f.state(), State::StepComplete);
+    assert_eq!(unsafe { get_status::<P0>(f.c, 99, &mut st) }, fmi2Error);
 }
 
 /// The same interface always gives the same GUID; one changed attribute gives another.
