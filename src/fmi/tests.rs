@@ -995,3 +995,71 @@ fn instance_names_with_percent() {
     assert!(c.is_null());
     assert!(log.borrow()[0].2.contains("co-simulation"));
 }
+
+/// The plant through the C entry points: initialize, step with a varying control, save and
+/// serialize its state, and check that restoring (in memory, and deserialized into a second
+/// instance) reproduces the outputs bit for bit.
+#[test]
+fn the_plant_restores_bit_identically() {
+    use crate::models::{Plant, PlantVar};
+    let outs: Vec<u32> = [
+        PlantVar::FlapAngle,
+        PlantVar::FeatherAngle,
+        PlantVar::V,
+        PlantVar::Alpha,
+    ]
+    .iter()
+    .map(|v| v.vr())
+    .collect();
+    let run = |f: &Fmu<Plant>, n: usize| -> Vec<u64> {
+        let mut bits = Vec::new();
+        for i in 0..n {
+            let t = f.handle().core.time;
+            assert_eq!(
+                f.set_r(
+                    PlantVar::FeatherAmplitude.vr(),
+                    0.2 + 0.1 * (i as f64).sin()
+                ),
+                fmi2OK
+            );
+            assert_eq!(f.step(t, 1e-3), fmi2OK, "{}", f.messages());
+            let mut y = vec![0.0; outs.len()];
+            assert_eq!(
+                unsafe { get_real::<Plant>(f.c, outs.as_ptr(), outs.len(), y.as_mut_ptr()) },
+                fmi2OK
+            );
+            bits.extend(y.iter().map(|x| x.to_bits()));
+        }
+        bits
+    };
+    let f = Fmu::<Plant>::new();
+    assert_eq!(f.setup(0.0), fmi2OK);
+    assert_eq!(f.enter(), fmi2OK);
+    assert_eq!(f.exit(), fmi2OK);
+    run(&f, 50);
+    let mut st = null_mut();
+    assert_eq!(unsafe { get_fmu_state::<Plant>(f.c, &mut st) }, fmi2OK);
+    let bytes = serialize_state(&f, st);
+    let first = run(&f, 250);
+    assert_eq!(unsafe { set_fmu_state::<Plant>(f.c, st) }, fmi2OK);
+    assert_eq!(run(&f, 250), first);
+    let g = Fmu::<Plant>::new();
+    let (s, mut st2) = deserialize_state(&g, &bytes);
+    assert_eq!(s, fmi2OK, "{}", g.messages());
+    assert_eq!(unsafe { set_fmu_state::<Plant>(g.c, st2) }, fmi2OK);
+    assert_eq!(run(&g, 250), first);
+    // The outputs did move (the feathering angle follows the kinematics), so the comparison
+    // above compared something.
+    assert!(
+        first
+            .chunks(outs.len())
+            .map(|c| c[1])
+            .collect::<std::collections::HashSet<_>>()
+            .len()
+            > 100
+    );
+    unsafe {
+        assert_eq!(free_fmu_state::<Plant>(f.c, &mut st), fmi2OK);
+        assert_eq!(free_fmu_state::<Plant>(g.c, &mut st2), fmi2OK);
+    }
+}

@@ -134,6 +134,14 @@ pub struct BodyState {
 }
 
 impl BodyState {
+    /// Whether every component is finite.
+    pub fn is_finite(&self) -> bool {
+        [self.velocity, self.rates, self.euler, self.position]
+            .iter()
+            .flatten()
+            .all(|x| x.is_finite())
+    }
+
     /// The initial state from the parameters: speed V0 at incidence alpha0, pitch theta0
     /// (alpha0 in the wind tunnel, where the stream is horizontal), wings level, at altitude0.
     pub fn initial(values: &Values) -> Self {
@@ -276,6 +284,14 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
                 t + h
             ));
         }
+        // A state the integrator could not keep finite is not a result: refuse the step
+        // (the layer restores the state of the step's start) so the master can retry shorter.
+        if !self.body.is_finite() {
+            return StepResult::Discard(format!(
+                "the body state became non-finite: {:?}",
+                self.body
+            ));
+        }
         StepResult::Ok
     }
 }
@@ -320,6 +336,24 @@ mod tests {
                 assert_eq!(v.display_unit, Some("deg"), "{}", v.name);
             }
         }
+    }
+
+    #[test]
+    fn a_non_finite_state_discards_the_step() {
+        let log = Logger::memory("t", false);
+        let ctx = InstantiateContext {
+            instance_name: "t",
+            resources: None,
+            logger: &log,
+        };
+        let mut plant = Plant::instantiate(&ctx).unwrap();
+        let values = Plant::table().start_values();
+        assert_eq!(plant.do_step(0.0, 1e-3, &values, &log), StepResult::Ok);
+        plant.body.rates[1] = f64::NAN;
+        assert!(matches!(
+            plant.do_step(1e-3, 1e-3, &values, &log),
+            StepResult::Discard(_)
+        ));
     }
 
     /// The feathering angle output follows the kinematics with the current input: at
