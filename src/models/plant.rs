@@ -338,15 +338,20 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_non_finite_state_discards_the_step() {
+    /// A plant as `fmi2Instantiate` makes it, and a memory logger.
+    fn fresh() -> (Plant, Logger) {
         let log = Logger::memory("t", false);
         let ctx = InstantiateContext {
             instance_name: "t",
             resources: None,
             logger: &log,
         };
-        let mut plant = Plant::instantiate(&ctx).unwrap();
+        (Plant::instantiate(&ctx).unwrap(), log)
+    }
+
+    #[test]
+    fn a_non_finite_state_discards_the_step() {
+        let (mut plant, log) = fresh();
         let values = Plant::table().start_values();
         assert_eq!(plant.do_step(0.0, 1e-3, &values, &log), StepResult::Ok);
         plant.body.rates[1] = f64::NAN;
@@ -360,13 +365,7 @@ mod tests {
     /// t = 1/(4f) the flapping phase is 90 deg, so γ = γm + γ0 sin(90° + λ).
     #[test]
     fn feather_angle_output_uses_the_input() {
-        let log = Logger::memory("t", false);
-        let ctx = InstantiateContext {
-            instance_name: "t",
-            resources: None,
-            logger: &log,
-        };
-        let mut plant = Plant::instantiate(&ctx).unwrap();
+        let (mut plant, log) = fresh();
         let mut values = Plant::table().start_values();
         values.set(PlantVar::FeatherAmplitude.vr(), 0.3.into());
         plant.exit_initialization(0.0, &values, &log).unwrap();
