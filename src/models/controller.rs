@@ -166,8 +166,26 @@ of the same names, and <code>featherAmplitude</code>, <code>tailDeflection</code
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::Causality;
+    use crate::fmi::{Causality, VarId};
     use crate::models::vehicle::VehicleParam;
+
+    /// Inconsistent limits are refused at the end of initialization, with the reason.
+    #[test]
+    fn crossed_limits_are_refused() {
+        let log = Logger::memory("c", false);
+        let ctx = InstantiateContext {
+            instance_name: "c",
+            resources: None,
+            logger: &log,
+        };
+        let mut c = Controller::instantiate(&ctx).unwrap();
+        let mut values = Controller::table().start_values();
+        assert!(c.exit_initialization(0.0, &values, &log).is_ok());
+        let max = values.real(ControllerVar::FeatherAmplitudeMax);
+        values.set(ControllerVar::FeatherAmplitudeMin.vr(), (max + 0.01).into());
+        let err = c.exit_initialization(0.0, &values, &log).unwrap_err();
+        assert!(err.contains("limit.featherAmplitudeMin"), "{err}");
+    }
 
     #[test]
     fn the_table_is_valid_fmi() {
