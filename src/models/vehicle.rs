@@ -66,7 +66,7 @@ macro_rules! model_variables {
 macro_rules! vehicle_param_enum {
     ([$($p:ident),* $(,)?]) => {
         /// The parameters shared by both models; each model's variable enum has a variant of
-        /// the same name (see [`model_variables!`]).
+        /// the same name (see `model_variables!` in this module).
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         pub enum VehicleParam { $($p),* }
 
