@@ -271,7 +271,6 @@ impl Logger {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::ffi::CStr;
 
     #[test]
     fn errors_are_always_logged_debug_messages_only_when_on() {
@@ -301,46 +300,17 @@ mod tests {
         );
     }
 
-    /// What the C side receives, captured by a test logger in `env`.
-    #[derive(Default)]
-    struct Captured {
-        format: String,
-        arg: String,
-        category: String,
-    }
-
-    /// A stand-in for a master's logger. It is declared with one fixed `char*` after the
-    /// format because stable Rust cannot define a variadic function; on the platform C ABI
-    /// (x86-64 System V, AArch64) a variadic call with one pointer argument passes it exactly
-    /// where this function reads it.
-    unsafe extern "C" fn capture(
-        env: fmi2ComponentEnvironment,
-        _name: fmi2String,
-        _status: fmi2Status,
-        category: fmi2String,
-        format: fmi2String,
-        arg: fmi2String,
-    ) {
-        let c = unsafe { &mut *(env as *mut Captured) };
-        let s = |p| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-        c.format = s(format);
-        c.arg = s(arg);
-        c.category = s(category);
-    }
-
-    pub(crate) fn capture_fn() -> CLoggerFn {
-        // SAFETY: see `capture`; only the ABI of the call matters, and it matches.
-        unsafe { std::mem::transmute::<unsafe extern "C" fn(_, _, _, _, _, _), CLoggerFn>(capture) }
-    }
-
+    /// A real variadic C logger formats what it receives with `vsnprintf`: the message comes
+    /// through verbatim, so it was passed as an argument of "%s", not as the format.
     #[test]
     fn percent_signs_reach_the_master_verbatim() {
-        let mut captured = Captured::default();
-        let env = &mut captured as *mut Captured as fmi2ComponentEnvironment;
-        let log = Logger::to_c(capture_fn(), env, "inst%n", true);
+        let env = crate::fmi::c_logger::CapturingEnv::new();
+        let log = Logger::to_c(crate::fmi::c_logger::logger(), env.env(), "inst%n", true);
         log.error("100% of %s and %n are literal\0here");
-        assert_eq!(captured.format, "%s");
-        assert_eq!(captured.arg, "100% of %s and %n are literal\\0here");
-        assert_eq!(captured.category, "logStatusError");
+        let records = env.records.borrow();
+        assert_eq!(records.len(), 1);
+        assert_eq!(records[0].2, "100% of %s and %n are literal\\0here");
+        assert_eq!(records[0].1, "logStatusError");
+        assert_eq!(records[0].0, fmi2Status::fmi2Error);
     }
 }

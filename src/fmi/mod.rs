@@ -129,4 +129,6 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
 }
 
 #[cfg(test)]
+mod c_logger;
+#[cfg(test)]
 mod tests;

@@ -126,43 +126,21 @@ type P0 = Probe<0>;
 // ---------------------------------------------------------------------------------------------
 // A minimal master: the C calls, with the log captured.
 
-type Log = RefCell<Vec<(fmi2Status, String, String)>>;
+use super::c_logger::CapturingEnv;
 
-/// A master's logger. Declared with one fixed `char*` after the format because stable Rust
-/// cannot define a variadic function; on the platform C ABI (x86-64 System V, AArch64) a
-/// variadic call with one pointer argument passes it exactly where this function reads it.
-unsafe extern "C" fn capture(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    format: fmi2String,
-    arg: fmi2String,
-) {
-    let log = unsafe { &*(env as *const Log) };
-    let s = |p| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    assert_eq!(s(format), "%s", "the format is always %s");
-    log.borrow_mut().push((status, s(category), s(arg)));
-}
-
-fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+fn callbacks(env: &CapturingEnv) -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
-        // SAFETY: see `capture`.
-        logger: Some(unsafe {
-            std::mem::transmute::<unsafe extern "C" fn(_, _, _, _, _, _), logger::CLoggerFn>(
-                capture,
-            )
-        }),
+        logger: Some(super::c_logger::logger()),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
-        componentEnvironment: log as *const Log as *mut _,
+        componentEnvironment: env.env(),
     }
 }
 
 struct Fmu<M: FmuModel> {
     c: fmi2Component,
-    log: Box<Log>,
+    log: CapturingEnv,
     _m: std::marker::PhantomData<M>,
 }
 
@@ -176,8 +154,8 @@ impl<M: FmuModel> Fmu<M> {
         guid: &str,
         ty: fmi2Type,
         resources: Option<&str>,
-    ) -> (fmi2Component, Box<Log>) {
-        let log: Box<Log> = Box::default();
+    ) -> (fmi2Component, CapturingEnv) {
+        let log = CapturingEnv::new();
         let f = callbacks(&log);
         let (n, g) = (cs(name), cs(guid));
         let res = resources.map(cs);
@@ -709,7 +687,7 @@ fn instantiate_refuses_what_it_must() {
     assert!(null_of("refuse", &g, FMI2_CO_SIMULATION, None).contains("asked to refuse"));
     assert!(null_of("a", &guid::<Probe<1>>(), FMI2_CO_SIMULATION, None).contains("does not match"));
     // NULL instance name, NULL callbacks, NULL logger.
-    let log: Log = RefCell::default();
+    let log = CapturingEnv::new();
     let f = callbacks(&log);
     let gc = cs(&g);
     let c = unsafe { instantiate::<P0>(null(), FMI2_CO_SIMULATION, gc.as_ptr(), null(), &f, 0, 0) };
