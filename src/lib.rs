@@ -14,4 +14,11 @@
 pub mod aero;
 pub mod control;
 pub mod dynamics;
+pub mod fmi;
 pub mod kinematics;
+pub mod models;
+
+/// Re-exported for [`export_fmi2!`]: the cdylib shells need the C types without depending on
+/// libc themselves.
+#[doc(hidden)]
+pub use libc;
