@@ -6,10 +6,12 @@
 //! Run: `cargo run --release --example strip_wind_tunnel`
 
 use animalopter::aero::polar::SectionModel;
-use animalopter::aero::strip::{first_harmonic, StripParams, StripTheory, WindTunnel};
+use animalopter::aero::strip::{StripParams, StripTheory, WindTunnel};
 use animalopter::aero::wagner::IndicialLag;
 use animalopter::kinematics::WingKinematics;
-use std::path::PathBuf;
+
+#[path = "support/ptera.rs"]
+mod ptera;
 
 /// CL_mean, CD_mean, CL first-harmonic amplitude, mean actuator power (W).
 fn run(kin: WingKinematics<f64>, v0: f64, p: StripParams) -> Result<[f64; 4], String> {
@@ -21,48 +23,6 @@ fn run(kin: WingKinematics<f64>, v0: f64, p: StripParams) -> Result<[f64; 4], St
     };
     let r = wt.run(8, 400);
     Ok([r.cl_mean, r.cd_mean, r.cl_amplitude, r.power_mean])
-}
-
-/// PteraSoftware last cycle of `file`: CL mean, CD mean after a 5-point median filter (the
-/// README's recipe against wake-vortex spikes), CL first-harmonic amplitude.
-fn ptera(file: &str) -> Option<[f64; 3]> {
-    let local = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/ptera");
-    let dir = if local.exists() {
-        local
-    } else {
-        PathBuf::from("/work/shared/reference/ptera")
-    };
-    let text = std::fs::read_to_string(dir.join(file)).ok()?;
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next()?.split(',').collect();
-    let col = |n: &str| head.iter().position(|h| *h == n);
-    let (it, icl, icd) = (col("t_s")?, col("CL")?, col("CD")?);
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
-    let t: Vec<f64> = rows.iter().map(|r| r[it]).collect();
-    let n = (0.2 / (t[1] - t[0])).round() as usize;
-    let from = t.len() - 1 - n;
-    let cd: Vec<f64> = rows.iter().map(|r| r[icd]).collect();
-    let med: Vec<f64> = (0..cd.len())
-        .map(|i| {
-            let mut w: Vec<f64> = cd[i.saturating_sub(2)..(i + 3).min(cd.len())].to_vec();
-            w.sort_by(f64::total_cmp);
-            w[w.len() / 2]
-        })
-        .collect();
-    let cl: Vec<f64> = rows.iter().map(|r| r[icl]).collect();
-    let (m, (re, im)) = first_harmonic(
-        &t[from..from + n],
-        &cl[from..from + n],
-        10.0 * std::f64::consts::PI,
-    );
-    let cd_mean = med[from..from + n].iter().sum::<f64>() / n as f64;
-    Some([m, cd_mean, (re * re + im * im).sqrt()])
 }
 
 fn main() -> Result<(), String> {
@@ -116,7 +76,7 @@ fn main() -> Result<(), String> {
         (16, "hist_V16_pitch0_inc10_clarky_free_c4s12_mwc2.csv"),
         (16, "hist_V16_pitch0_inc10_clarky_prescribed_c4s12.csv"),
     ] {
-        if let Some([cl, cd, amp]) = ptera(f) {
+        if let Some([cl, cd, amp]) = ptera::History::load(f).map(|h| h.last_cycle_stats(0.2)) {
             println!("{v:5}  {f:52} CL_mean {cl:.4}  CD_mean {cd:.4}  CL_amp1 {amp:.4}");
         }
     }

@@ -1,0 +1,109 @@
+//! The wind-tunnel case of the paper's Figs. 6-9 and the models compared in it, shared by the
+//! figure examples. Include with `#[path = "support/case.rs"] mod case;`.
+#![allow(dead_code)] // each example uses part of the API
+
+use animalopter::aero::polar::SectionModel;
+use animalopter::aero::strip::{StripParams, StripTheory, WindTunnel, WindTunnelResult};
+use animalopter::kinematics::WingKinematics;
+
+/// Flapping cycles run before the last one is taken (the lag states forget their start).
+pub const CYCLES: usize = 8;
+/// RK4 steps per cycle (as `examples/strip_wind_tunnel.rs`).
+pub const STEPS_PER_CYCLE: usize = 400;
+
+/// Body incidence of the wind-tunnel case (rad): stream along body x.
+pub const ALPHA0: f64 = 0.0;
+
+/// The wing of the figures: the paper's (Section 6: 0.2 m × 0.08 m, 5 Hz, ±20 deg flapping,
+/// 10 deg incidence, no feathering motion) with the feathering axis at the leading edge, so
+/// that it is exactly PteraSoftware's reference case (`shared/reference/ptera/README`).
+/// Without feathering motion the axis only shifts the wing by millimetres.
+pub fn kinematics() -> WingKinematics<f64> {
+    WingKinematics {
+        feather_mean: 10f64.to_radians(),
+        feather_amplitude: 0.0,
+        feather_axis: 0.0,
+        ..WingKinematics::paper()
+    }
+}
+
+/// Whether `kin` at incidence `alpha0` is PteraSoftware's case (no feathering motion,
+/// feathering axis at the leading edge, 10 deg incidence, the paper's geometry and flapping).
+pub fn is_ptera_case(kin: &WingKinematics<f64>, alpha0: f64) -> bool {
+    let p = WingKinematics::paper();
+    kin.feather_amplitude == 0.0
+        && kin.feather_axis == 0.0
+        && alpha0 == 0.0
+        && (kin.feather_mean - 10f64.to_radians()).abs() < 1e-12
+        && (
+            kin.flap_amplitude,
+            kin.frequency,
+            kin.span,
+            kin.chord,
+            kin.root_offset,
+        ) == (
+            p.flap_amplitude,
+            p.frequency,
+            p.span,
+            p.chord,
+            p.root_offset,
+        )
+}
+
+/// Strip theory (Clark Y, 20 strips, default lag) in the wind tunnel at `v0` (m/s),
+/// inviscid or viscous.
+pub fn strip(
+    kin: &WingKinematics<f64>,
+    v0: f64,
+    viscous: bool,
+) -> Result<WindTunnelResult, String> {
+    let mut p = StripParams::new(kin, SectionModel::clark_y()?);
+    p.viscous = viscous;
+    let wt = WindTunnel {
+        theory: StripTheory::new(p)?,
+        kin: *kin,
+        v0,
+        alpha0: ALPHA0,
+    };
+    Ok(wt.run(CYCLES, STEPS_PER_CYCLE))
+}
+
+/// Last cycle of a strip-theory run as (t/T from the cycle's start, CL, CD), both end points.
+pub fn last_cycle(r: &WindTunnelResult, kin: &WingKinematics<f64>) -> Vec<[f64; 3]> {
+    let from = r.t.len() - 1 - STEPS_PER_CYCLE;
+    let t0 = r.t[from];
+    r.t[from..]
+        .iter()
+        .zip(&r.coefficients[from..])
+        .map(|(t, c)| [(t - t0) * kin.frequency, c.cl, c.cd])
+        .collect()
+}
+
+// ===================================================================================
+// PANEL METHOD HOOK (to be wired by the lead once `animalopter::aero::panel` lands)
+// ===================================================================================
+/// Panel method (UVLM) in the same wind-tunnel case: its last flapping cycle as
+/// (t/T from the cycle's start, CL, CD), CL and CD on S = 2·span·chord.
+///
+/// Returns `None` until the panel method exists; both figures (`fig_strip_cycle`: the curve;
+/// `fig_strip_speed`: its cycle means) pick it up from here with no other change. To wire it:
+/// build the panel model for `kin`, run it at `v0` and incidence [`ALPHA0`] for a few cycles
+/// and map the last cycle's coefficients to `[t/T, CL, CD]` (include both end points).
+pub fn panel_method(kin: &WingKinematics<f64>, v0: f64) -> Option<Vec<[f64; 3]>> {
+    let _ = (kin, v0);
+    None
+}
+
+/// Name of the panel-method series in the legends.
+pub const PANEL_NAME: &str = "panel method (UVLM)";
+
+/// Mean of CL and CD over a cycle given with both end points (the last row repeats the
+/// first phase and is left out).
+pub fn cycle_means(c: &[[f64; 3]]) -> (f64, f64) {
+    let body = &c[..c.len() - 1];
+    let n = body.len() as f64;
+    (
+        body.iter().map(|r| r[1]).sum::<f64>() / n,
+        body.iter().map(|r| r[2]).sum::<f64>() / n,
+    )
+}

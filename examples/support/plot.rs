@@ -1,0 +1,339 @@
+//! Small plotting support for the project's figures, on `plotters` (SVG backend only, so no
+//! fontconfig is needed; the SVG names the font family and the viewer renders the text).
+//!
+//! A [`Figure`] is a title and one legend (for all panels) over one or several panels stacked
+//! vertically, so the legend never hides data; a [`PanelSpec`] holds
+//! axis labels (with units: the caller converts, e.g. rad → deg) and the [`Series`] drawn in
+//! it. Ranges are automatic, from the finite data, padded by 5 % each side. Every figure can
+//! also write the plotted numbers as CSV beside the SVG ([`Figure::save`]).
+//!
+//! Include from an example with `#[path = "support/plot.rs"] mod plot;`.
+#![allow(dead_code)] // each example uses part of the API
+
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// Solid line.
+    Line,
+    /// Dashed line.
+    Dashed,
+    /// Filled circles at the points, no line.
+    Markers,
+    /// Solid line through filled circles.
+    LineMarkers,
+}
+
+/// One named curve or point set, `(x, y)` in the panel's units.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// Data points, in drawing order.
+    pub points: Vec<(f64, f64)>,
+    /// Line or markers.
+    pub style: Style,
+}
+
+impl Series {
+    /// A series of `style` named `name`.
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            style,
+        }
+    }
+}
+
+/// One panel: axes, labels and series. A series' colour and legend entry follow its name, so
+/// the same model keeps its colour in every panel of a figure.
+#[derive(Clone, Debug, Default)]
+pub struct PanelSpec {
+    /// Vertical-axis label with units, e.g. `"C_L (-)"` or `"α (deg)"`.
+    pub y_label: String,
+    /// Horizontal-axis label with units.
+    pub x_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Draw a thin horizontal line at y = 0 (e.g. drag/thrust boundary) if it is in range.
+    pub zero_line: bool,
+    /// Fixed x range instead of the automatic one (e.g. `Some((0.0, 1.0))` for t/T).
+    pub x_range: Option<(f64, f64)>,
+}
+
+/// A titled page of stacked panels.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    title: String,
+    panels: Vec<PanelSpec>,
+    /// Page width (px).
+    pub width: u32,
+    /// Height of each panel (px).
+    pub panel_height: u32,
+}
+
+/// Colour-blind-safe qualitative palette (Okabe & Ito), in series order.
+const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),   // blue
+    RGBColor(213, 94, 0),    // vermillion
+    RGBColor(0, 158, 115),   // bluish green
+    RGBColor(204, 121, 167), // reddish purple
+    RGBColor(230, 159, 0),   // orange
+    RGBColor(86, 180, 233),  // sky blue
+    RGBColor(0, 0, 0),       // black
+];
+
+const FONT: &str = "sans-serif";
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("plot: {e:?}")
+}
+
+/// `[lo, hi]` of the finite values, padded by 5 % of the span each side (a flat series gets
+/// ±5 % of its magnitude, or ±1 if it is zero, so the axis never collapses).
+pub fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.05 * span
+    } else if lo != 0.0 {
+        0.05 * lo.abs()
+    } else {
+        1.0
+    };
+    (lo - pad, hi + pad)
+}
+
+impl PanelSpec {
+    /// A panel with the given labels and series, automatic ranges, no zero line.
+    pub fn new(
+        y_label: impl Into<String>,
+        x_label: impl Into<String>,
+        series: Vec<Series>,
+    ) -> Self {
+        Self {
+            y_label: y_label.into(),
+            x_label: x_label.into(),
+            series,
+            ..Self::default()
+        }
+    }
+
+    fn ranges(&self) -> ((f64, f64), (f64, f64)) {
+        let pts = || self.series.iter().flat_map(|s| s.points.iter());
+        let x = self
+            .x_range
+            .unwrap_or_else(|| padded_range(pts().map(|p| p.0)));
+        let y = padded_range(pts().map(|p| p.1));
+        (x, y)
+    }
+
+    fn draw(&self, area: &Area, colour_of: &dyn Fn(&str) -> RGBColor) -> Result<(), String> {
+        let (xr, yr) = self.ranges();
+        let mut chart = ChartBuilder::on(area)
+            .margin(14)
+            .margin_right(28)
+            .x_label_area_size(48)
+            .y_label_area_size(76)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc(self.y_label.as_str())
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 17))
+            .bold_line_style(RGBColor(210, 210, 210))
+            .light_line_style(RGBColor(238, 238, 238))
+            .max_light_lines(1)
+            .x_labels(11)
+            .y_labels(8)
+            .draw()
+            .map_err(err)?;
+        if self.zero_line && yr.0 < 0.0 && yr.1 > 0.0 {
+            let grey = RGBColor(90, 90, 90).stroke_width(1);
+            chart
+                .draw_series(LineSeries::new([(xr.0, 0.0), (xr.1, 0.0)], grey))
+                .map_err(err)?;
+        }
+        for s in &self.series {
+            let c = colour_of(&s.name);
+            let line = c.stroke_width(2);
+            let pts = s
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite());
+            if matches!(s.style, Style::Line | Style::LineMarkers) {
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), line))
+                    .map_err(err)?;
+            }
+            if s.style == Style::Dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(pts.clone(), 9, 5, line))
+                    .map_err(err)?;
+            }
+            if matches!(s.style, Style::Markers | Style::LineMarkers) {
+                chart
+                    .draw_series(pts.map(|p| Circle::new(p, 3, c.filled())))
+                    .map_err(err)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// Legend key (24 px wide) of `style` in colour `c`, left end at `(x, y)` (pixels).
+fn draw_key(area: &Area, style: Style, c: RGBColor, (x, y): (i32, i32)) -> Result<(), String> {
+    let line = c.stroke_width(2);
+    let ends = vec![(x, y), (x + KEY_W, y)];
+    match style {
+        Style::Line | Style::LineMarkers => area.draw(&PathElement::new(ends, line)),
+        Style::Dashed => area.draw(&DashedPathElement::new(ends, 9, 5, line)),
+        Style::Markers => Ok(()),
+    }
+    .map_err(err)?;
+    if matches!(style, Style::Markers | Style::LineMarkers) {
+        area.draw(&Circle::new((x + KEY_W / 2, y), 4, c.filled()))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+const KEY_W: i32 = 24;
+const LEGEND_FONT: u32 = 16;
+const LEGEND_ROW: i32 = 26;
+
+/// Legend entries flowed into rows across `width` px: (row, x offset) per entry. Text width
+/// is estimated (0.5 em per character: no font metrics without fontconfig), generously.
+fn legend_layout(names: &[String], width: i32) -> Vec<(i32, i32)> {
+    let (mut row, mut x) = (0, 0);
+    let left = 90;
+    names
+        .iter()
+        .map(|n| {
+            let w = KEY_W + 8 + (0.5 * LEGEND_FONT as f64 * n.chars().count() as f64) as i32 + 28;
+            if x > 0 && left + x + w > width - 20 {
+                row += 1;
+                x = 0;
+            }
+            let at = (row, left + x);
+            x += w;
+            at
+        })
+        .collect()
+}
+
+impl Figure {
+    /// An empty figure titled `title`, 960 px wide, 420 px per panel.
+    pub fn new(title: impl Into<String>) -> Self {
+        Self {
+            title: title.into(),
+            panels: Vec::new(),
+            width: 960,
+            panel_height: 420,
+        }
+    }
+
+    /// Adds a panel below the others.
+    pub fn panel(mut self, p: PanelSpec) -> Self {
+        self.panels.push(p);
+        self
+    }
+
+    /// Series names in order of first appearance, with the style of that appearance.
+    fn legend_entries(&self) -> (Vec<String>, Vec<Style>) {
+        let mut names: Vec<String> = Vec::new();
+        let mut styles = Vec::new();
+        for s in self.panels.iter().flat_map(|p| &p.series) {
+            if !names.contains(&s.name) {
+                names.push(s.name.clone());
+                styles.push(s.style);
+            }
+        }
+        (names, styles)
+    }
+
+    /// Writes the figure as SVG to `path`.
+    pub fn save_svg(&self, path: &Path) -> Result<(), String> {
+        let n = self.panels.len().max(1) as u32;
+        let (names, styles) = self.legend_entries();
+        let layout = legend_layout(&names, self.width as i32);
+        let rows = layout.last().map_or(0, |l| l.0 + 1);
+        let (title_h, legend_h) = (44, (rows * LEGEND_ROW + 8) as u32);
+        let height = title_h + legend_h + n * self.panel_height;
+        let root = SVGBackend::new(path, (self.width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let body = root.titled(&self.title, (FONT, 24)).map_err(err)?;
+        let (legend, panels) = body.split_vertically(legend_h);
+        let text = TextStyle::from((FONT, LEGEND_FONT).into_font())
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        for (i, (name, (row, x))) in names.iter().zip(&layout).enumerate() {
+            let y = row * LEGEND_ROW + LEGEND_ROW / 2;
+            draw_key(&legend, styles[i], PALETTE[i % PALETTE.len()], (*x, y))?;
+            legend
+                .draw_text(name, &text, (x + KEY_W + 8, y))
+                .map_err(err)?;
+        }
+        let colour_of = |name: &str| {
+            let i = names.iter().position(|n| n == name).unwrap_or(0);
+            PALETTE[i % PALETTE.len()]
+        };
+        for (p, area) in self.panels.iter().zip(panels.split_evenly((n as usize, 1))) {
+            p.draw(&area, &colour_of)?;
+        }
+        root.present().map_err(err)
+    }
+
+    /// The plotted numbers in long form: one row per point,
+    /// `panel,y_label,x_label,series,x,y` (panels numbered from 1, text fields quoted).
+    pub fn to_csv(&self) -> String {
+        let q = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
+        let mut out = String::from("panel,y_label,x_label,series,x,y\n");
+        for (i, p) in self.panels.iter().enumerate() {
+            for s in &p.series {
+                for (x, y) in &s.points {
+                    let _ = writeln!(
+                        out,
+                        "{},{},{},{},{x:e},{y:e}",
+                        i + 1,
+                        q(&p.y_label),
+                        q(&p.x_label),
+                        q(&s.name)
+                    );
+                }
+            }
+        }
+        out
+    }
+
+    /// Writes `<stem>.svg` and `<stem>.csv` (the plotted data), creating the directory.
+    pub fn save(&self, stem: &Path) -> Result<(), String> {
+        if let Some(dir) = stem.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        let svg = stem.with_extension("svg");
+        self.save_svg(&svg)?;
+        let csv = stem.with_extension("csv");
+        std::fs::write(&csv, self.to_csv()).map_err(|e| format!("{}: {e}", csv.display()))?;
+        println!("wrote {} and {}", svg.display(), csv.display());
+        Ok(())
+    }
+}
