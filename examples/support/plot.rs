@@ -190,7 +190,7 @@ impl PanelSpec {
             }
             if matches!(s.style, Style::Markers | Style::LineMarkers) {
                 chart
-                    .draw_series(pts.map(|p| Circle::new(p, 3, c.filled())))
+                    .draw_series(pts.map(|p| Circle::new(p, 4, c.filled())))
                     .map_err(err)?;
             }
         }
