@@ -18,7 +18,7 @@ use std::path::Path;
 const SPEEDS: [f64; 4] = [8.0, 12.0, 14.0, 16.0];
 
 /// PteraSoftware free-wake runs of this case: (speed m/s, file). At 16 m/s only a run with the
-/// wake truncated to 2 cycles exists; at 8 m/s that truncation moves the means by < 1 %.
+/// wake truncated to 2 cycles exists; at 8 m/s that truncation moves CL by 0.3 %, CD by 0.8 %.
 const PTERA_RUNS: [(f64, &str); 2] = [
     (8.0, "hist_V8_pitch0_inc10_clarky_free_c4s12.csv"),
     (16.0, "hist_V16_pitch0_inc10_clarky_free_c4s12_mwc2.csv"),

@@ -10,6 +10,7 @@
 //! Include from an example with `#[path = "support/plot.rs"] mod plot;`.
 #![allow(dead_code)] // each example uses part of the API
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -91,6 +92,9 @@ const PALETTE: [RGBColor; 7] = [
 ];
 
 const FONT: &str = "sans-serif";
+/// Most tick labels per axis.
+const X_TICKS: usize = 11;
+const Y_TICKS: usize = 8;
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("plot: {e:?}")
@@ -116,6 +120,32 @@ pub fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
         1.0
     };
     (lo - pad, hi + pad)
+}
+
+/// Fewest decimals that write every tick plotters puts on `lo..hi` (at most `n`) exactly, so
+/// that all labels of an axis have the same number of digits.
+fn tick_decimals((lo, hi): (f64, f64), n: usize) -> usize {
+    let ticks = RangedCoordf64::from(lo..hi).key_points(n);
+    let tol = 1e-9 * (hi - lo);
+    (0..9)
+        .find(|&d| {
+            ticks.iter().all(|t| {
+                let back: f64 = format!("{t:.d$}").parse().unwrap_or(f64::NAN);
+                (back - t).abs() <= tol
+            })
+        })
+        .unwrap_or(9)
+}
+
+/// Tick label of `v` with `d` decimals on the axis `range`: rounding noise at zero is written
+/// 0 (not "-0.00"), and negatives get a typographic minus.
+fn tick_label(v: f64, d: usize, range: (f64, f64)) -> String {
+    let v = if v.abs() < 1e-9 * (range.1 - range.0) {
+        0.0
+    } else {
+        v
+    };
+    format!("{v:.d$}").replacen('-', "\u{2212}", 1)
 }
 
 impl PanelSpec {
@@ -144,6 +174,8 @@ impl PanelSpec {
 
     fn draw(&self, area: &Area, colour_of: &dyn Fn(&str) -> RGBColor) -> Result<(), String> {
         let (xr, yr) = self.ranges();
+        let dx = tick_decimals(xr, X_TICKS);
+        let dy = tick_decimals(yr, Y_TICKS);
         let mut chart = ChartBuilder::on(area)
             .margin(14)
             .margin_right(28)
@@ -160,8 +192,10 @@ impl PanelSpec {
             .bold_line_style(RGBColor(210, 210, 210))
             .light_line_style(RGBColor(238, 238, 238))
             .max_light_lines(1)
-            .x_labels(11)
-            .y_labels(8)
+            .x_labels(X_TICKS)
+            .y_labels(Y_TICKS)
+            .x_label_formatter(&|v| tick_label(*v, dx, xr))
+            .y_label_formatter(&|v| tick_label(*v, dy, yr))
             .draw()
             .map_err(err)?;
         if self.zero_line && yr.0 < 0.0 && yr.1 > 0.0 {
@@ -250,6 +284,13 @@ impl Figure {
             width: 960,
             panel_height: 420,
         }
+    }
+
+    /// Page width and height per panel (px); e.g. 960 × 260 for six stacked panels.
+    pub fn size(mut self, width: u32, panel_height: u32) -> Self {
+        self.width = width;
+        self.panel_height = panel_height;
+        self
     }
 
     /// Adds a panel below the others.
