@@ -146,7 +146,7 @@ fn main() -> Result<(), String> {
     );
     println!(
         "  ratio 40/20 strips = {:.2} (min/min {:.2}; 2 = all cost in the strip loop); \
-         {:.0} ns per strip",
+         {:.0} ns per strip incl. fixed cost",
         e40.median / e20.median,
         e40.min / e20.min,
         e20.median / 40.0
