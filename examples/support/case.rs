@@ -89,6 +89,25 @@ pub fn last_cycle(r: &WindTunnelResult, kin: &WingKinematics<f64>) -> Vec<[f64; 
 /// `fig_strip_speed`: its cycle means) pick it up from here with no other change. To wire it:
 /// build the panel model for `kin`, run it at `v0` and incidence [`ALPHA0`] for a few cycles
 /// and map the last cycle's coefficients to `[t/T, CL, CD]` (include both end points).
+/// A sketch against the API on branch `panel` at the time of writing (untested here):
+///
+/// ```text
+/// use animalopter::aero::panel::{PanelConfig, PanelSolver};
+/// use animalopter::aero::BodyMotion;
+/// let mut cfg = PanelConfig::reference();
+/// // PteraSoftware's step: a wake row as long as a chordwise panel, Δt = (c / n_c) / V
+/// // (80 steps per cycle at 8 m/s, 160 at 16 m/s); its 16 m/s run kept 2 cycles of wake.
+/// cfg.steps_per_cycle = (v0 * cfg.chordwise as f64 / kin.chord / kin.frequency).round() as usize;
+/// let n = cfg.steps_per_cycle;
+/// let body = BodyMotion::wind_tunnel(v0, ALPHA0);
+/// let mut s = PanelSolver::new(cfg, *kin, 0.0);
+/// let steps: Vec<_> = (0..=3 * n).map(|_| s.step(&body)).collect();
+/// let t0 = steps[2 * n].time;
+/// Some(steps[2 * n..].iter().map(|l| {
+///     let c = s.coefficients(&l.total(), &body);
+///     [(l.time - t0) * kin.frequency, c.cl, c.cd]
+/// }).collect())
+/// ```
 pub fn panel_method(kin: &WingKinematics<f64>, v0: f64) -> Option<Vec<[f64; 3]>> {
     let _ = (kin, v0);
     None
