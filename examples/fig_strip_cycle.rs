@@ -35,7 +35,11 @@ fn main() -> Result<(), String> {
         curves.push((name.into(), Style::Line, case::last_cycle(&r, &kin)));
     }
     match case::panel_method(&kin, V0) {
-        Some(c) => curves.push((case::PANEL_NAME.into(), Style::Line, c)),
+        Some(c) => {
+            let (cl, cd) = case::cycle_means(&c);
+            println!("{:40} CL mean {cl:.4}  CD mean {cd:.4}", case::PANEL_NAME);
+            curves.push((case::PANEL_NAME.into(), Style::Line, c));
+        }
         None => println!("note: panel method not wired yet (support/case.rs, panel_method)"),
     }
     if case::is_ptera_case(&kin, case::ALPHA0) {
