@@ -7,6 +7,8 @@
 //! Both report [`Loads`] per wing about O in body axes, so the flight dynamics, the wind-tunnel
 //! mode and the comparisons treat them alike.
 
+pub mod panel;
+
 use nalgebra::Vector3;
 use std::ops::{Add, AddAssign};
 

@@ -1,0 +1,420 @@
+//! Induced velocity of straight vortex segments (Biot–Savart law) with a viscous core.
+//!
+//! A segment from `a` to `b` of circulation Γ induces at `p`
+//!
+//! ```text
+//! v = Γ/(4π) · (r1 × r2) · (|r1| + |r2|)(|r1||r2| − r1·r2) / (|r1||r2| (|r1 × r2|² + r_c² |r0|²)),
+//! r1 = p − a,  r2 = p − b,  r0 = b − a,
+//! ```
+//!
+//! the classical straight-filament formula (Katz & Plotkin, Eq. 10.115) regularised with the
+//! core model of Nguyen et al. (2016) as PteraSoftware uses it: the term `r_c²|r0|²` in the
+//! denominator makes the velocity go smoothly to zero on the filament instead of diverging,
+//! with `r_c` the core radius. Wake cores grow with age (Ramasamy & Leishman, Lamb–Oseen with
+//! Squire's turbulent viscosity, see [`CoreModel`]). Every segment gets at least a numerical
+//! core of `ε^{1/4} |r0|` so that points on a filament (a load point at a leg centre) give
+//! exactly zero rather than 0/0.
+//!
+//! Layout: structure of arrays, so that the inner loop over evaluation points (the segment
+//! held fixed) compiles to packed SIMD arithmetic without reductions.
+
+/// Floor of the core radius as a fraction of the segment length: ε^{1/4}. It balances the
+/// bias a core puts on close, legitimate evaluations (≈ fraction²) against round-off at
+/// points meant to lie on the filament (≈ ε / fraction²).
+const CORE_FLOOR_FRACTION: f64 = 1.220_703_125e-4; // f64::EPSILON^(1/4)
+
+/// Growth law of a wake vortex core: `r_c² = r_c0² + 4 λ (ν + a_s |Γ|) t` with Lamb's
+/// constant λ = 1.25643 (Lamb–Oseen vortex), kinematic viscosity ν, Squire's parameter a_s
+/// (turbulent viscosity ∝ |Γ|) and the age t of the filament. Bound filaments have t = 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoreModel {
+    /// Initial core radius r_c0 of wake filaments (m).
+    pub initial_radius: f64,
+    /// Kinematic viscosity ν (m²/s).
+    pub viscosity: f64,
+    /// Squire's parameter a_s (–). PteraSoftware uses 1e-4 (Ananthan & Leishman, 2004).
+    pub squire: f64,
+}
+
+impl CoreModel {
+    /// Lamb's constant of the Lamb–Oseen vortex core growth.
+    pub const LAMB: f64 = 1.25643;
+
+    /// Core radius squared (m²) of a wake filament of age `age` (s) and circulation
+    /// magnitude `gamma_abs` (m²/s).
+    pub fn radius_sq(&self, age: f64, gamma_abs: f64) -> f64 {
+        self.initial_radius * self.initial_radius
+            + 4.0 * Self::LAMB * (self.viscosity + self.squire * gamma_abs) * age
+    }
+}
+
+/// A set of straight vortex segments, structure of arrays.
+#[derive(Clone, Debug, Default)]
+pub struct Segments {
+    ax: Vec<f64>,
+    ay: Vec<f64>,
+    az: Vec<f64>,
+    bx: Vec<f64>,
+    by: Vec<f64>,
+    bz: Vec<f64>,
+    /// Γ / 4π.
+    g: Vec<f64>,
+    /// r_c² |r0|².
+    c2: Vec<f64>,
+}
+
+impl Segments {
+    /// Empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of segments.
+    pub fn len(&self) -> usize {
+        self.g.len()
+    }
+
+    /// True when there is no segment.
+    pub fn is_empty(&self) -> bool {
+        self.g.is_empty()
+    }
+
+    /// Remove all segments, keeping the allocations.
+    pub fn clear(&mut self) {
+        for v in [
+            &mut self.ax,
+            &mut self.ay,
+            &mut self.az,
+            &mut self.bx,
+            &mut self.by,
+            &mut self.bz,
+            &mut self.g,
+            &mut self.c2,
+        ] {
+            v.clear();
+        }
+    }
+
+    /// Add the segment `a → b` of circulation `gamma` (m²/s) and core radius squared
+    /// `core_sq` (m², raised to the numerical floor). Segments with zero circulation are
+    /// skipped: they induce nothing.
+    pub fn push(&mut self, a: [f64; 3], b: [f64; 3], gamma: f64, core_sq: f64) {
+        if gamma == 0.0 {
+            return;
+        }
+        let r0 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let l2 = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
+        if l2 == 0.0 {
+            return;
+        }
+        let floor = CORE_FLOOR_FRACTION * CORE_FLOOR_FRACTION * l2;
+        self.ax.push(a[0]);
+        self.ay.push(a[1]);
+        self.az.push(a[2]);
+        self.bx.push(b[0]);
+        self.by.push(b[1]);
+        self.bz.push(b[2]);
+        self.g.push(gamma / (4.0 * std::f64::consts::PI));
+        self.c2.push(core_sq.max(floor) * l2);
+    }
+
+    /// Append the mirror images in the plane y = 0 of all segments present: the image of a
+    /// filament under a reflection carries the opposite circulation (a reflection reverses
+    /// the sense of rotation), so that image + original satisfy v_y = 0 on the plane.
+    pub fn append_mirror_images(&mut self) {
+        let n = self.len();
+        for i in 0..n {
+            self.ax.push(self.ax[i]);
+            self.ay.push(-self.ay[i]);
+            self.az.push(self.az[i]);
+            self.bx.push(self.bx[i]);
+            self.by.push(-self.by[i]);
+            self.bz.push(self.bz[i]);
+            self.g.push(-self.g[i]);
+            self.c2.push(self.c2[i]);
+        }
+    }
+
+    /// Total circulation-weighted vector Σ Γ (b − a) (m³/s): zero for any set of closed
+    /// vortex loops, whatever their strengths, so a direct check of the topology of the
+    /// assembled filaments.
+    pub fn circulation_moment(&self) -> [f64; 3] {
+        let mut s = [0.0; 3];
+        let k = 4.0 * std::f64::consts::PI;
+        for i in 0..self.len() {
+            s[0] += k * self.g[i] * (self.bx[i] - self.ax[i]);
+            s[1] += k * self.g[i] * (self.by[i] - self.ay[i]);
+            s[2] += k * self.g[i] * (self.bz[i] - self.az[i]);
+        }
+        s
+    }
+}
+
+/// Evaluation points and their accumulated velocities, structure of arrays.
+#[derive(Clone, Debug, Default)]
+pub struct Field {
+    /// Point coordinates (m).
+    pub x: Vec<f64>,
+    /// Point coordinates (m).
+    pub y: Vec<f64>,
+    /// Point coordinates (m).
+    pub z: Vec<f64>,
+    /// Accumulated velocity (m/s).
+    pub u: Vec<f64>,
+    /// Accumulated velocity (m/s).
+    pub v: Vec<f64>,
+    /// Accumulated velocity (m/s).
+    pub w: Vec<f64>,
+}
+
+impl Field {
+    /// Remove all points.
+    pub fn clear(&mut self) {
+        for a in [
+            &mut self.x,
+            &mut self.y,
+            &mut self.z,
+            &mut self.u,
+            &mut self.v,
+            &mut self.w,
+        ] {
+            a.clear();
+        }
+    }
+
+    /// Add a point with zero velocity; returns its index.
+    pub fn push(&mut self, p: [f64; 3]) -> usize {
+        self.x.push(p[0]);
+        self.y.push(p[1]);
+        self.z.push(p[2]);
+        self.u.push(0.0);
+        self.v.push(0.0);
+        self.w.push(0.0);
+        self.x.len() - 1
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there is no point.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Velocity at point `i`.
+    pub fn velocity(&self, i: usize) -> [f64; 3] {
+        [self.u[i], self.v[i], self.w[i]]
+    }
+
+    /// Add the velocity induced by `seg` at every point, using `threads` threads (≥ 1).
+    pub fn add_induced(&mut self, seg: &Segments, threads: usize) {
+        let n = self.len();
+        if n == 0 || seg.is_empty() {
+            return;
+        }
+        let threads = threads.max(1).min(n.div_ceil(64));
+        if threads == 1 {
+            induce(
+                seg,
+                &self.x,
+                &self.y,
+                &self.z,
+                &mut self.u,
+                &mut self.v,
+                &mut self.w,
+            );
+            return;
+        }
+        let chunk = n.div_ceil(threads);
+        std::thread::scope(|s| {
+            let it = self
+                .x
+                .chunks(chunk)
+                .zip(self.y.chunks(chunk))
+                .zip(self.z.chunks(chunk))
+                .zip(self.u.chunks_mut(chunk))
+                .zip(self.v.chunks_mut(chunk))
+                .zip(self.w.chunks_mut(chunk));
+            for (((((x, y), z), u), v), w) in it {
+                s.spawn(move || induce(seg, x, y, z, u, v, w));
+            }
+        });
+    }
+}
+
+/// Points per cache block: six arrays of this many f64 stay in L1 while the segments stream.
+const BLOCK: usize = 256;
+
+/// Kernel: add the velocity induced by all segments at the points (x, y, z) to (u, v, w).
+fn induce(
+    seg: &Segments,
+    x: &[f64],
+    y: &[f64],
+    z: &[f64],
+    u: &mut [f64],
+    v: &mut [f64],
+    w: &mut [f64],
+) {
+    let n = x.len();
+    let mut start = 0;
+    while start < n {
+        let end = (start + BLOCK).min(n);
+        let (x, y, z) = (&x[start..end], &y[start..end], &z[start..end]);
+        let m = x.len();
+        let (y, z) = (&y[..m], &z[..m]);
+        let u = &mut u[start..end][..m];
+        let v = &mut v[start..end][..m];
+        let w = &mut w[start..end][..m];
+        for e in 0..seg.len() {
+            let (ax, ay, az) = (seg.ax[e], seg.ay[e], seg.az[e]);
+            let (bx, by, bz) = (seg.bx[e], seg.by[e], seg.bz[e]);
+            let (g, c2) = (seg.g[e], seg.c2[e]);
+            for k in 0..m {
+                let (r1x, r1y, r1z) = (x[k] - ax, y[k] - ay, z[k] - az);
+                let (r2x, r2y, r2z) = (x[k] - bx, y[k] - by, z[k] - bz);
+                let cx = r1y * r2z - r1z * r2y;
+                let cy = r1z * r2x - r1x * r2z;
+                let cz = r1x * r2y - r1y * r2x;
+                let cross2 = cx * cx + cy * cy + cz * cz;
+                let r1 = (r1x * r1x + r1y * r1y + r1z * r1z).sqrt();
+                let r2 = (r2x * r2x + r2y * r2y + r2z * r2z).sqrt();
+                let r12 = r1 * r2;
+                let dot = r1x * r2x + r1y * r2y + r1z * r2z;
+                // On a vertex r12 = 0 and the numerator vanishes with it: the tiny addend
+                // turns 0/0 into 0 without a branch, keeping the loop vectorised.
+                let f = g * (r1 + r2) * (r12 - dot) / (r12 * (cross2 + c2) + f64::MIN_POSITIVE);
+                u[k] += f * cx;
+                v[k] += f * cy;
+                w[k] += f * cz;
+            }
+        }
+        start = end;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Induced velocity by a numerical line integral of dl × r / |r|³ (no core), the
+    /// independent definition of the Biot–Savart law.
+    fn quadrature(a: [f64; 3], b: [f64; 3], gamma: f64, p: [f64; 3]) -> [f64; 3] {
+        let n = 200_000;
+        let mut v = [0.0; 3];
+        let dl = [
+            (b[0] - a[0]) / n as f64,
+            (b[1] - a[1]) / n as f64,
+            (b[2] - a[2]) / n as f64,
+        ];
+        for i in 0..n {
+            let s = (i as f64 + 0.5) / n as f64;
+            let q = [
+                a[0] + s * (b[0] - a[0]),
+                a[1] + s * (b[1] - a[1]),
+                a[2] + s * (b[2] - a[2]),
+            ];
+            let r = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+            let r3 = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).powf(1.5);
+            let c = [
+                dl[1] * r[2] - dl[2] * r[1],
+                dl[2] * r[0] - dl[0] * r[2],
+                dl[0] * r[1] - dl[1] * r[0],
+            ];
+            for k in 0..3 {
+                v[k] += gamma / (4.0 * std::f64::consts::PI) * c[k] / r3;
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn segment_matches_line_integral() {
+        let (a, b) = ([0.1, -0.2, 0.05], [0.3, 0.5, -0.1]);
+        let mut s = Segments::new();
+        s.push(a, b, 1.7, 0.0);
+        let mut f = Field::default();
+        for p in [[0.4, 0.1, 0.3], [-0.5, 2.0, 0.1], [0.2, 0.15, 0.03]] {
+            f.push(p);
+        }
+        f.add_induced(&s, 1);
+        for i in 0..f.len() {
+            let q = quadrature(a, b, 1.7, [f.x[i], f.y[i], f.z[i]]);
+            let v = f.velocity(i);
+            // The numerical core floor biases by ≈ (ε^¼ |r0| / d)² ≤ 4e-6 at these
+            // distances d ≥ 0.05 m; the midpoint quadrature error is far smaller.
+            for k in 0..3 {
+                assert!(
+                    (v[k] - q[k]).abs() < 1e-5 * (1.0 + q[k].abs()),
+                    "{v:?} vs {q:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn core_scales_velocity_by_lamb_oseen_like_factor() {
+        // Opposite the middle of a long segment at distance d, the core r_c multiplies the
+        // velocity by d² / (d² + r_c²) (the regularisation's definition; exact where
+        // |r1 × r2| = |r0| d).
+        // Segment of length 2 (its numerical floor 2.4e-4 m stays below every r_c here).
+        let (a, b) = ([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+        for (d, rc) in [(0.01, 0.005), (0.002, 0.002), (0.05, 0.001)] {
+            let mut s = Segments::new();
+            s.push(a, b, 1.0, rc * rc);
+            let mut f = Field::default();
+            f.push([0.0, d, 0.0]);
+            f.add_induced(&s, 1);
+            // Core-free finite segment, Γ = 1: (1 / 4πd)(cos θ1 − cos θ2).
+            let ideal = 2.0 / (1.0 + d * d).sqrt() / (4.0 * std::f64::consts::PI * d);
+            let ratio = f.velocity(0)[2].abs() / ideal;
+            let expect = d * d / (d * d + rc * rc);
+            assert!((ratio - expect).abs() < 1e-6, "{ratio} vs {expect}");
+        }
+    }
+
+    #[test]
+    fn on_filament_and_vertices_give_zero_and_threads_agree() {
+        let mut s = Segments::new();
+        s.push([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 1.0, 0.0);
+        s.push([0.0, 1.0, 0.0], [1.0, 1.0, 0.3], -0.4, 1e-4);
+        let mut f = Field::default();
+        f.push([0.5, 0.0, 0.0]);
+        f.push([0.0, 0.0, 0.0]);
+        f.push([2.0, 0.0, 0.0]);
+        f.add_induced(&s, 1);
+        let v_lone = Segments {
+            ax: vec![0.0],
+            ay: vec![1.0],
+            az: vec![0.0],
+            bx: vec![1.0],
+            by: vec![1.0],
+            bz: vec![0.3],
+            g: vec![s.g[1]],
+            c2: vec![s.c2[1]],
+        };
+        let mut g = Field::default();
+        for i in 0..3 {
+            g.push([f.x[i], f.y[i], f.z[i]]);
+        }
+        g.add_induced(&v_lone, 1);
+        for i in 0..3 {
+            let (a, b) = (f.velocity(i), g.velocity(i));
+            for k in 0..3 {
+                assert!(a[k].is_finite() && (a[k] - b[k]).abs() < 1e-15);
+            }
+        }
+        // Many points on 3 threads equal 1 thread bit for bit (same per-point order).
+        let mut h1 = Field::default();
+        for i in 0..1000 {
+            let t = i as f64 * 0.01;
+            h1.push([t.sin(), t.cos(), 0.1 * t]);
+        }
+        let mut h3 = h1.clone();
+        h1.add_induced(&s, 1);
+        h3.add_induced(&s, 3);
+        assert_eq!(h1.u, h3.u);
+        assert_eq!(h1.w, h3.w);
+    }
+}
