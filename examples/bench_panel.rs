@@ -42,6 +42,10 @@ fn main() {
                 i += 1;
                 flap = args[i].parse::<f64>().unwrap().to_radians();
             }
+            "--theta" => {
+                i += 1;
+                cfg.tree_theta = args[i].parse().unwrap();
+            }
             "--bound-core" => {
                 i += 1;
                 cfg.bound_core = args[i].parse().unwrap();

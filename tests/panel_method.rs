@@ -502,3 +502,20 @@ fn high_aspect_ratio_plunge_approaches_theodorsen() {
     );
     let _ = p_low;
 }
+
+#[test]
+fn barnes_hut_far_wake_changes_loads_by_less_than_0_2_percent() {
+    // Prescribed wake (deterministic, not chaotic), 3 cycles: the tree is used at every
+    // step once the wake exceeds 2000 filaments. θ = 0.2 with the first-moment correction.
+    let (cfg, kin) = flapping_case(8.0, 5e-3, false, 0);
+    let n = 3 * cfg.steps_per_cycle + 1;
+    let (cl0, cd0) = run(cfg, kin, 8.0, n);
+    let mut tree = cfg;
+    tree.tree_theta = 0.2;
+    let (cl1, cd1) = run(tree, kin, 8.0, n);
+    let (m0, a0, d0) = cycle_stats(&cl0, &cd0, cfg.steps_per_cycle);
+    let (m1, a1, d1) = cycle_stats(&cl1, &cd1, cfg.steps_per_cycle);
+    println!("direct: CL {m0:.5} h1 {a0:.5} CD {d0:.5}; tree: CL {m1:.5} h1 {a1:.5} CD {d1:.5}");
+    assert!((m1 / m0 - 1.0).abs() < 2e-3 && (a1 / a0 - 1.0).abs() < 2e-3);
+    assert!((d1 - d0).abs() < 2e-3 * m0);
+}

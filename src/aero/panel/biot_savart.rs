@@ -135,6 +135,60 @@ impl Segments {
         }
     }
 
+    /// End points of segment `i`.
+    pub fn ends(&self, i: usize) -> ([f64; 3], [f64; 3]) {
+        (
+            [self.ax[i], self.ay[i], self.az[i]],
+            [self.bx[i], self.by[i], self.bz[i]],
+        )
+    }
+
+    /// Circulation Γ of segment `i` (m²/s).
+    pub fn circulation(&self, i: usize) -> f64 {
+        4.0 * std::f64::consts::PI * self.g[i]
+    }
+
+    /// The segments in the order `order`.
+    pub fn permuted(&self, order: &[usize]) -> Self {
+        let p = |v: &[f64]| order.iter().map(|&i| v[i]).collect::<Vec<_>>();
+        Self {
+            ax: p(&self.ax),
+            ay: p(&self.ay),
+            az: p(&self.az),
+            bx: p(&self.bx),
+            by: p(&self.by),
+            bz: p(&self.bz),
+            g: p(&self.g),
+            c2: p(&self.c2),
+        }
+    }
+
+    /// Velocity induced at `p` by the segments in the index ranges `ranges` (same formula
+    /// as the blocked kernel).
+    pub fn induced_at(&self, p: [f64; 3], ranges: &[(usize, usize)]) -> [f64; 3] {
+        let (mut u, mut v, mut w) = (0.0, 0.0, 0.0);
+        for &(s, e) in ranges {
+            for k in s..e {
+                let (r1x, r1y, r1z) = (p[0] - self.ax[k], p[1] - self.ay[k], p[2] - self.az[k]);
+                let (r2x, r2y, r2z) = (p[0] - self.bx[k], p[1] - self.by[k], p[2] - self.bz[k]);
+                let cx = r1y * r2z - r1z * r2y;
+                let cy = r1z * r2x - r1x * r2z;
+                let cz = r1x * r2y - r1y * r2x;
+                let cross2 = cx * cx + cy * cy + cz * cz;
+                let r1 = (r1x * r1x + r1y * r1y + r1z * r1z).sqrt();
+                let r2 = (r2x * r2x + r2y * r2y + r2z * r2z).sqrt();
+                let r12 = r1 * r2;
+                let dot = r1x * r2x + r1y * r2y + r1z * r2z;
+                let f = self.g[k] * (r1 + r2) * (r12 - dot)
+                    / (r12 * (cross2 + self.c2[k]) + f64::MIN_POSITIVE);
+                u += f * cx;
+                v += f * cy;
+                w += f * cz;
+            }
+        }
+        [u, v, w]
+    }
+
     /// Total circulation-weighted vector Σ Γ (b − a) (m³/s): zero for any set of closed
     /// vortex loops, whatever their strengths, so a direct check of the topology of the
     /// assembled filaments.

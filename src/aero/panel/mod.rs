@@ -5,6 +5,7 @@
 //! * [`camber`]: the mean line the lattice lies on (Clark Y or flat plate);
 //! * [`solver`]: the time stepping — no penetration, unsteady Bernoulli loads, shedding and
 //!   force-free convection of the wake;
+//! * [`tree`]: Barnes–Hut approximation of the far wake;
 //! * [`vtk`]: `.vtp` output of lattice and wake for ParaView (the paper's Fig. 5).
 //!
 //! The model reproduces PteraSoftware's unsteady ring VLM (same lattice, time step, wake
@@ -15,6 +16,7 @@ pub mod biot_savart;
 pub mod camber;
 pub mod lattice;
 pub mod solver;
+pub mod tree;
 pub mod vtk;
 
 pub use biot_savart::CoreModel;

@@ -28,6 +28,7 @@
 use super::biot_savart::{CoreModel, Field, Segments};
 use super::camber::Camber;
 use super::lattice::{edge_ends, for_each_edge, ring_legs, EdgeKind, Grid};
+use super::tree::SegmentTree;
 use crate::aero::{BodyMotion, Coefficients, Loads};
 use crate::kinematics::{Side, WingKinematics, WingPose};
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -70,6 +71,8 @@ pub struct PanelConfig {
     /// those data, not read from PteraSoftware's code. The trailing-edge filament takes the wake's initial core
     /// instead (it coincides with the first wake row's front leg).
     pub bound_core: f64,
+    /// Barnes–Hut opening parameter θ for the wake's induced velocities (0 = direct sums).
+    pub tree_theta: f64,
     /// Threads for the Biot–Savart sums (1 = no thread spawned).
     pub threads: usize,
     /// Solve symmetric flight with a mirror image of the right wing.
@@ -97,6 +100,7 @@ impl PanelConfig {
                 squire: 1e-4,
             },
             bound_core: 1.2e-3,
+            tree_theta: 0.0,
             threads: 1,
             mirror: true,
         }
@@ -544,7 +548,12 @@ impl PanelSolver {
         }
         let threads = self.cfg.threads;
         let wake_seg = self.wake_segments();
-        field.add_induced(&wake_seg, threads);
+        // The tree pays off once the wake holds many filaments.
+        if self.cfg.tree_theta > 0.0 && wake_seg.len() > 2000 {
+            SegmentTree::new(&wake_seg).add_induced(&mut field, self.cfg.tree_theta, threads);
+        } else {
+            field.add_induced(&wake_seg, threads);
+        }
 
         // No-penetration system over all stored wings' panels.
         let nw = self.wings.len();

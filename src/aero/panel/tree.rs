@@ -1,0 +1,227 @@
+//! Barnes–Hut approximation of the Biot–Savart sum over many filaments (the far wake).
+//!
+//! The filaments are sorted into a binary tree of boxes (split at the median of the
+//! longest side). Seen from a point farther than `R / θ` from a box's centre (R the box's
+//! radius about its centre), the box acts as one vortex particle of strength
+//! `α = Σ Γ_i (b_i − a_i)` at its centre, inducing `α × r / (4π |r|³)`, corrected by the
+//! next term of the multipole expansion (the first moments of the filaments about the
+//! centre): the error of a far box is then of relative order θ². Closer boxes are opened;
+//! leaves are summed exactly. The accuracy parameter is checked against the direct sum on
+//! the solver's loads (`tests/panel_method.rs`).
+
+use super::biot_savart::{Field, Segments};
+
+/// Filaments per leaf.
+const LEAF: usize = 16;
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    center: [f64; 3],
+    radius: f64,
+    alpha: [f64; 3],
+    /// First moment M_jk = Σ Γ_i l_ij (m_i − c)_k (l the filament vector, m its midpoint).
+    moment: [[f64; 3]; 3],
+    start: usize,
+    end: usize,
+    /// Index of the first child (the second is `child + 1`), 0 for a leaf.
+    child: usize,
+}
+
+/// A tree over a set of filaments.
+#[derive(Clone, Debug)]
+pub struct SegmentTree {
+    seg: Segments,
+    nodes: Vec<Node>,
+}
+
+impl SegmentTree {
+    /// Build the tree over `seg` (copied and reordered).
+    pub fn new(seg: &Segments) -> Self {
+        let n = seg.len();
+        let mid: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                let (a, b) = seg.ends(i);
+                [
+                    0.5 * (a[0] + b[0]),
+                    0.5 * (a[1] + b[1]),
+                    0.5 * (a[2] + b[2]),
+                ]
+            })
+            .collect();
+        let mut order: Vec<usize> = (0..n).collect();
+        let mut nodes = vec![];
+        if n > 0 {
+            nodes.push(Node {
+                center: [0.0; 3],
+                radius: 0.0,
+                alpha: [0.0; 3],
+                moment: [[0.0; 3]; 3],
+                start: 0,
+                end: n,
+                child: 0,
+            });
+            let mut k = 0;
+            while k < nodes.len() {
+                let (s, e) = (nodes[k].start, nodes[k].end);
+                if e - s > LEAF {
+                    let idx = &mut order[s..e];
+                    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+                    for &i in idx.iter() {
+                        for d in 0..3 {
+                            lo[d] = lo[d].min(mid[i][d]);
+                            hi[d] = hi[d].max(mid[i][d]);
+                        }
+                    }
+                    let axis = (0..3)
+                        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+                        .unwrap();
+                    let m = idx.len() / 2;
+                    idx.select_nth_unstable_by(m, |&a, &b| mid[a][axis].total_cmp(&mid[b][axis]));
+                    let c = nodes.len();
+                    nodes[k].child = c;
+                    for (s2, e2) in [(s, s + m), (s + m, e)] {
+                        nodes.push(Node {
+                            center: [0.0; 3],
+                            radius: 0.0,
+                            alpha: [0.0; 3],
+                            moment: [[0.0; 3]; 3],
+                            start: s2,
+                            end: e2,
+                            child: 0,
+                        });
+                    }
+                }
+                k += 1;
+            }
+        }
+        let seg = seg.permuted(&order);
+        // Moments: centre of the midpoints, radius enclosing every end point, α.
+        for node in nodes.iter_mut() {
+            let mut c = [0.0; 3];
+            let mut alpha = [0.0; 3];
+            for i in node.start..node.end {
+                let (a, b) = seg.ends(i);
+                let g = seg.circulation(i);
+                for d in 0..3 {
+                    c[d] += 0.5 * (a[d] + b[d]);
+                    alpha[d] += g * (b[d] - a[d]);
+                }
+            }
+            let cnt = (node.end - node.start) as f64;
+            c.iter_mut().for_each(|x| *x /= cnt);
+            let mut r: f64 = 0.0;
+            for i in node.start..node.end {
+                let (a, b) = seg.ends(i);
+                for p in [a, b] {
+                    let d2 = (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2);
+                    r = r.max(d2.sqrt());
+                }
+            }
+            let mut m = [[0.0; 3]; 3];
+            for i in node.start..node.end {
+                let (a, b) = seg.ends(i);
+                let g = seg.circulation(i);
+                for j in 0..3 {
+                    for k in 0..3 {
+                        m[j][k] += g * (b[j] - a[j]) * (0.5 * (a[k] + b[k]) - c[k]);
+                    }
+                }
+            }
+            node.center = c;
+            node.radius = r;
+            node.alpha = alpha;
+            node.moment = m;
+        }
+        Self { seg, nodes }
+    }
+
+    /// Add the velocity induced at every point of `field`, opening boxes nearer than
+    /// `radius / theta`, on `threads` threads.
+    pub fn add_induced(&self, field: &mut Field, theta: f64, threads: usize) {
+        let n = field.len();
+        if n == 0 || self.nodes.is_empty() {
+            return;
+        }
+        let threads = threads.max(1).min(n.div_ceil(64));
+        let chunk = n.div_ceil(threads);
+        let inv_theta2 = 1.0 / (theta * theta);
+        let work =
+            |x: &[f64], y: &[f64], z: &[f64], u: &mut [f64], v: &mut [f64], w: &mut [f64]| {
+                let mut stack = Vec::with_capacity(64);
+                let mut leaves: Vec<(usize, usize)> = Vec::with_capacity(64);
+                for k in 0..x.len() {
+                    let p = [x[k], y[k], z[k]];
+                    let mut vel = [0.0; 3];
+                    stack.clear();
+                    leaves.clear();
+                    stack.push(0usize);
+                    while let Some(i) = stack.pop() {
+                        let nd = &self.nodes[i];
+                        let r = [
+                            p[0] - nd.center[0],
+                            p[1] - nd.center[1],
+                            p[2] - nd.center[2],
+                        ];
+                        let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                        if d2 > nd.radius * nd.radius * inv_theta2 {
+                            // v = [α × r − t + 3 (q × r) / ρ²] / (4π ρ³), q = M r,
+                            // t_n = ε_njm M_jm: the kernel expanded to first order in the
+                            // filaments' offsets from the centre.
+                            let f = 1.0 / (4.0 * std::f64::consts::PI * d2 * d2.sqrt());
+                            let (a, m) = (nd.alpha, &nd.moment);
+                            let q = [
+                                m[0][0] * r[0] + m[0][1] * r[1] + m[0][2] * r[2],
+                                m[1][0] * r[0] + m[1][1] * r[1] + m[1][2] * r[2],
+                                m[2][0] * r[0] + m[2][1] * r[1] + m[2][2] * r[2],
+                            ];
+                            let t = [m[1][2] - m[2][1], m[2][0] - m[0][2], m[0][1] - m[1][0]];
+                            let h = 3.0 / d2;
+                            vel[0] += f
+                                * (a[1] * r[2] - a[2] * r[1] - t[0]
+                                    + h * (q[1] * r[2] - q[2] * r[1]));
+                            vel[1] += f
+                                * (a[2] * r[0] - a[0] * r[2] - t[1]
+                                    + h * (q[2] * r[0] - q[0] * r[2]));
+                            vel[2] += f
+                                * (a[0] * r[1] - a[1] * r[0] - t[2]
+                                    + h * (q[0] * r[1] - q[1] * r[0]));
+                        } else if nd.child == 0 {
+                            leaves.push((nd.start, nd.end));
+                        } else {
+                            stack.push(nd.child);
+                            stack.push(nd.child + 1);
+                        }
+                    }
+                    let d = self.seg.induced_at(p, &leaves);
+                    u[k] += vel[0] + d[0];
+                    v[k] += vel[1] + d[1];
+                    w[k] += vel[2] + d[2];
+                }
+            };
+        if threads == 1 {
+            work(
+                &field.x,
+                &field.y,
+                &field.z,
+                &mut field.u,
+                &mut field.v,
+                &mut field.w,
+            );
+            return;
+        }
+        std::thread::scope(|s| {
+            let it = field
+                .x
+                .chunks(chunk)
+                .zip(field.y.chunks(chunk))
+                .zip(field.z.chunks(chunk))
+                .zip(field.u.chunks_mut(chunk))
+                .zip(field.v.chunks_mut(chunk))
+                .zip(field.w.chunks_mut(chunk));
+            for (((((x, y), z), u), v), w) in it {
+                let work = &work;
+                s.spawn(move || work(x, y, z, u, v, w));
+            }
+        });
+    }
+}
