@@ -2,7 +2,11 @@
 //! reference case (paper's wing, 4 × 12 panels, 80 steps per cycle, 3 cycles, 8 m/s).
 //!
 //! usage: cargo run --release --example bench_panel -- [V] [--prescribed] [--threads N]
-//!        [--cycles N] [--wake-cycles N] [--csv out.csv]
+//!        [--cycles N] [--wake-cycles N] [--theta θ] [--full] [--flap deg] [--core m]
+//!        [--bound-core m] [--csv out.csv]; GAP=<m> sets the root gap (default 1 mm).
+//!
+//! PteraSoftware 5.1.0 takes 120 s for this case (4 × 12, 80 steps/cycle, 3 cycles, free
+//! wake, 8 m/s) on a quiet machine of this class (`shared/reference/README.md`).
 
 use animalopter::aero::panel::{PanelConfig, PanelSolver};
 use animalopter::aero::BodyMotion;
@@ -84,7 +88,7 @@ fn main() {
         let now = Instant::now();
         let ws = (now - last).as_secs_f64();
         last = now;
-        if k % cfg.steps_per_cycle == 0 || k + 1 == n {
+        if k % (cfg.steps_per_cycle / 4).max(1) == 0 || k + 1 == n {
             report.push((k, s.wake_rows(), ws));
         }
         if let Some(f) = out.as_mut() {
@@ -112,8 +116,9 @@ fn main() {
         if cfg.free_wake { "free" } else { "prescribed" },
         cfg.threads
     );
-    println!("step  wake_rows  cost_of_step_s");
+    println!("step  wake_rows  wake_filaments  cost_of_step_s");
     for (k, rows, ws) in report {
-        println!("{k:5} {rows:10} {ws:14.6}");
+        let filaments = 2 * ((rows + 1) * cfg.spanwise + rows * (cfg.spanwise + 1));
+        println!("{k:5} {rows:10} {filaments:15} {ws:14.6}");
     }
 }

@@ -163,32 +163,6 @@ impl Segments {
         }
     }
 
-    /// Velocity induced at `p` by the segments in the index ranges `ranges` (same formula
-    /// as the blocked kernel).
-    pub fn induced_at(&self, p: [f64; 3], ranges: &[(usize, usize)]) -> [f64; 3] {
-        let (mut u, mut v, mut w) = (0.0, 0.0, 0.0);
-        for &(s, e) in ranges {
-            for k in s..e {
-                let (r1x, r1y, r1z) = (p[0] - self.ax[k], p[1] - self.ay[k], p[2] - self.az[k]);
-                let (r2x, r2y, r2z) = (p[0] - self.bx[k], p[1] - self.by[k], p[2] - self.bz[k]);
-                let cx = r1y * r2z - r1z * r2y;
-                let cy = r1z * r2x - r1x * r2z;
-                let cz = r1x * r2y - r1y * r2x;
-                let cross2 = cx * cx + cy * cy + cz * cz;
-                let r1 = (r1x * r1x + r1y * r1y + r1z * r1z).sqrt();
-                let r2 = (r2x * r2x + r2y * r2y + r2z * r2z).sqrt();
-                let r12 = r1 * r2;
-                let dot = r1x * r2x + r1y * r2y + r1z * r2z;
-                let f = self.g[k] * (r1 + r2) * (r12 - dot)
-                    / (r12 * (cross2 + self.c2[k]) + f64::MIN_POSITIVE);
-                u += f * cx;
-                v += f * cy;
-                w += f * cz;
-            }
-        }
-        [u, v, w]
-    }
-
     /// Total circulation-weighted vector Σ Γ (b − a) (m³/s): zero for any set of closed
     /// vortex loops, whatever their strengths, so a direct check of the topology of the
     /// assembled filaments.
@@ -315,13 +289,30 @@ fn induce(
     let mut start = 0;
     while start < n {
         let end = (start + BLOCK).min(n);
-        let (x, y, z) = (&x[start..end], &y[start..end], &z[start..end]);
-        let m = x.len();
-        let (y, z) = (&y[..m], &z[..m]);
-        let u = &mut u[start..end][..m];
-        let v = &mut v[start..end][..m];
-        let w = &mut w[start..end][..m];
-        for e in 0..seg.len() {
+        let r = start..end;
+        induce_block(
+            seg,
+            &[(0, seg.len())],
+            (&x[r.clone()], &y[r.clone()], &z[r.clone()]),
+            (&mut u[r.clone()], &mut v[r.clone()], &mut w[r]),
+        );
+        start = end;
+    }
+}
+
+/// Kernel on one block of points (a few hundred at most, so they stay in L1) and the
+/// segments in the index ranges `ranges`.
+pub(crate) fn induce_block(
+    seg: &Segments,
+    ranges: &[(usize, usize)],
+    (x, y, z): (&[f64], &[f64], &[f64]),
+    (u, v, w): (&mut [f64], &mut [f64], &mut [f64]),
+) {
+    let m = x.len();
+    let (y, z) = (&y[..m], &z[..m]);
+    let (u, v, w) = (&mut u[..m], &mut v[..m], &mut w[..m]);
+    for &(s, e) in ranges {
+        for e in s..e {
             let (ax, ay, az) = (seg.ax[e], seg.ay[e], seg.az[e]);
             let (bx, by, bz) = (seg.bx[e], seg.by[e], seg.bz[e]);
             let (g, c2) = (seg.g[e], seg.c2[e]);
@@ -344,7 +335,6 @@ fn induce(
                 w[k] += f * cz;
             }
         }
-        start = end;
     }
 }
 

@@ -9,10 +9,13 @@
 //! leaves are summed exactly. The accuracy parameter is checked against the direct sum on
 //! the solver's loads (`tests/panel_method.rs`).
 
-use super::biot_savart::{Field, Segments};
+use super::biot_savart::{induce_block, Field, Segments};
 
 /// Filaments per leaf.
 const LEAF: usize = 16;
+
+/// Target points per block.
+const TARGETS: usize = 32;
 
 #[derive(Clone, Copy, Debug)]
 struct Node {
@@ -135,67 +138,33 @@ impl SegmentTree {
         Self { seg, nodes }
     }
 
-    /// Add the velocity induced at every point of `field`, opening boxes nearer than
-    /// `radius / theta`, on `threads` threads.
+    /// Add the velocity induced at every point of `field` on `threads` threads. Points are
+    /// taken in blocks of consecutive indices (the solver's points are spatially ordered);
+    /// a box is used as a multipole for a whole block when the block's nearest point is
+    /// farther than `radius / theta` from the box centre.
     pub fn add_induced(&self, field: &mut Field, theta: f64, threads: usize) {
         let n = field.len();
         if n == 0 || self.nodes.is_empty() {
             return;
         }
-        let threads = threads.max(1).min(n.div_ceil(64));
-        let chunk = n.div_ceil(threads);
-        let inv_theta2 = 1.0 / (theta * theta);
+        let threads = threads.max(1).min(n.div_ceil(TARGETS));
+        // Chunks are whole numbers of blocks.
+        let chunk = n.div_ceil(threads).div_ceil(TARGETS) * TARGETS;
         let work =
             |x: &[f64], y: &[f64], z: &[f64], u: &mut [f64], v: &mut [f64], w: &mut [f64]| {
                 let mut stack = Vec::with_capacity(64);
-                let mut leaves: Vec<(usize, usize)> = Vec::with_capacity(64);
-                for k in 0..x.len() {
-                    let p = [x[k], y[k], z[k]];
-                    let mut vel = [0.0; 3];
-                    stack.clear();
-                    leaves.clear();
-                    stack.push(0usize);
-                    while let Some(i) = stack.pop() {
-                        let nd = &self.nodes[i];
-                        let r = [
-                            p[0] - nd.center[0],
-                            p[1] - nd.center[1],
-                            p[2] - nd.center[2],
-                        ];
-                        let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-                        if d2 > nd.radius * nd.radius * inv_theta2 {
-                            // v = [α × r − t + 3 (q × r) / ρ²] / (4π ρ³), q = M r,
-                            // t_n = ε_njm M_jm: the kernel expanded to first order in the
-                            // filaments' offsets from the centre.
-                            let f = 1.0 / (4.0 * std::f64::consts::PI * d2 * d2.sqrt());
-                            let (a, m) = (nd.alpha, &nd.moment);
-                            let q = [
-                                m[0][0] * r[0] + m[0][1] * r[1] + m[0][2] * r[2],
-                                m[1][0] * r[0] + m[1][1] * r[1] + m[1][2] * r[2],
-                                m[2][0] * r[0] + m[2][1] * r[1] + m[2][2] * r[2],
-                            ];
-                            let t = [m[1][2] - m[2][1], m[2][0] - m[0][2], m[0][1] - m[1][0]];
-                            let h = 3.0 / d2;
-                            vel[0] += f
-                                * (a[1] * r[2] - a[2] * r[1] - t[0]
-                                    + h * (q[1] * r[2] - q[2] * r[1]));
-                            vel[1] += f
-                                * (a[2] * r[0] - a[0] * r[2] - t[1]
-                                    + h * (q[2] * r[0] - q[0] * r[2]));
-                            vel[2] += f
-                                * (a[0] * r[1] - a[1] * r[0] - t[2]
-                                    + h * (q[0] * r[1] - q[1] * r[0]));
-                        } else if nd.child == 0 {
-                            leaves.push((nd.start, nd.end));
-                        } else {
-                            stack.push(nd.child);
-                            stack.push(nd.child + 1);
-                        }
-                    }
-                    let d = self.seg.induced_at(p, &leaves);
-                    u[k] += vel[0] + d[0];
-                    v[k] += vel[1] + d[1];
-                    w[k] += vel[2] + d[2];
+                let mut near: Vec<(usize, usize)> = Vec::with_capacity(256);
+                let mut s = 0;
+                while s < x.len() {
+                    let e = (s + TARGETS).min(x.len());
+                    self.block(
+                        theta,
+                        &mut stack,
+                        &mut near,
+                        (&x[s..e], &y[s..e], &z[s..e]),
+                        (&mut u[s..e], &mut v[s..e], &mut w[s..e]),
+                    );
+                    s = e;
                 }
             };
         if threads == 1 {
@@ -223,5 +192,72 @@ impl SegmentTree {
                 s.spawn(move || work(x, y, z, u, v, w));
             }
         });
+    }
+
+    /// One block of target points.
+    fn block(
+        &self,
+        theta: f64,
+        stack: &mut Vec<usize>,
+        near: &mut Vec<(usize, usize)>,
+        (x, y, z): (&[f64], &[f64], &[f64]),
+        (u, v, w): (&mut [f64], &mut [f64], &mut [f64]),
+    ) {
+        let m = x.len();
+        let cnt = m as f64;
+        let cb = [
+            x.iter().sum::<f64>() / cnt,
+            y.iter().sum::<f64>() / cnt,
+            z.iter().sum::<f64>() / cnt,
+        ];
+        let rb = (0..m)
+            .map(|k| {
+                ((x[k] - cb[0]).powi(2) + (y[k] - cb[1]).powi(2) + (z[k] - cb[2]).powi(2)).sqrt()
+            })
+            .fold(0.0, f64::max);
+        stack.clear();
+        near.clear();
+        stack.push(0);
+        while let Some(i) = stack.pop() {
+            let nd = &self.nodes[i];
+            let d = ((cb[0] - nd.center[0]).powi(2)
+                + (cb[1] - nd.center[1]).powi(2)
+                + (cb[2] - nd.center[2]).powi(2))
+            .sqrt();
+            if (d - rb) * theta > nd.radius {
+                // v = [α × r − t + 3 (q × r) / ρ²] / (4π ρ³), q = M r, t_n = ε_njm M_jm:
+                // the kernel expanded to first order in the filaments' offsets.
+                let (a, mm) = (nd.alpha, &nd.moment);
+                let t = [
+                    mm[1][2] - mm[2][1],
+                    mm[2][0] - mm[0][2],
+                    mm[0][1] - mm[1][0],
+                ];
+                let c = nd.center;
+                for k in 0..m {
+                    let r = [x[k] - c[0], y[k] - c[1], z[k] - c[2]];
+                    let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                    let f = 1.0 / (4.0 * std::f64::consts::PI * d2 * d2.sqrt());
+                    let q = [
+                        mm[0][0] * r[0] + mm[0][1] * r[1] + mm[0][2] * r[2],
+                        mm[1][0] * r[0] + mm[1][1] * r[1] + mm[1][2] * r[2],
+                        mm[2][0] * r[0] + mm[2][1] * r[1] + mm[2][2] * r[2],
+                    ];
+                    let h = 3.0 / d2;
+                    u[k] +=
+                        f * (a[1] * r[2] - a[2] * r[1] - t[0] + h * (q[1] * r[2] - q[2] * r[1]));
+                    v[k] +=
+                        f * (a[2] * r[0] - a[0] * r[2] - t[1] + h * (q[2] * r[0] - q[0] * r[2]));
+                    w[k] +=
+                        f * (a[0] * r[1] - a[1] * r[0] - t[2] + h * (q[0] * r[1] - q[1] * r[0]));
+                }
+            } else if nd.child == 0 {
+                near.push((nd.start, nd.end));
+            } else {
+                stack.push(nd.child);
+                stack.push(nd.child + 1);
+            }
+        }
+        induce_block(&self.seg, near, (x, y, z), (u, v, w));
     }
 }
