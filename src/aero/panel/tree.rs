@@ -261,3 +261,62 @@ impl SegmentTree {
         induce_block(&self.seg, near, (x, y, z), (u, v, w));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tree_matches_direct_sum_and_converges_with_theta() {
+        // A wavy sheet of 40 × 60 short filaments (a wake), points on and off it.
+        let mut seg = Segments::new();
+        let p = |i: usize, j: usize| {
+            let (x, y) = (-0.01 * i as f64, 0.01 * j as f64);
+            [x, y, 0.01 * (7.0 * x).sin() * (3.0 * y).cos()]
+        };
+        for i in 0..40 {
+            for j in 0..60 {
+                let g = ((i * 13 + j * 7) as f64).sin();
+                seg.push(p(i, j), p(i, j + 1), g, 1e-6);
+                seg.push(p(i, j), p(i + 1, j), -0.7 * g, 1e-6);
+            }
+        }
+        let mut field = Field::default();
+        for k in 0..300 {
+            let t = k as f64 * 0.37;
+            field.push([
+                -0.2 * (1.0 + t.sin()),
+                0.3 * (1.0 + (1.3 * t).cos()),
+                0.05 * (2.1 * t).sin(),
+            ]);
+        }
+        let mut direct = field.clone();
+        direct.add_induced(&seg, 1);
+        let norm = direct
+            .u
+            .iter()
+            .chain(&direct.v)
+            .chain(&direct.w)
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt();
+        let mut errs = vec![];
+        for theta in [0.5, 0.3, 0.15] {
+            let mut f = field.clone();
+            SegmentTree::new(&seg).add_induced(&mut f, theta, 2);
+            let e = (0..f.len())
+                .map(|i| {
+                    (f.u[i] - direct.u[i]).powi(2)
+                        + (f.v[i] - direct.v[i]).powi(2)
+                        + (f.w[i] - direct.w[i]).powi(2)
+                })
+                .sum::<f64>()
+                .sqrt()
+                / norm;
+            errs.push(e);
+        }
+        println!("relative errors {errs:?}");
+        assert!(errs[2] < 1e-3, "{errs:?}");
+        assert!(errs[2] < errs[1] && errs[1] < errs[0]);
+    }
+}
