@@ -226,7 +226,11 @@ fn flapping_prescribed_wake_matches_ptera_5mm_root_gap() {
 // edge and flapped about the body x axis, swing through the plane of symmetry near the
 // trailing edge at the bottom of the stroke (root TE at y = 1 mm − 4.7 mm), so the two
 // wings' root filaments pass within micrometres of each other. Our loads there differ
-// from PteraSoftware's (see the report); these tests document the gap.
+// from PteraSoftware's, whose histories show no sign of the encounter: with the prescribed
+// wake, 8 m/s, mean CL +2.5 %, first harmonic +1.8 %, mean CD 0.066 against 0.048; at
+// 16 m/s +2.3 %, +9 %, 0.079 against 0.063; the free wake is chaotic there (whole wake:
+// +0.4 %, −0.8 %, 0.054 against 0.050; one cycle of wake: −10 %, +1.5 %, 0.076 against
+// 0.048). These tests document the open discrepancy; run them with `--ignored`.
 #[test]
 #[ignore = "open discrepancy: root interpenetration at 1 mm gap (see module comment)"]
 fn flapping_prescribed_wake_matches_ptera_1mm_root_gap() {
