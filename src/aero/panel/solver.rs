@@ -760,6 +760,17 @@ impl PanelSolver {
         }
     }
 
+    /// Step until the solver's time reaches `t_end` (s) with the body moving as `body`;
+    /// returns the loads of the last step taken (`None` if no step was due). For a
+    /// co-simulation master whose communication step is not a multiple of Δt.
+    pub fn advance_to(&mut self, t_end: f64, body: &BodyMotion) -> Option<StepLoads> {
+        let mut last = None;
+        while self.time <= t_end + 1e-9 * self.dt {
+            last = Some(self.step(body));
+        }
+        last
+    }
+
     /// Forces (N, body axes) on the panels of one wing, index `r · spanwise + j` (chordwise
     /// row r from the leading edge, spanwise column j from the root), at the last step.
     pub fn panel_forces(&self, side: Side) -> Vec<V3> {
@@ -859,5 +870,30 @@ impl PanelSolver {
             push(&self.wings[0].mirrored());
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn advance_to_takes_every_due_step_once() {
+        let cfg = PanelConfig {
+            chordwise: 1,
+            spanwise: 2,
+            steps_per_cycle: 10,
+            ..PanelConfig::reference()
+        };
+        let kin = WingKinematics::paper();
+        let body = BodyMotion::wind_tunnel(8.0, 0.0);
+        let mut s = PanelSolver::new(cfg, kin, 0.0);
+        let dt = s.dt();
+        // Steps at 0, dt, 2dt, 3dt are due by 3.5 dt.
+        let l = s.advance_to(3.5 * dt, &body).unwrap();
+        assert!((l.time - 3.0 * dt).abs() < 1e-12);
+        assert!((s.time() - 4.0 * dt).abs() < 1e-12);
+        assert_eq!(s.wake_rows(), 4);
+        assert!(s.advance_to(3.9 * dt, &body).is_none());
     }
 }
