@@ -7,6 +7,7 @@
 //! Both report [`Loads`] per wing about O in body axes, so the flight dynamics, the wind-tunnel
 //! mode and the comparisons treat them alike.
 
+pub mod panel;
 pub mod polar;
 pub mod strip;
 pub mod wagner;
