@@ -30,7 +30,7 @@ fn residual(
         ..p.wing
     };
     let wt = WindTunnel {
-        theory: StripTheory::new(StripParams::new(&kin, clark.clone()), kin.span).unwrap(),
+        theory: StripTheory::new(StripParams::new(&kin, clark.clone())).unwrap(),
         kin,
         v0,
         alpha0: alpha,

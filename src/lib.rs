@@ -14,4 +14,6 @@
 pub mod aero;
 pub mod control;
 pub mod dynamics;
+pub mod flight;
 pub mod kinematics;
+pub mod trim;

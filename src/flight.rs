@@ -1,0 +1,774 @@
+//! The free-flying plant: rigid-body dynamics ([`crate::dynamics`]) driven by the wing
+//! aerodynamics ([`crate::aero::strip`]), the tails and the body drag, integrated on a fixed
+//! internal grid. This is the physics the `Animalopter` FMU wraps; it knows nothing of FFI.
+//!
+//! # Time grid
+//! The internal step is `h0 = T / N`, `N = ceil(1 / step_fraction)` with `T` the flapping period,
+//! so the steps divide the period and every cycle boundary is a grid point. [`FlightSim::advance`]
+//! steps from grid point to grid point with classic RK4; a communication point that falls
+//! between grid points is reached by a shortened step and the next call first completes the
+//! interrupted grid interval. Time is kept as (grid index, offset past it), so it never drifts.
+//! A communication point within 1e-9·h0 of a grid point snaps onto it: communication steps that
+//! are multiples of h0 (1 ms, 10 ms with h0 = 0.5 ms) then see the *same* internal steps and give
+//! bit-identical states; other step sizes agree to the integrator's tolerance.
+//!
+//! # Apparent mass (algebraic loop)
+//! The strip theory's apparent-mass loads depend on the body's accelerations, which the loads
+//! determine. The loads are exactly affine in the six accelerations (they enter only the
+//! mid-chord upwash rate and the section pitch acceleration; whether a strip is stalled does not
+//! depend on them), so at every evaluation the 6×6 added-mass matrix `A` is obtained by
+//! evaluating the strip theory at the six unit accelerations, and `(M + A)(v̇, ω̇) = (F', M')` is
+//! solved exactly ([`crate::dynamics::eom::accelerations_with_added_mass`]). Lagging the
+//! accelerations instead would be cheaper but is unstable in roll: the air's apparent roll
+//! inertia of the two wings (2 ∫ρπc²/4 y² dy ≈ 3.3e-5 kg·m²) exceeds the vehicle's own
+//! (≈ 2.7e-5 kg·m²), a loop gain above one. The last accelerations are kept in the state only for
+//! the outputs (inertial power); the dynamics does not depend on them.
+//!
+//! # Tail downwash and cycle means
+//! The tail sees the downwash of the wings' mean lift: `CL_mean` of the last complete cycle.
+//! `CL_mean`, `CD_mean` (and `Cm_mean`) are trapezoidal integrals of the instantaneous wing
+//! coefficients over the internal steps of a cycle, divided by T. At construction the lag states
+//! are run to periodicity with the body frozen at the initial motion (`warm_cycles` cycles) so
+//! that the cycle means exist from t = 0 and the start carries no circulation transient.
+//!
+//! # Outputs
+//! `Fx … Mz` are the total aerodynamic load about O in body axes: both wings (including their
+//! apparent mass at the current accelerations), both tails and the body drag; no gravity, no
+//! inertial loads. `CL`, `CD`, `Cm` are the wings' alone (`interface.md`). `power` is the
+//! wings' aerodynamic power plus the actuators' power against the wings' inertia and weight.
+
+use crate::aero::polar::SectionModel;
+use crate::aero::strip::{BodyAcceleration, StripParams, StripTheory};
+use crate::aero::{BodyMotion, Coefficients, Loads};
+use crate::dynamics::eom::{
+    accelerations_with_added_mass, gravity_body, wing_inertial_power, Wrench,
+};
+use crate::dynamics::state::{dcm, quaternion_rate};
+use crate::dynamics::{RigidBodyState, SystemMass, VehicleParams};
+use crate::kinematics::WingKinematics;
+use nalgebra::{Matrix6, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Which wing aerodynamics drives the plant (`aeroModel`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AeroModel {
+    /// Modified unsteady strip theory ([`crate::aero::strip`]).
+    Strip,
+    /// Unsteady panel method (not yet merged into this crate).
+    Panel,
+}
+
+/// Strip-theory settings that are plant parameters (the rest of [`StripParams`] follows from
+/// the vehicle: density, section, aspect ratio).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StripSettings {
+    /// Strips per wing (`strip.count`).
+    pub count: usize,
+    /// false: inviscid (`aero.viscous`).
+    pub viscous: bool,
+}
+
+impl Default for StripSettings {
+    fn default() -> Self {
+        Self {
+            count: 20,
+            viscous: true,
+        }
+    }
+}
+
+/// Initial condition of the body (`V0`, `alpha0`, `theta0`, `altitude0`); in the wind tunnel
+/// `V0` is the stream speed and `alpha0` the body's incidence.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InitialCondition {
+    /// Airspeed (m/s).
+    pub speed: f64,
+    /// Angle of attack (rad).
+    pub alpha: f64,
+    /// Pitch angle (rad).
+    pub theta: f64,
+    /// Altitude (m).
+    pub altitude: f64,
+    /// Pitch rate Q (rad/s) (`q0`; the periodic trim's is the pitch ripple's value at t = 0).
+    #[serde(default)]
+    pub pitch_rate: f64,
+}
+
+/// Everything that defines a plant run (all parameters of the FMU). SI units, rad.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlightConfig {
+    /// Vehicle (wing geometry and kinematics, masses, tails, air).
+    pub vehicle: VehicleParams,
+    /// Strip-theory settings.
+    pub strip: StripSettings,
+    /// Wing aerodynamics.
+    pub aero_model: AeroModel,
+    /// true: body held fixed in the stream, only the lag states integrate.
+    pub wind_tunnel: bool,
+    /// Initial body state.
+    pub initial: InitialCondition,
+    /// Initial controls (γ0, δ_H) (rad).
+    pub controls: [f64; 2],
+    /// Upper bound of the internal RK4 step as a fraction of the flapping period.
+    pub step_fraction: f64,
+    /// Cycles the lag states are run with the body frozen at the initial motion before t = 0.
+    pub warm_cycles: usize,
+    /// Airspeed below which free flight is declared divergent (m/s).
+    pub min_speed: f64,
+}
+
+impl FlightConfig {
+    /// Default vehicle at the committed trim start values ([`crate::trim::DEFAULT_TRIM`]).
+    pub fn trimmed_default() -> Self {
+        let t = crate::trim::DEFAULT_TRIM;
+        Self {
+            vehicle: VehicleParams::default(),
+            strip: StripSettings::default(),
+            aero_model: AeroModel::Strip,
+            wind_tunnel: false,
+            initial: InitialCondition {
+                speed: t.initial_speed,
+                alpha: t.alpha,
+                theta: t.theta,
+                altitude: 10.0,
+                pitch_rate: t.pitch_rate,
+            },
+            controls: [t.feather_amplitude, t.tail_deflection],
+            step_fraction: 1.0 / 200.0,
+            warm_cycles: 6,
+            min_speed: 1.0,
+        }
+    }
+}
+
+/// Running integrals for the cycle means.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CycleMeans {
+    /// ∫CL dt, ∫CD dt, ∫Cm dt since the start of the current cycle (s).
+    pub integral: [f64; 3],
+    /// Wing CL, CD, Cm at the current time (the left end of the next trapezoid).
+    pub current: [f64; 3],
+    /// Means over the last complete cycle: CL, CD, Cm.
+    pub last: [f64; 3],
+}
+
+/// The complete dynamic state: restoring it (clone or serde) continues bit-identically.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlightState {
+    /// Body state.
+    pub body: RigidBodyState<f64>,
+    /// Strip-theory lag states ([`StripTheory::n_states`] layout).
+    pub lag: Vec<f64>,
+    /// Index of the last internal grid point passed; t = step·h0 + offset.
+    pub step: u64,
+    /// Time past that grid point (s), in [0, h0).
+    pub offset: f64,
+    /// Controls (γ0, δ_H) (rad).
+    pub controls: [f64; 2],
+    /// Cycle-mean accumulators.
+    pub means: CycleMeans,
+    /// Body accelerations (u̇, v̇, ẇ, Ṗ, Q̇, Ṙ) at the current state (outputs only).
+    pub acceleration: [f64; 6],
+}
+
+/// Why free flight stopped; the state stays at the last good value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FlightError {
+    /// A state component became NaN or infinite.
+    NonFinite {
+        /// Time of the failed step (s).
+        time: f64,
+    },
+    /// Airspeed fell below the minimum.
+    Stall {
+        /// Time (s).
+        time: f64,
+        /// Airspeed (m/s).
+        speed: f64,
+    },
+    /// The vehicle hit the ground.
+    GroundImpact {
+        /// Time (s).
+        time: f64,
+    },
+    /// `advance` called with a non-positive or non-finite step.
+    BadStep(f64),
+}
+
+impl std::fmt::Display for FlightError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NonFinite { time } => write!(f, "non-finite state at t = {time} s"),
+            Self::Stall { time, speed } => write!(
+                f,
+                "airspeed {speed:.3} m/s below the minimum at t = {time} s: the vehicle departed"
+            ),
+            Self::GroundImpact { time } => {
+                write!(f, "ground impact (altitude < 0) at t = {time} s")
+            }
+            Self::BadStep(h) => {
+                write!(f, "communication step must be positive and finite, got {h}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for FlightError {}
+
+/// The plant outputs of `interface.md` (SI, rad).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[allow(missing_docs, non_snake_case)]
+pub struct Outputs {
+    pub time: f64,
+    pub V: f64,
+    pub alpha: f64,
+    pub beta: f64,
+    pub u: f64,
+    pub v: f64,
+    pub w: f64,
+    pub p: f64,
+    pub q: f64,
+    pub r: f64,
+    pub phi: f64,
+    pub theta: f64,
+    pub psi: f64,
+    pub x: f64,
+    pub y: f64,
+    pub altitude: f64,
+    pub flapAngle: f64,
+    pub featherAngle: f64,
+    pub CL: f64,
+    pub CD: f64,
+    pub Cm: f64,
+    pub CL_mean: f64,
+    pub CD_mean: f64,
+    pub Fx: f64,
+    pub Fy: f64,
+    pub Fz: f64,
+    pub Mx: f64,
+    pub My: f64,
+    pub Mz: f64,
+    pub power: f64,
+}
+
+/// One evaluation of the right-hand side and what the outputs need from it.
+struct Evaluation {
+    /// Body-state derivative (zero in the wind tunnel).
+    pub body: RigidBodyState<f64>,
+    /// Lag-state derivatives.
+    pub lag: Vec<f64>,
+    /// Both wings' loads at the actual accelerations.
+    pub wings: Loads,
+    /// Tails and body drag.
+    pub airframe: Wrench<f64>,
+    /// Accelerations (v̇, ω̇).
+    pub acceleration: [f64; 6],
+    /// Actuator power against the wings' inertia and weight (W).
+    pub inertial_power: f64,
+    /// Instantaneous system CG from O, body axes (m) (zero when held).
+    pub cg: Vector3<f64>,
+}
+
+/// Cycle averages of the released vehicle's derivative with the body held at one state, over
+/// one periodic flapping cycle ([`FlightSim::cycle_average`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CycleAverage {
+    /// Mean body accelerations (u̇, v̇, ẇ, Ṗ, Q̇, Ṙ) the free vehicle would have (m/s², rad/s²).
+    pub acceleration: [f64; 6],
+    /// Mean total aerodynamic force (wings, tails, body drag), body axes (N).
+    pub force: Vector3<f64>,
+    /// Mean total aerodynamic moment about the instantaneous system CG, body axes (N·m).
+    pub moment_cg: Vector3<f64>,
+    /// Wings' CL, CD, Cm (about O) means.
+    pub wing_coefficients: [f64; 3],
+    /// Mean actuator power, aerodynamic + inertial (W).
+    pub power: f64,
+}
+
+/// The free-flying (or wind-tunnel-held) plant.
+#[derive(Clone, Debug)]
+pub struct FlightSim {
+    config: FlightConfig,
+    theory: StripTheory,
+    steps_per_cycle: u64,
+    h0: f64,
+    state: FlightState,
+}
+
+impl FlightSim {
+    /// Builds the plant: checks the parameters, runs the lag states to periodicity at the
+    /// initial motion and sets the cycle means.
+    pub fn new(config: FlightConfig, section: SectionModel) -> Result<Self, String> {
+        if config.aero_model == AeroModel::Panel {
+            return Err("aeroModel = panel: panel not yet available in this build".into());
+        }
+        let f = config.step_fraction;
+        if !(f > 0.0 && f <= 0.25) {
+            return Err(format!("step fraction must be in (0, 1/4], got {f}"));
+        }
+        let v = &config.vehicle;
+        if !(v.wing.frequency > 0.0 && v.wing.frequency.is_finite()) {
+            return Err("flap.frequency must be positive".into());
+        }
+        let ic = config.initial;
+        if !(ic.speed.is_finite() && ic.speed > 0.0) {
+            return Err(format!("V0 must be positive, got {}", ic.speed));
+        }
+        if !config.wind_tunnel && ic.speed < config.min_speed {
+            return Err(format!(
+                "V0 = {} m/s is below the minimum airspeed {} m/s",
+                ic.speed, config.min_speed
+            ));
+        }
+        let mut params = StripParams::new(&v.wing, section);
+        params.count = config.strip.count;
+        params.viscous = config.strip.viscous;
+        params.density = v.air_density;
+        let theory = StripTheory::new(params)?;
+        let steps_per_cycle = (1.0 / f).ceil() as u64;
+        let h0 = 1.0 / v.wing.frequency / steps_per_cycle as f64;
+        let body = if config.wind_tunnel {
+            RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.alpha)
+        } else {
+            let mut b = RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.theta);
+            b.rates[1] = ic.pitch_rate;
+            b
+        };
+        let kin = v.kinematics(config.controls[0]);
+        let motion = motion_of(&body);
+        let lag = theory.initial_states(0.0, &kin, &motion);
+        let mut sim = Self {
+            state: FlightState {
+                body,
+                lag,
+                step: 0,
+                offset: 0.0,
+                controls: config.controls,
+                means: CycleMeans::default(),
+                acceleration: [0.0; 6],
+            },
+            config,
+            theory,
+            steps_per_cycle,
+            h0,
+        };
+        sim.warm_up();
+        Ok(sim)
+    }
+
+    /// Runs the lag states for `warm_cycles` periods with the body frozen (the wind-tunnel
+    /// integration), then resets the clock to 0: periodic lag states and valid cycle means.
+    fn warm_up(&mut self) {
+        let held = self.config.wind_tunnel;
+        self.config.wind_tunnel = true;
+        self.refresh_current();
+        for _ in 0..self.config.warm_cycles as u64 * self.steps_per_cycle {
+            self.grid_step(self.h0);
+        }
+        self.config.wind_tunnel = held;
+        self.state.step = 0;
+        self.state.offset = 0.0;
+        if self.config.warm_cycles == 0 {
+            // No cycle yet: start the means from the instantaneous values.
+            self.state.means.last = self.state.means.current;
+        }
+        self.refresh_current();
+    }
+
+    /// Restarts at t = 0 from the body state `body`, controls `controls`, with the given lag
+    /// states and last-cycle means (CL, CD, Cm) (shooting for periodic orbits: [`crate::trim`]).
+    pub fn restart_from(
+        &mut self,
+        body: RigidBodyState<f64>,
+        controls: [f64; 2],
+        lag: Vec<f64>,
+        last_means: [f64; 3],
+    ) -> Result<(), String> {
+        self.set_state(FlightState {
+            body,
+            lag,
+            step: 0,
+            offset: 0.0,
+            controls,
+            means: CycleMeans {
+                last: last_means,
+                ..Default::default()
+            },
+            acceleration: [0.0; 6],
+        })?;
+        self.refresh_current();
+        Ok(())
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &FlightConfig {
+        &self.config
+    }
+    /// Internal step h0 (s).
+    pub fn internal_step(&self) -> f64 {
+        self.h0
+    }
+    /// Internal steps per flapping cycle.
+    pub fn steps_per_cycle(&self) -> u64 {
+        self.steps_per_cycle
+    }
+    /// Current time (s).
+    pub fn time(&self) -> f64 {
+        self.state.step as f64 * self.h0 + self.state.offset
+    }
+    /// The state (for save/restore).
+    pub fn state(&self) -> &FlightState {
+        &self.state
+    }
+    /// Restores a state from [`Self::state`] of a plant with the same configuration.
+    pub fn set_state(&mut self, s: FlightState) -> Result<(), String> {
+        if s.lag.len() != self.theory.n_states() {
+            return Err(format!(
+                "state has {} lag states, the configuration {}",
+                s.lag.len(),
+                self.theory.n_states()
+            ));
+        }
+        self.state = s;
+        Ok(())
+    }
+    /// Sets the controls γ0 (featherAmplitude) and δ_H (tailDeflection) (rad), held until the
+    /// next call.
+    pub fn set_controls(&mut self, feather_amplitude: f64, tail_deflection: f64) {
+        self.state.controls = [feather_amplitude, tail_deflection];
+    }
+    /// The strip theory.
+    pub fn theory(&self) -> &StripTheory {
+        &self.theory
+    }
+
+    /// Advances by `h` > 0 (s), internal RK4 steps on the grid of the module docs. On a
+    /// divergence the state is left at the last good internal step and the error says why.
+    pub fn advance(&mut self, h: f64) -> Result<(), FlightError> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(FlightError::BadStep(h));
+        }
+        // Target as (grid index, offset), snapped onto a grid point within 1e-9 h0.
+        let target = self.time() + h;
+        let mut k = (target / self.h0).floor();
+        let mut off = target - k * self.h0;
+        if self.h0 - off < 1e-9 * self.h0 {
+            k += 1.0;
+            off = 0.0;
+        } else if off < 1e-9 * self.h0 {
+            off = 0.0;
+        }
+        let (k_end, off_end) = (k as u64, off);
+        // A target inside the current grid interval but not after now (round-off): done.
+        if (k_end, off_end) <= (self.state.step, self.state.offset) {
+            return Ok(());
+        }
+        while (self.state.step, self.state.offset) < (k_end, off_end) {
+            let dt = if self.state.step < k_end {
+                self.h0 - self.state.offset
+            } else {
+                off_end - self.state.offset
+            };
+            let saved = self.state.clone();
+            self.grid_step(dt);
+            if let Err(e) = self.check() {
+                self.state = saved;
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// Divergence checks of the current state.
+    fn check(&self) -> Result<(), FlightError> {
+        let s = &self.state;
+        let time = self.time();
+        let finite = s.body.to_vector().iter().all(|x| x.is_finite())
+            && s.lag.iter().all(|x| x.is_finite())
+            && s.means.current.iter().all(|x| x.is_finite());
+        if !finite {
+            return Err(FlightError::NonFinite { time });
+        }
+        if self.config.wind_tunnel {
+            return Ok(());
+        }
+        let (speed, _, _) = s.body.air_data();
+        if speed < self.config.min_speed {
+            return Err(FlightError::Stall { time, speed });
+        }
+        if s.body.altitude() < 0.0 {
+            return Err(FlightError::GroundImpact { time });
+        }
+        Ok(())
+    }
+
+    /// One RK4 step of length `dt` from the current time, ending at or before the next grid
+    /// point; updates the grid position and the cycle means.
+    fn grid_step(&mut self, dt: f64) {
+        let t = self.time();
+        let n = self.theory.n_states();
+        let pack = |b: &RigidBodyState<f64>, l: &[f64]| {
+            let mut y = b.to_vector().as_slice().to_vec();
+            y.extend_from_slice(l);
+            y
+        };
+        let y0 = pack(&self.state.body, &self.state.lag);
+        let held = self.config.wind_tunnel;
+        let rhs = |tt: f64, y: &[f64]| -> Vec<f64> {
+            let body = RigidBodyState::from_vector(
+                &crate::dynamics::StateVector::from_column_slice(&y[..13]),
+            );
+            let e = self.evaluate(tt, &body, &y[13..], self.state.controls, held);
+            pack(&e.body, &e.lag)
+        };
+        let axpy = |a: &[f64], k: &[f64], f: f64| -> Vec<f64> {
+            a.iter().zip(k).map(|(a, k)| a + f * k).collect()
+        };
+        let k1 = rhs(t, &y0);
+        let k2 = rhs(t + 0.5 * dt, &axpy(&y0, &k1, 0.5 * dt));
+        let k3 = rhs(t + 0.5 * dt, &axpy(&y0, &k2, 0.5 * dt));
+        let k4 = rhs(t + dt, &axpy(&y0, &k3, dt));
+        let y1: Vec<f64> = (0..13 + n)
+            .map(|i| y0[i] + dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
+            .collect();
+        self.state.body = RigidBodyState::from_vector(
+            &crate::dynamics::StateVector::from_column_slice(&y1[..13]),
+        );
+        self.state.lag = y1[13..].to_vec();
+        // Advance the clock: a step ends on the next grid point or short of it.
+        let end = self.state.offset + dt;
+        if self.h0 - end <= 1e-9 * self.h0 {
+            self.state.step += 1;
+            self.state.offset = 0.0;
+        } else {
+            self.state.offset = end;
+        }
+        // Trapezoid of the wing coefficients over the step; close the cycle at its boundary.
+        let before = self.state.means.current;
+        self.refresh_current();
+        let after = self.state.means.current;
+        for i in 0..3 {
+            self.state.means.integral[i] += 0.5 * dt * (before[i] + after[i]);
+        }
+        if self.state.offset == 0.0 && self.state.step % self.steps_per_cycle == 0 {
+            let period = self.h0 * self.steps_per_cycle as f64;
+            self.state.means.last = self.state.means.integral.map(|x| x / period);
+            self.state.means.integral = [0.0; 3];
+        }
+    }
+
+    /// Recomputes the instantaneous wing coefficients and accelerations at the current state.
+    fn refresh_current(&mut self) {
+        let e = self.evaluate(
+            self.time(),
+            &self.state.body,
+            &self.state.lag,
+            self.state.controls,
+            self.config.wind_tunnel,
+        );
+        let c = self.coefficients(&e.wings);
+        self.state.means.current = [c.cl, c.cd, c.cm];
+        self.state.acceleration = e.acceleration;
+    }
+
+    fn coefficients(&self, wings: &Loads) -> Coefficients {
+        let w = &self.config.vehicle.wing;
+        Coefficients::of(
+            wings,
+            &motion_of(&self.state.body),
+            self.config.vehicle.air_density,
+            2.0 * w.span * w.chord,
+            w.chord,
+        )
+    }
+
+    /// Right-hand side at time `t` for the body state `body`, lag states `lag`, controls; in
+    /// the wind tunnel the body derivative is zero and the accelerations too.
+    fn evaluate(
+        &self,
+        t: f64,
+        body: &RigidBodyState<f64>,
+        lag: &[f64],
+        controls: [f64; 2],
+        held: bool,
+    ) -> Evaluation {
+        let p = &self.config.vehicle;
+        let kin: WingKinematics<f64> = p.kinematics(controls[0]);
+        let motion = motion_of(body);
+        let n = self.theory.n_states();
+        let mut dlag = vec![0.0; n];
+        let sum = |l: [Loads; 2]| l[0] + l[1];
+        let wings0 = sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag));
+        let airframe = p.airframe_loads(body, controls[1], self.state.means.last[0]);
+        if held {
+            return Evaluation {
+                body: RigidBodyState::from_vector(&crate::dynamics::StateVector::zeros()),
+                lag: dlag,
+                wings: wings0,
+                airframe,
+                acceleration: [0.0; 6],
+                inertial_power: 0.0,
+                cg: Vector3::zeros(),
+            };
+        }
+        // Added-mass matrix: the loads (and the wings' power) are affine in the accelerations
+        // (module docs); column k is minus the change of the loads for a unit acceleration k.
+        let mut added = Matrix6::zeros();
+        let mut dpower = nalgebra::Vector6::zeros();
+        let mut scratch = vec![0.0; n];
+        for k in 0..6 {
+            let mut acc = BodyAcceleration::default();
+            if k < 3 {
+                acc.linear[k] = 1.0;
+            } else {
+                acc.angular[k - 3] = 1.0;
+            }
+            let l =
+                sum(self
+                    .theory
+                    .evaluate_accelerating(t, &kin, &motion, &acc, lag, &mut scratch));
+            let df = l.force - wings0.force;
+            let dm = l.moment - wings0.moment;
+            for i in 0..3 {
+                added[(i, k)] = -df[i];
+                added[(i + 3, k)] = -dm[i];
+            }
+            dpower[k] = l.power - wings0.power;
+        }
+        let poses = kin.poses(t);
+        let parts = p.mass_model().parts(&poses);
+        let q = body.quaternion();
+        let (v, w) = (body.velocity(), body.rates());
+        let g = gravity_body(&q, p.gravity);
+        let ext = Wrench::from(&wings0) + airframe;
+        let (v_dot, w_dot) = accelerations_with_added_mass(&parts, &v, &w, &g, &ext, &added);
+        let a6 = nalgebra::Vector6::new(v_dot.x, v_dot.y, v_dot.z, w_dot.x, w_dot.y, w_dot.z);
+        let extra = -(added * a6);
+        let wings = Loads {
+            force: wings0.force + Vector3::new(extra[0], extra[1], extra[2]),
+            moment: wings0.moment + Vector3::new(extra[3], extra[4], extra[5]),
+            power: wings0.power + dpower.dot(&a6),
+        };
+        let inertial_power = wing_inertial_power(&parts, &v, &w, &v_dot, &w_dot, &g);
+        let x_dot = dcm(&q) * v;
+        let q_dot = quaternion_rate(&q, &w);
+        Evaluation {
+            body: RigidBodyState {
+                position: x_dot.into(),
+                attitude: [q_dot.w, q_dot.i, q_dot.j, q_dot.k],
+                velocity: v_dot.into(),
+                rates: w_dot.into(),
+            },
+            lag: dlag,
+            wings,
+            airframe,
+            acceleration: [v_dot.x, v_dot.y, v_dot.z, w_dot.x, w_dot.y, w_dot.z],
+            inertial_power,
+            cg: SystemMass::of(&parts).cg,
+        }
+    }
+
+    /// The plant outputs at the current time (`interface.md`; module docs for Fx … Mz, power).
+    pub fn outputs(&self) -> Outputs {
+        let s = &self.state;
+        let t = self.time();
+        let e = self.evaluate(t, &s.body, &s.lag, s.controls, self.config.wind_tunnel);
+        let c = self.coefficients(&e.wings);
+        let (speed, alpha, beta) = s.body.air_data();
+        let eu = s.body.euler();
+        let angles = self.config.vehicle.kinematics(s.controls[0]).angles(t);
+        let total = Wrench::from(&e.wings) + e.airframe;
+        Outputs {
+            time: t,
+            V: speed,
+            alpha,
+            beta,
+            u: s.body.velocity[0],
+            v: s.body.velocity[1],
+            w: s.body.velocity[2],
+            p: s.body.rates[0],
+            q: s.body.rates[1],
+            r: s.body.rates[2],
+            phi: eu.phi,
+            theta: eu.theta,
+            psi: eu.psi,
+            x: s.body.position[0],
+            y: s.body.position[1],
+            altitude: s.body.altitude(),
+            flapAngle: angles.flap,
+            featherAngle: angles.feather,
+            CL: c.cl,
+            CD: c.cd,
+            Cm: c.cm,
+            CL_mean: s.means.last[0],
+            CD_mean: s.means.last[1],
+            Fx: total.force.x,
+            Fy: total.force.y,
+            Fz: total.force.z,
+            Mx: total.moment.x,
+            My: total.moment.y,
+            Mz: total.moment.z,
+            power: e.wings.power + e.inertial_power,
+        }
+    }
+
+    /// Cycle averages with the body held at `body` and the controls `controls`: the lag states
+    /// start in equilibrium, run `warm_cycles` periods to periodicity (tail downwash from the
+    /// last of them), then one more period is sampled at the internal grid points (the sample
+    /// mean of a periodic function on a uniform grid is its trapezoidal mean). The derivative
+    /// sampled is the free-flight one (apparent mass included), the body is not integrated:
+    /// this is the cycle-averaged model whose zeros are the trim and whose Jacobian is the
+    /// cycle-averaged linearization. The plant itself is not changed.
+    pub fn cycle_average(&self, body: &RigidBodyState<f64>, controls: [f64; 2]) -> CycleAverage {
+        let mut sim = self.clone();
+        sim.config.wind_tunnel = true;
+        let kin = sim.config.vehicle.kinematics(controls[0]);
+        sim.state = FlightState {
+            body: *body,
+            lag: sim.theory.initial_states(0.0, &kin, &motion_of(body)),
+            step: 0,
+            offset: 0.0,
+            controls,
+            means: CycleMeans::default(),
+            acceleration: [0.0; 6],
+        };
+        sim.warm_up();
+        let n = sim.steps_per_cycle;
+        let mut acc = [0.0; 6];
+        let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
+        let mut power = 0.0;
+        for _ in 0..n {
+            let s = &sim.state;
+            let e = sim.evaluate(sim.time(), &s.body, &s.lag, controls, false);
+            for (a, b) in acc.iter_mut().zip(e.acceleration) {
+                *a += b;
+            }
+            let total = Wrench::from(&e.wings) + e.airframe;
+            force += total.force;
+            moment += total.moment - e.cg.cross(&total.force);
+            power += e.wings.power + e.inertial_power;
+            sim.grid_step(sim.h0);
+        }
+        let m = n as f64;
+        CycleAverage {
+            acceleration: acc.map(|a| a / m),
+            force: force / m,
+            moment_cg: moment / m,
+            wing_coefficients: sim.state.means.last,
+            power: power / m,
+        }
+    }
+
+    /// Mean Cm of the wings over the last complete cycle (about O).
+    pub fn cm_mean(&self) -> f64 {
+        self.state.means.last[2]
+    }
+}
+
+/// The body's motion relative to still air.
+fn motion_of(b: &RigidBodyState<f64>) -> BodyMotion {
+    BodyMotion {
+        velocity: b.velocity(),
+        rates: b.rates(),
+    }
+}

@@ -1,0 +1,220 @@
+//! The free-flying plant (`animalopter::flight`) and its trim (`animalopter::trim`).
+
+use animalopter::aero::polar::SectionModel;
+use animalopter::aero::strip::{StripParams, StripTheory, WindTunnel};
+use animalopter::flight::{AeroModel, FlightConfig, FlightError, FlightSim, FlightState};
+use animalopter::trim::{longitudinal_jacobian, Trim, DEFAULT_TRIM};
+
+fn clark() -> SectionModel {
+    SectionModel::clark_y().expect("Clark Y polar (shared/reference/polar)")
+}
+
+fn trimmed() -> FlightSim {
+    FlightSim::new(FlightConfig::trimmed_default(), clark()).unwrap()
+}
+
+#[test]
+fn wind_tunnel_mode_reproduces_the_wind_tunnel_runner() {
+    // Same strip theory, same RK4 grid: FlightSim held in the stream against WindTunnel::run.
+    let mut cfg = FlightConfig::trimmed_default();
+    cfg.wind_tunnel = true;
+    cfg.warm_cycles = 0;
+    cfg.initial.speed = 8.0;
+    cfg.initial.alpha = 0.05;
+    cfg.controls = [0.2, 0.0];
+    let mut sim = FlightSim::new(cfg.clone(), clark()).unwrap();
+    let n = sim.steps_per_cycle() as usize;
+    let cycles = 4;
+    let kin = cfg.vehicle.kinematics(0.2);
+    let wt = WindTunnel {
+        theory: StripTheory::new(StripParams::new(&kin, clark())).unwrap(),
+        kin,
+        v0: 8.0,
+        alpha0: 0.05,
+    };
+    let r = wt.run(cycles, n);
+    let mut worst: f64 = 0.0;
+    for i in 1..=cycles * n {
+        sim.advance(sim.internal_step()).unwrap();
+        let o = sim.outputs();
+        let c = r.coefficients[i];
+        worst = worst
+            .max((o.CL - c.cl).abs())
+            .max((o.CD - c.cd).abs())
+            .max((o.Cm - c.cm).abs());
+        assert_eq!(o.u, 8.0 * 0.05f64.cos(), "body held fixed");
+    }
+    // Both are RK4 on the same grid; only the summation order differs: round-off.
+    println!("largest coefficient difference {worst:.2e}");
+    assert!(worst < 1e-11, "{worst}");
+    // Cycle means: trapezoid over the cycle (FlightSim) vs the sample mean of the runner; they
+    // differ by (f(T) − f(0)) / 2N, the non-periodicity of the last cycle.
+    let o = sim.outputs();
+    let cl = &r.coefficients;
+    let bound = (cl[cycles * n].cl - cl[(cycles - 1) * n].cl).abs() / (2 * n) as f64 + 1e-12;
+    println!(
+        "CL_mean {} vs {} (bound {bound:.1e}); CD_mean {} vs {}",
+        o.CL_mean, r.cl_mean, o.CD_mean, r.cd_mean
+    );
+    assert!((o.CL_mean - r.cl_mean).abs() <= bound);
+    let bound_d = (cl[cycles * n].cd - cl[(cycles - 1) * n].cd).abs() / (2 * n) as f64 + 1e-12;
+    assert!((o.CD_mean - r.cd_mean).abs() <= bound_d);
+}
+
+#[test]
+fn symmetric_flight_keeps_the_lateral_states_at_zero() {
+    // Mirror-symmetric wings, tails on the plane of symmetry, wings-level start: the lateral
+    // states must stay zero (round-off of the mirrored strip loads is 1e-12 relative).
+    let mut sim = trimmed();
+    sim.advance(1.0).unwrap();
+    let o = sim.outputs();
+    let lat = [o.v, o.p, o.r, o.phi, o.psi, o.y, o.Fy, o.Mx, o.Mz];
+    println!("lateral after 1 s: {lat:?}");
+    assert!(lat.iter().all(|x| x.abs() < 1e-10), "{lat:?}");
+}
+
+fn body_vector(s: &FlightState) -> Vec<f64> {
+    let mut v = s.body.to_vector().as_slice().to_vec();
+    v.extend_from_slice(&s.lag);
+    v
+}
+
+#[test]
+fn communication_steps_do_not_change_the_result() {
+    // h0 = T/200 = 0.5 ms: 1 ms and 10 ms communication steps land on the same internal grid,
+    // so the results are bit-identical. A 0.7 ms step shortens internal steps; it must agree to
+    // the integrator's error, estimated as the difference between grids of T/200 and T/400.
+    let run = |comm: f64, total: f64, fraction: f64| {
+        let mut cfg = FlightConfig::trimmed_default();
+        cfg.step_fraction = fraction;
+        let mut sim = FlightSim::new(cfg, clark()).unwrap();
+        let steps = (total / comm).round() as usize;
+        for _ in 0..steps {
+            sim.advance(comm).unwrap();
+        }
+        assert!((sim.time() - total).abs() < 1e-12, "{}", sim.time());
+        sim
+    };
+    let a = run(1e-3, 0.21, 1.0 / 200.0);
+    let b = run(1e-2, 0.21, 1.0 / 200.0);
+    assert_eq!(a.state(), b.state(), "bit-identical on the same grid");
+    let c = run(0.7e-3, 0.21, 1.0 / 200.0);
+    let fine = run(1e-2, 0.21, 1.0 / 400.0);
+    let diff = |x: &FlightSim, y: &FlightSim| {
+        body_vector(x.state())
+            .iter()
+            .zip(body_vector(y.state()))
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    };
+    let (d_comm, d_grid) = (diff(&a, &c), diff(&a, &fine));
+    println!("0.7 ms vs 1 ms: {d_comm:.2e}; T/200 vs T/400 grid: {d_grid:.2e}");
+    assert!(d_comm > 0.0 && d_comm < d_grid, "{d_comm} vs {d_grid}");
+}
+
+#[test]
+fn a_restored_state_continues_bit_identically() {
+    let mut sim = trimmed();
+    sim.advance(0.0537).unwrap(); // off the grid: the restored state is mid-interval
+    let bytes = postcard::to_allocvec(sim.state()).unwrap();
+    let saved: FlightState = postcard::from_bytes(&bytes).unwrap();
+    assert_eq!(&saved, sim.state());
+    let mut other = trimmed();
+    other.advance(0.3).unwrap(); // somewhere else entirely
+    other.set_state(saved).unwrap();
+    let mut copy = sim.clone();
+    for s in [&mut sim, &mut other, &mut copy] {
+        s.advance(0.1).unwrap();
+    }
+    assert_eq!(sim.state(), other.state());
+    assert_eq!(sim.state(), copy.state());
+    assert_eq!(sim.outputs(), other.outputs());
+}
+
+#[test]
+fn divergence_is_reported_and_the_last_good_state_kept() {
+    let mut cfg = FlightConfig::trimmed_default();
+    cfg.initial.altitude = 0.3;
+    cfg.initial.theta = -0.8; // 46° nose down: into the ground within a fraction of a second
+    let mut sim = FlightSim::new(cfg, clark()).unwrap();
+    let mut err = None;
+    for _ in 0..1000 {
+        if let Err(e) = sim.advance(1e-2) {
+            err = Some(e);
+            break;
+        }
+    }
+    let e = err.expect("ground impact");
+    println!("{e}");
+    assert!(matches!(e, FlightError::GroundImpact { .. }), "{e:?}");
+    let last = sim.state().clone();
+    assert!(sim.outputs().altitude >= 0.0);
+    assert!(sim.advance(1e-2).is_err(), "stays failed");
+    assert_eq!(sim.state(), &last, "state not modified by the failed steps");
+    assert!(matches!(sim.advance(0.0), Err(FlightError::BadStep(_))));
+    let mut cfg = FlightConfig::trimmed_default();
+    cfg.aero_model = AeroModel::Panel;
+    let e = FlightSim::new(cfg, clark()).unwrap_err();
+    assert!(e.contains("panel not yet available"), "{e}");
+}
+
+#[test]
+fn committed_start_values_match_a_fresh_trim() {
+    // DEFAULT_TRIM was printed by examples/trim_table.rs. The periodic trim converges to a
+    // periodicity of 1e-4 m/s per cycle; with Jacobian entries of order 0.1–1 per unit that
+    // leaves the unknowns uncertain by ~1e-4, so 5e-4 (m/s, rad, rad/s) is the tolerance.
+    let t = Trim::at(DEFAULT_TRIM.speed).unwrap();
+    let (p, d) = (t.point, DEFAULT_TRIM);
+    println!("fresh {p:?}\ncommitted {d:?}");
+    for (a, b) in [
+        (p.initial_speed, d.initial_speed),
+        (p.alpha, d.alpha),
+        (p.theta, d.theta),
+        (p.pitch_rate, d.pitch_rate),
+        (p.feather_amplitude, d.feather_amplitude),
+        (p.tail_deflection, d.tail_deflection),
+    ] {
+        assert!((a - b).abs() < 5e-4, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn ten_seconds_of_free_flight_from_trim_stay_at_trim() {
+    // From the committed periodic trim, fixed controls: the cycle means of V, α, θ stay within
+    // 1 % of the trim's. The cycle-averaged linearization says why: all its eigenvalues are
+    // printed and must have negative real parts for this to hold.
+    let sim0 = trimmed();
+    let trim = Trim::at(DEFAULT_TRIM.speed).unwrap();
+    let a = longitudinal_jacobian(&sim0, &DEFAULT_TRIM);
+    let eig = a.complex_eigenvalues();
+    println!("cycle-averaged linearization (u, w, q, θ):\n{a:.4}eigenvalues {eig:.4}");
+    let mut sim = sim0.clone();
+    let n = sim.steps_per_cycle() as usize;
+    let mut worst = [0.0f64; 3];
+    let h0 = sim.internal_step();
+    for cycle in 0..100 {
+        let mut m = [0.0; 3];
+        for _ in 0..n {
+            sim.advance(h0).unwrap();
+            let s = sim.state().body;
+            let (v, alpha, _) = s.air_data();
+            m[0] += v / n as f64;
+            m[1] += alpha / n as f64;
+            m[2] += s.euler().theta / n as f64;
+        }
+        let rel = [
+            (m[0] - trim.point.speed).abs() / trim.point.speed,
+            (m[1] - trim.mean_alpha).abs() / trim.mean_alpha.abs(),
+            (m[2] - trim.mean_theta).abs() / trim.mean_theta.abs(),
+        ];
+        for i in 0..3 {
+            worst[i] = worst[i].max(rel[i]);
+        }
+        if cycle % 20 == 19 {
+            println!("t = {:.1} s: mean V, α, θ = {m:.5?}", sim.time());
+        }
+    }
+    println!("largest relative deviations of the cycle means (V, α, θ): {worst:.2e?}");
+    assert!(eig.iter().all(|e| e.re < 0.0), "unstable mode: {eig}");
+    assert!(worst.iter().all(|w| *w < 0.01), "{worst:?}");
+}
