@@ -15,8 +15,10 @@ pub mod aero;
 pub mod control;
 pub mod dynamics;
 pub mod fmi;
+pub mod flight;
 pub mod kinematics;
 pub mod models;
+pub mod trim;
 
 /// Re-exported for [`export_fmi2!`]: the cdylib shells need the C types without depending on
 /// libc themselves.
