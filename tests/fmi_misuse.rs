@@ -67,6 +67,15 @@ struct CallbackFunctions {
     component_environment: *mut c_void,
 }
 
+/// Records a violation instead of panicking, so one run lists every deviation from the standard.
+macro_rules! check {
+    ($fmu:expr, $cond:expr, $($fmt:tt)+) => {
+        if !$cond {
+            $fmu.violations.borrow_mut().push(format!($($fmt)+));
+        }
+    };
+}
+
 macro_rules! api {
     ($($field:ident = $sym:literal : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
         /// The 34 functions, resolved with dlsym from one shared library.
@@ -234,6 +243,8 @@ struct Fmu {
     /// Which Real input and value make DoStep return fmi2Discard, if any.
     discard_trigger: Option<(Vr, f64)>,
     calls: usize,
+    /// Deviations from the standard found so far (see `check!`).
+    violations: RefCell<Vec<String>>,
 }
 
 /// A live instance in a known state, with what a master would know about it.
@@ -281,6 +292,7 @@ impl Fmu {
             step,
             discard_trigger: None,
             calls: 0,
+            violations: RefCell::new(Vec::new()),
         };
         fmu.discard_trigger = fmu.find_discard_trigger();
         fmu
@@ -452,14 +464,16 @@ impl Fmu {
                 ),
             ];
             for (name, status) in steps {
-                assert!(
+                check!(
+                    self,
                     status == OK || status == WARNING,
                     "{}: after {what}, {name} returned {status}: the instance is no longer usable",
                     self.id
                 );
             }
         }
-        assert!(
+        check!(
+            self,
             values.iter().all(|v| v.is_finite()),
             "{}: after {what}, outputs are not finite: {values:?}",
             self.id
@@ -536,6 +550,9 @@ fn settable(var: &Var, s: State) -> bool {
 // ---------------------------------------------------------------------------------------------
 // The calls.
 
+/// A predicate picking one class of variables.
+type VarClass = fn(&Var) -> bool;
+
 /// One probe: a description, the call (given the instance or None for a NULL component), and what
 /// it may return. Probes that free or replace the instance say so.
 struct Outcome {
@@ -568,13 +585,15 @@ impl Fmu {
                     Expect::Lenient => [OK, WARNING, ERROR].contains(&got),
                     Expect::NoCrash => true,
                 };
-                assert!(
+                check!(
+                    self,
                     fine,
                     "{}: {what} returned {got}, expected {expect:?}",
                     self.id
                 );
                 if got == ERROR && !c.is_null() {
-                    assert!(
+                    check!(
+                        self,
                         log.iter().any(|r| r.status >= ERROR),
                         "{}: {what} returned fmi2Error but logged no error (log: {log:?})",
                         self.id
@@ -757,7 +776,7 @@ impl Fmu {
     fn set_candidates(&self, kind: &str) -> Vec<(&'static str, &Var)> {
         let vars = self.vars(kind);
         let mut out = Vec::new();
-        let classes: [(&str, fn(&Var) -> bool); 5] = [
+        let classes: [(&str, VarClass); 5] = [
             ("an input at its start", |v| v.causality == "input"),
             ("a fixed parameter at its start", |v| {
                 v.causality == "parameter" && v.variability != "tunable"
@@ -1186,13 +1205,24 @@ impl Fmu {
         };
         if st == OK && label == "all variables of the type" && s != Error {
             match kind {
-                "Real" => assert!(
+                "Real" => check!(
+                    self,
                     reals[..n].iter().all(|v| v.is_finite()),
                     "{}: GetReal in {s:?} gave non-finite values: {reals:?}",
                     self.id
                 ),
-                "Boolean" => assert!(ints[..n].iter().all(|&b| b == 0 || b == 1)),
-                "String" => assert!(strs[..n].iter().all(|p| !p.is_null())),
+                "Boolean" => check!(
+                    self,
+                    ints[..n].iter().all(|&b| b == 0 || b == 1),
+                    "{}: GetBoolean gave {ints:?}",
+                    self.id
+                ),
+                "String" => check!(
+                    self,
+                    strs[..n].iter().all(|p| !p.is_null()),
+                    "{}: GetString gave NULL",
+                    self.id
+                ),
                 _ => {}
             }
         }
@@ -1330,13 +1360,19 @@ impl Fmu {
                     } else {
                         time
                     };
-                    assert!(
+                    check!(
+                        self,
                         real >= time - tol && real <= upper + tol,
                         "{}: fmi2LastSuccessfulTime {real} in {s:?}, expected {time}..{upper}",
                         self.id
                     );
                 }
-                "fmi2GetBooleanStatus" => assert!(int == 0 || int == 1),
+                "fmi2GetBooleanStatus" => check!(
+                    self,
+                    int == 0 || int == 1,
+                    "{}: fmi2Terminated status {int}",
+                    self.id
+                ),
                 _ => {}
             }
         }
@@ -1346,7 +1382,7 @@ impl Fmu {
 
 // ---------------------------------------------------------------------------------------------
 
-fn run_suite(id: &'static str, logger: *const c_void) {
+fn run_suite(id: &'static str, logger: *const c_void) -> Vec<String> {
     let mut fmu = Fmu::load(id, logger);
     assert!(
         !fmu.md.capability("canRunAsynchronuously"),
@@ -1376,6 +1412,7 @@ fn run_suite(id: &'static str, logger: *const c_void) {
     );
     let total: usize = per_state.iter().map(|(_, n)| n).sum();
     assert!(total >= 34 * 6, "{id}: only {total} probes");
+    fmu.violations.into_inner()
 }
 
 /// Both FMUs in one test: they share the compiled C logger, and running them one after the other
@@ -1384,7 +1421,14 @@ fn run_suite(id: &'static str, logger: *const c_void) {
 fn c_abi_misuse() {
     assert_eq!(NAMES.len(), 34);
     let logger = c_logger();
+    let mut violations = Vec::new();
     for id in MODEL_IDENTIFIERS {
-        run_suite(id, logger);
+        violations.extend(run_suite(id, logger));
     }
+    assert!(
+        violations.is_empty(),
+        "{} deviations from the FMI 2.0 state table:\n{}",
+        violations.len(),
+        violations.join("\n")
+    );
 }

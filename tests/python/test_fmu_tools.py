@@ -1,4 +1,4 @@
-"""Third-party FMI tools accept both FMUs: fmpy's validator and simulator, and fmu_manipulation_toolbox's
+"""Third-party FMI tools accept both FMUs: fmpy's validator (fmpy.validation) and simulator, and fmu_manipulation_toolbox's
 checker (`fmutool -check`). These are independent implementations of the standard's rules, so passing
 them is the closest thing to a compliance certificate available here."""
 
@@ -10,10 +10,11 @@ from pathlib import Path
 
 import fmpy
 from fmpy.model_description import read_model_description
+from fmpy.validation import validate_fmu
 
 
 def test_fmpy_validate_reports_no_problems(fmu_path):
-    problems = fmpy.validate_fmu(str(fmu_path))
+    problems = validate_fmu(str(fmu_path))
     assert problems == [], "\n".join(problems)
 
 
@@ -24,8 +25,9 @@ def test_fmpy_simulates_default_experiment(fmu_path):
     result = fmpy.simulate_fmu(str(fmu_path), fmi_type="CoSimulation")
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     assert outputs, "no outputs"
-    start = md.defaultExperiment.startTime or 0.0
-    stop = md.defaultExperiment.stopTime
+    # fmpy keeps the DefaultExperiment attributes as the strings of the XML.
+    start = float(md.defaultExperiment.startTime or 0.0)
+    stop = float(md.defaultExperiment.stopTime)
     times = result["time"]
     assert math.isclose(times[0], start) and math.isclose(times[-1], stop, rel_tol=1e-9, abs_tol=1e-9)
     bad = [name for name in outputs if not all(math.isfinite(float(x)) for x in result[name])]

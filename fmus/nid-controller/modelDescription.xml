@@ -1,0 +1,270 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{8f790a80-7d44-095e-62f2-d4360e831e81}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="1/rad">
+      <BaseUnit rad="-1"/>
+      <DisplayUnit name="1/deg" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="rad/m">
+      <BaseUnit m="-1" rad="1"/>
+      <DisplayUnit name="deg/m" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/(m.s)">
+      <BaseUnit m="-1" s="-1" rad="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="WingSection" description="Wing section: mean surface and section polar">
+      <Enumeration>
+        <Item name="clarkY" value="1" description="Clark Y, cambered, 12 % thick by default (the paper&apos;s section)"/>
+        <Item name="flatPlate" value="2" description="Flat plate: no camber, thin-airfoil polar"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Model events: initialization, parameter changes, cycle completion"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error (always logged)"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (always logged)"/>
+    <Category name="logCalls" description="Every FMI function call (verbose)"/>
+    <Category name="logAll" description="Selects all categories in fmi2SetDebugLogging"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="2" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="V" valueReference="0" description="Measured airspeed (plant output V)" causality="input" variability="continuous">
+      <Real unit="m/s" min="0" max="100" start="8"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="alpha" valueReference="1" description="Measured angle of attack (plant output alpha)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="theta" valueReference="2" description="Measured pitch angle (plant output theta)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="q" valueReference="3" description="Measured pitch rate (plant output q)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="altitude" valueReference="4" description="Measured altitude (plant output altitude)" causality="input" variability="continuous">
+      <Real unit="m" start="10"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="V_ref" valueReference="5" description="Commanded airspeed" causality="input" variability="continuous">
+      <Real unit="m/s" min="0" max="100" start="8"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="altitude_ref" valueReference="6" description="Commanded altitude" causality="input" variability="continuous">
+      <Real unit="m" start="10"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="featherAmplitude" valueReference="7" description="gamma0, commanded feathering amplitude (to the plant input of the same name)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="tailDeflection" valueReference="8" description="delta_H, commanded elevator deflection, positive trailing edge down (to the plant input of the same name)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="theta_ref" valueReference="9" description="Pitch command of the outer altitude loop" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="nid.P0_V" valueReference="10" description="Airspeed error dynamics e&apos; + P0_V e = 0 (relative degree 1)" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" max="1000" start="2"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="nid.P0_theta" valueReference="11" description="Pitch error dynamics e&apos;&apos; + P1_theta e&apos; + P0_theta e = 0: stiffness" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s2" min="0" max="100000" start="16"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="nid.P1_theta" valueReference="12" description="Pitch error dynamics e&apos;&apos; + P1_theta e&apos; + P0_theta e = 0: damping" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="1/s" min="0" max="1000" start="8"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="outer.Kp" valueReference="13" description="Altitude loop: pitch command per metre of altitude error" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/m" min="0" max="10" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="outer.Ki" valueReference="14" description="Altitude loop: integral gain" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad/(m.s)" min="0" max="10" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="outer.thetaMax" valueReference="15" description="Limit of the pitch command of the altitude loop" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.3490658503988659"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="limit.featherAmplitudeMin" valueReference="16" description="Lower limit of the commanded feathering amplitude" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="limit.featherAmplitudeMax" valueReference="17" description="Upper limit of the commanded feathering amplitude" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0.4363323129985824"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="limit.tailDeflectionMax" valueReference="18" description="Limit of the commanded elevator deflection, +-" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="0.5235987755982988" start="0.2617993877991494"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="wing.span" valueReference="19" description="Length of one wing, root to tip" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="2" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="wing.chord" valueReference="20" description="Wing chord (also the reference length of Cm)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.005" max="1" start="0.08"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="wing.thickness" valueReference="21" description="Relative thickness of the wing section" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="0.3" start="0.12"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="wing.mass" valueReference="22" description="Mass of one wing" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="1" start="0.00025"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="wing.rootOffset" valueReference="23" description="Distance from the plane of symmetry to each wing root; the flapping hinge is the body-x line through the root leading edge" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="0.5" start="0.001"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="wing.section" valueReference="24" description="Wing section: sets the mean surface and the section polar" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="WingSection" start="1"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="flap.frequency" valueReference="25" description="Flapping frequency f = omega/(2 pi)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.1" max="100" start="5"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="flap.amplitude" valueReference="26" description="Flapping amplitude delta0: the wing flaps through +-delta0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.3490658503988659"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="feather.mean" valueReference="27" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.7853981633974483" max="0.7853981633974483" start="0.17453292519943295"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="feather.phase" valueReference="28" description="Phase lambda of feathering ahead of flapping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="feather.axis" valueReference="29" description="Chordwise position of the feathering (pitch) axis, fraction of chord behind the leading edge" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="air.density" valueReference="30" description="Air density rho (0 for vacuum)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="0" max="10" start="1.225"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="gravity" valueReference="31" description="Gravitational acceleration g (0 switches gravity off)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" max="100" start="9.80665"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="body.mass" valueReference="32" description="Mass of the body without the wings (provisional sizing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0001" max="10" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="body.Ixx" valueReference="33" description="Body moment of inertia about body x through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.00001"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="body.Iyy" valueReference="34" description="Body moment of inertia about body y through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="body.Izz" valueReference="35" description="Body moment of inertia about body z through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="body.Ixz" valueReference="36" description="Body product of inertia Ixz through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="-10" max="10" start="0"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="body.xcg" valueReference="37" description="Body CG position along body x from O (positive forward)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.015"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="body.zcg" valueReference="38" description="Body CG position along body z from O (positive down)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="body.dragArea" valueReference="39" description="Body (fuselage) drag area CD*S" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.0003"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="tail.area" valueReference="40" description="Horizontal tail area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.006"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="tail.arm" valueReference="41" description="Distance from O aft to the tail&apos;s aerodynamic centre" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="2" start="0.18"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="tail.liftSlope" valueReference="42" description="Lift-curve slope of the horizontal tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="tail.incidence" valueReference="43" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="tail.downwashGradient" valueReference="44" description="Downwash gradient d(epsilon)/d(alpha) of the wings at the tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.3"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 7"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 7"/>
+      <Unknown index="10" dependencies="5 7"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
