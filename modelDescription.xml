@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Animalopter" guid="{c43b9977-0712-9d15-0e6a-d2f1a22dabbe}" description="Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Animalopter" guid="{9de6a8fc-ceab-6528-380c-f7e1578d0f3b}" description="Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Animalopter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -78,11 +78,11 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="featherAmplitude" valueReference="0" description="gamma0, feathering amplitude (control)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0.17453292519943295"/>
+      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0.2824706"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="tailDeflection" valueReference="1" description="delta_H, horizontal tail (elevator) deflection, positive trailing edge down (control)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="0"/>
+      <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="0.0642022"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="aeroModel" valueReference="2" description="Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)" causality="parameter" variability="fixed" initial="exact">
@@ -93,28 +93,28 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="V0" valueReference="4" description="Initial airspeed in free flight; stream speed in the wind tunnel" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.1" max="60" start="8"/>
+    <ScalarVariable name="V0" valueReference="4" description="Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.1" max="60" start="9.9769418"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="alpha0" valueReference="5" description="Initial angle of attack; in the wind tunnel, the body&apos;s incidence to the stream" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.05"/>
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="-0.1592656"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="theta0" valueReference="6" description="Initial pitch angle (free flight)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.05"/>
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="-0.1492564"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="altitude0" valueReference="7" description="Initial altitude above the flat earth" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-10000" max="100000" start="10"/>
+    <ScalarVariable name="q0" valueReference="7" description="Initial pitch rate Q (free flight; the periodic trim&apos;s value at t = 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" displayUnit="deg/s" min="-100" max="100" start="0.001971"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="aero.viscous" valueReference="8" description="false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="altitude0" valueReference="8" description="Initial altitude above the flat earth" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-10000" max="100000" start="10"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="aero.suctionEfficiency" valueReference="9" description="Fraction of the ideal leading-edge suction recovered (strip theory&apos;s eta_s); 1 when aero.viscous is false" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="1"/>
+    <ScalarVariable name="aero.viscous" valueReference="9" description="false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="strip.count" valueReference="10" description="Strips per wing (strip theory)" causality="parameter" variability="fixed" initial="exact">
@@ -142,7 +142,7 @@
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="integrator.maxStepFraction" valueReference="16" description="Largest internal integration step as a fraction of the flapping period" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.00001" max="0.5" start="0.01"/>
+      <Real unit="1" min="0.0001" max="0.25" start="0.005"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="V" valueReference="17" description="Airspeed" causality="output" variability="continuous" initial="calculated">
@@ -269,11 +269,11 @@
       <Real unit="m" min="0.005" max="1" start="0.08"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="wing.thickness" valueReference="48" description="Relative thickness of the wing section" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="0.3" start="0.12"/>
+    <ScalarVariable name="wing.thickness" valueReference="48" description="Relative thickness of the wing section; the shipped Clark Y polar is for 12 % only" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.12" max="0.12" start="0.12"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="wing.mass" valueReference="49" description="Mass of one wing" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="wing.mass" valueReference="49" description="Mass of one wing (a uniform thin plate over the planform)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" max="1" start="0.00025"/>
     </ScalarVariable>
     <!-- index 51 -->
@@ -285,12 +285,12 @@
       <Enumeration declaredType="WingSection" start="1"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="flap.frequency" valueReference="52" description="Flapping frequency f = omega/(2 pi)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0.1" max="100" start="5"/>
+    <ScalarVariable name="flap.frequency" valueReference="52" description="Flapping frequency f = omega/(2 pi); the paper&apos;s wind-tunnel value is 5 Hz, the free-flight default 10 Hz" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.1" max="100" start="10"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="flap.amplitude" valueReference="53" description="Flapping amplitude delta0: the wing flaps through +-delta0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.3490658503988659"/>
+    <ScalarVariable name="flap.amplitude" valueReference="53" description="Flapping amplitude delta0: the wing flaps through +-delta0 (paper: 20 deg; free-flight default 30 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.5235987755982988"/>
     </ScalarVariable>
     <!-- index 55 -->
     <ScalarVariable name="feather.mean" valueReference="54" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
@@ -313,20 +313,20 @@
       <Real unit="m/s2" min="0" max="100" start="9.80665"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="body.mass" valueReference="59" description="Mass of the body without the wings (provisional sizing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0001" max="10" start="0.02"/>
+    <ScalarVariable name="body.mass" valueReference="59" description="Mass of the body without the wings" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0001" max="10" start="0.055"/>
     </ScalarVariable>
     <!-- index 61 -->
     <ScalarVariable name="body.Ixx" valueReference="60" description="Body moment of inertia about body x through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00001"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.00002"/>
     </ScalarVariable>
     <!-- index 62 -->
     <ScalarVariable name="body.Iyy" valueReference="61" description="Body moment of inertia about body y through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.0004"/>
     </ScalarVariable>
     <!-- index 63 -->
     <ScalarVariable name="body.Izz" valueReference="62" description="Body moment of inertia about body z through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.00041"/>
     </ScalarVariable>
     <!-- index 64 -->
     <ScalarVariable name="body.Ixz" valueReference="63" description="Body product of inertia Ixz through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
@@ -334,14 +334,14 @@
     </ScalarVariable>
     <!-- index 65 -->
     <ScalarVariable name="body.xcg" valueReference="64" description="Body CG position along body x from O (positive forward)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="-0.015"/>
+      <Real unit="m" min="-1" max="1" start="-0.025"/>
     </ScalarVariable>
     <!-- index 66 -->
     <ScalarVariable name="body.zcg" valueReference="65" description="Body CG position along body z from O (positive down)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="0.01"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="body.dragArea" valueReference="66" description="Body (fuselage) drag area CD*S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="body.dragArea" valueReference="66" description="Body (fuselage) drag area CD*S, acting at the body CG" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0" max="1" start="0.0003"/>
     </ScalarVariable>
     <!-- index 68 -->
@@ -349,20 +349,76 @@
       <Real unit="m2" min="0" max="1" start="0.006"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="tail.arm" valueReference="68" description="Distance from O aft to the tail&apos;s aerodynamic centre" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.18"/>
+    <ScalarVariable name="tail.aspectRatio" valueReference="68" description="Horizontal tail aspect ratio (induced drag)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="50" start="3"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="tail.liftSlope" valueReference="69" description="Lift-curve slope of the horizontal tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    <ScalarVariable name="tail.x" valueReference="69" description="Horizontal tail aerodynamic centre along body x from O (negative: behind O; the tail arm is -tail.x)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="-0.27"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="tail.incidence" valueReference="70" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0"/>
+    <ScalarVariable name="tail.z" valueReference="70" description="Horizontal tail aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.01"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="tail.downwashGradient" valueReference="71" description="Downwash gradient d(epsilon)/d(alpha) of the wings at the tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="0.3"/>
+    <ScalarVariable name="tail.liftSlope" valueReference="71" description="Lift-curve slope of the horizontal tail (finite span)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="tail.incidence" valueReference="72" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0.10471975511965978"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="tail.elevatorEffectiveness" valueReference="73" description="Elevator effectiveness d(alpha_t)/d(delta_H); 1 for an all-moving tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="tail.downwashPerCL" valueReference="74" description="Downwash angle at the tail per unit cycle-mean wing CL" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1" start="0.12732395447351627"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="tail.CLmax" valueReference="75" description="Largest tail lift coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="3" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="tail.CD0" valueReference="76" description="Horizontal tail profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="tail.oswald" valueReference="77" description="Horizontal tail Oswald factor (induced drag)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="1" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="tail.efficiency" valueReference="78" description="Dynamic-pressure ratio at the horizontal tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="2" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="fin.area" valueReference="79" description="Vertical tail (fin) area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.003"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="fin.x" valueReference="80" description="Fin aerodynamic centre along body x from O (negative: behind O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="-0.27"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="fin.z" valueReference="81" description="Fin aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.03"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="fin.liftSlope" valueReference="82" description="Side-force slope of the fin with respect to its sideslip" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="2.5"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="fin.CYmax" valueReference="83" description="Largest fin side-force coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="3" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="fin.CD0" valueReference="84" description="Fin profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="fin.efficiency" valueReference="85" description="Dynamic-pressure ratio at the fin" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="2" start="0.9"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -14,8 +14,8 @@
 pub mod aero;
 pub mod control;
 pub mod dynamics;
-pub mod fmi;
 pub mod flight;
+pub mod fmi;
 pub mod kinematics;
 pub mod models;
 pub mod trim;

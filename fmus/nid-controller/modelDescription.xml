@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{8f790a80-7d44-095e-62f2-d4360e831e81}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{4c8f97ba-b59d-5bca-9275-2a50f7f3745b}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -159,11 +159,11 @@
       <Real unit="m" min="0.005" max="1" start="0.08"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="wing.thickness" valueReference="21" description="Relative thickness of the wing section" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="0.3" start="0.12"/>
+    <ScalarVariable name="wing.thickness" valueReference="21" description="Relative thickness of the wing section; the shipped Clark Y polar is for 12 % only" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.12" max="0.12" start="0.12"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="wing.mass" valueReference="22" description="Mass of one wing" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="wing.mass" valueReference="22" description="Mass of one wing (a uniform thin plate over the planform)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" max="1" start="0.00025"/>
     </ScalarVariable>
     <!-- index 24 -->
@@ -175,12 +175,12 @@
       <Enumeration declaredType="WingSection" start="1"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="flap.frequency" valueReference="25" description="Flapping frequency f = omega/(2 pi)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0.1" max="100" start="5"/>
+    <ScalarVariable name="flap.frequency" valueReference="25" description="Flapping frequency f = omega/(2 pi); the paper&apos;s wind-tunnel value is 5 Hz, the free-flight default 10 Hz" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.1" max="100" start="10"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="flap.amplitude" valueReference="26" description="Flapping amplitude delta0: the wing flaps through +-delta0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.3490658503988659"/>
+    <ScalarVariable name="flap.amplitude" valueReference="26" description="Flapping amplitude delta0: the wing flaps through +-delta0 (paper: 20 deg; free-flight default 30 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.5235987755982988"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="feather.mean" valueReference="27" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
@@ -203,20 +203,20 @@
       <Real unit="m/s2" min="0" max="100" start="9.80665"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="body.mass" valueReference="32" description="Mass of the body without the wings (provisional sizing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0001" max="10" start="0.02"/>
+    <ScalarVariable name="body.mass" valueReference="32" description="Mass of the body without the wings" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0001" max="10" start="0.055"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="body.Ixx" valueReference="33" description="Body moment of inertia about body x through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00001"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.00002"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="body.Iyy" valueReference="34" description="Body moment of inertia about body y through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.0004"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="body.Izz" valueReference="35" description="Body moment of inertia about body z through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.00041"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="body.Ixz" valueReference="36" description="Body product of inertia Ixz through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
@@ -224,14 +224,14 @@
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="body.xcg" valueReference="37" description="Body CG position along body x from O (positive forward)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="-0.015"/>
+      <Real unit="m" min="-1" max="1" start="-0.025"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="body.zcg" valueReference="38" description="Body CG position along body z from O (positive down)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="0.01"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="body.dragArea" valueReference="39" description="Body (fuselage) drag area CD*S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="body.dragArea" valueReference="39" description="Body (fuselage) drag area CD*S, acting at the body CG" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0" max="1" start="0.0003"/>
     </ScalarVariable>
     <!-- index 41 -->
@@ -239,20 +239,76 @@
       <Real unit="m2" min="0" max="1" start="0.006"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="tail.arm" valueReference="41" description="Distance from O aft to the tail&apos;s aerodynamic centre" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.18"/>
+    <ScalarVariable name="tail.aspectRatio" valueReference="41" description="Horizontal tail aspect ratio (induced drag)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="50" start="3"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="tail.liftSlope" valueReference="42" description="Lift-curve slope of the horizontal tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    <ScalarVariable name="tail.x" valueReference="42" description="Horizontal tail aerodynamic centre along body x from O (negative: behind O; the tail arm is -tail.x)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="-0.27"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="tail.incidence" valueReference="43" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0"/>
+    <ScalarVariable name="tail.z" valueReference="43" description="Horizontal tail aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.01"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="tail.downwashGradient" valueReference="44" description="Downwash gradient d(epsilon)/d(alpha) of the wings at the tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="0.3"/>
+    <ScalarVariable name="tail.liftSlope" valueReference="44" description="Lift-curve slope of the horizontal tail (finite span)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="tail.incidence" valueReference="45" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0.10471975511965978"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="tail.elevatorEffectiveness" valueReference="46" description="Elevator effectiveness d(alpha_t)/d(delta_H); 1 for an all-moving tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="tail.downwashPerCL" valueReference="47" description="Downwash angle at the tail per unit cycle-mean wing CL" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1" start="0.12732395447351627"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="tail.CLmax" valueReference="48" description="Largest tail lift coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="3" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="tail.CD0" valueReference="49" description="Horizontal tail profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="tail.oswald" valueReference="50" description="Horizontal tail Oswald factor (induced drag)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="1" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="tail.efficiency" valueReference="51" description="Dynamic-pressure ratio at the horizontal tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="2" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="fin.area" valueReference="52" description="Vertical tail (fin) area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.003"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="fin.x" valueReference="53" description="Fin aerodynamic centre along body x from O (negative: behind O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="-0.27"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="fin.z" valueReference="54" description="Fin aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.03"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="fin.liftSlope" valueReference="55" description="Side-force slope of the fin with respect to its sideslip" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="2.5"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="fin.CYmax" valueReference="56" description="Largest fin side-force coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="3" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="fin.CD0" valueReference="57" description="Fin profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="fin.efficiency" valueReference="58" description="Dynamic-pressure ratio at the fin" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="2" start="0.9"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

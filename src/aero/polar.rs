@@ -313,7 +313,7 @@ pub fn clark_y_polar_path() -> std::path::PathBuf {
 }
 
 /// The section constants the strip theory uses at one Reynolds number.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SectionConstants {
     /// Reynolds number these constants belong to.
     pub re: f64,
@@ -333,14 +333,14 @@ pub struct SectionConstants {
 }
 
 /// Section model of the strips: constants per Reynolds number.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SectionModel {
     kind: SectionKind,
     /// Thin-airfoil zero-lift angle (rad) and Cm_c/4 of the mean line: the inviscid section.
     inviscid: (f64, f64),
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 enum SectionKind {
     /// Constants at the table's Reynolds numbers, increasing Re.
     Table(Vec<SectionConstants>),

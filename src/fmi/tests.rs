@@ -174,12 +174,11 @@ impl<M: FmuModel> Fmu<M> {
     }
 
     fn new() -> Self {
-        let (c, log) = Self::try_new(
-            "probe",
-            &guid::<M>(),
-            FMI2_CO_SIMULATION,
-            Some("file:///tmp/res%20x/"),
-        );
+        // The plant's real resources (its section polar), as a percent-encoded file URI.
+        let dir = crate::aero::polar::clark_y_polar_path();
+        let dir = dir.parent().expect("resources dir").to_string_lossy();
+        let uri = format!("file://{}/", dir.replace('%', "%25").replace(' ', "%20"));
+        let (c, log) = Self::try_new("probe", &guid::<M>(), FMI2_CO_SIMULATION, Some(&uri));
         assert!(!c.is_null(), "{:?}", log.borrow());
         Fmu {
             c,

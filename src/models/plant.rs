@@ -1,19 +1,24 @@
 //! The `Animalopter` plant FMU: the flapping-wing vehicle (paper Sections 2-6) behind the FMI
 //! interface of `shared/design/interface.md`.
 //!
-//! The variable table below is the complete interface. The physics is not wired yet: the
-//! kinematic outputs (`flapAngle`, `featherAngle`) are real (from [`crate::kinematics`]); the
-//! state is held at its initial value and the loads are zero.
-//! `// physics wired by the lead after the aero/EOM branches land`
+//! The variable table below is the complete interface; the physics is [`FlightSim`] (strip
+//! theory, 6-DOF with wing inertia, tails), which this file only feeds with parameters and
+//! inputs and reads outputs from. The Clark Y section polar is loaded from the FMU's
+//! `resources/clarky_polar.csv` at instantiation.
 
 use super::vehicle::{
-    model_variables, vehicle_param_list, Vehicle, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION,
-    WING_SECTION,
+    model_variables, vehicle_param_list, Vehicle, WingSection, TRIM_FEATHER_AMPLITUDE,
+    TRIM_TAIL_DEFLECTION, WING_SECTION,
+};
+use crate::aero::polar::{PolarTable, SectionModel};
+use crate::flight::{
+    AeroModel as FlightAero, FlightConfig, FlightSim, FlightState, InitialCondition, StripSettings,
 };
 use crate::fmi::{
     DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
     Values, Variable, VariableTable,
 };
+use crate::trim::DEFAULT_TRIM;
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
@@ -64,21 +69,21 @@ vehicle_param_list!(model_variables! {
         // Configuration and initial state.
         AeroModel => Variable::enumeration("aeroModel", "AeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(1),
         WindTunnel => Variable::boolean("windTunnel", "true: the body is held fixed in a uniform stream (the paper's wind-tunnel experiment); false: free flight").parameter(false),
-        V0 => r("V0", "Initial airspeed in free flight; stream speed in the wind tunnel").parameter(8.0).unit("m/s").range(0.1, 60.0),
-        Alpha0 => r("alpha0", "Initial angle of attack; in the wind tunnel, the body's incidence to the stream").parameter(0.05).angle().range(-90.0 * DEG, 90.0 * DEG),
-        Theta0 => r("theta0", "Initial pitch angle (free flight)").parameter(0.05).angle().range(-90.0 * DEG, 90.0 * DEG),
+        V0 => r("V0", "Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)").parameter(DEFAULT_TRIM.initial_speed).unit("m/s").range(0.1, 60.0),
+        Alpha0 => r("alpha0", "Initial angle of attack; in the wind tunnel, the body's incidence to the stream").parameter(DEFAULT_TRIM.alpha).angle().range(-90.0 * DEG, 90.0 * DEG),
+        Theta0 => r("theta0", "Initial pitch angle (free flight)").parameter(DEFAULT_TRIM.theta).angle().range(-90.0 * DEG, 90.0 * DEG),
+        Q0 => r("q0", "Initial pitch rate Q (free flight; the periodic trim's value at t = 0)").parameter(DEFAULT_TRIM.pitch_rate).rate().range(-100.0, 100.0),
         Altitude0 => r("altitude0", "Initial altitude above the flat earth").parameter(10.0).unit("m").range(-1.0e4, 1.0e5),
 
         // Aerodynamic model options.
         AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(true),
-        AeroSuctionEfficiency => r("aero.suctionEfficiency", "Fraction of the ideal leading-edge suction recovered (strip theory's eta_s); 1 when aero.viscous is false").parameter(1.0).dimensionless().range(0.0, 1.0),
         StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(20).range(1.0, 500.0),
         PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(4).range(1.0, 50.0),
         PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(12).range(1.0, 200.0),
         PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(80).range(8.0, 5000.0),
         PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(0).range(0.0, 1000.0),
         PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(true),
-        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period").parameter(0.01).dimensionless().range(1e-5, 0.5),
+        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period").parameter(0.005).dimensionless().range(1e-4, 0.25),
 
         // Outputs: flight state (no direct feedthrough).
         V => r("V", "Airspeed").output(NONE).unit("m/s"),
@@ -119,57 +124,122 @@ vehicle_param_list!(model_variables! {
     }
 });
 
-/// Rigid-body state of the vehicle: velocity and rates of O in body axes, Euler angles and
-/// position over the flat earth (model.md, "Frames and signs"). SI units, rad.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct BodyState {
-    /// (u, v, w), m/s.
-    pub velocity: [f64; 3],
-    /// (p, q, r), rad/s.
-    pub rates: [f64; 3],
-    /// (φ, θ, ψ), rad.
-    pub euler: [f64; 3],
-    /// (north, east, altitude), m.
-    pub position: [f64; 3],
-}
-
-impl BodyState {
-    /// Whether every component is finite.
-    pub fn is_finite(&self) -> bool {
-        [self.velocity, self.rates, self.euler, self.position]
-            .iter()
-            .flatten()
-            .all(|x| x.is_finite())
-    }
-
-    /// The initial state from the parameters: speed V0 at incidence alpha0, pitch theta0
-    /// (alpha0 in the wind tunnel, where the stream is horizontal), wings level, at altitude0.
-    pub fn initial(values: &Values) -> Self {
-        use PlantVar::*;
-        let (v0, a0) = (values.real(V0), values.real(Alpha0));
-        let theta = if values.boolean(WindTunnel) {
-            a0
-        } else {
-            values.real(Theta0)
-        };
-        BodyState {
-            velocity: [v0 * a0.cos(), 0.0, v0 * a0.sin()],
-            rates: [0.0; 3],
-            euler: [0.0, theta, 0.0],
-            position: [0.0, 0.0, values.real(Altitude0)],
-        }
-    }
-}
-
-/// The plant model: parameters read at initialization, plus the state that evolves.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+/// The plant model: the vehicle and section data fixed at instantiation and initialization,
+/// and the flight simulation that evolves.
+#[derive(Clone, Debug)]
 pub struct Plant {
-    pub vehicle: Vehicle,
-    pub body: BodyState,
+    /// The Clark Y section derived from `resources/clarky_polar.csv` (`None` without a
+    /// resource location: only `wing.section = flatPlate` can run then).
+    clark_y: Option<SectionModel>,
+    /// The simulation, built from the parameters (at the latest in ExitInitializationMode).
+    sim: Option<FlightSim>,
+    /// The wing section `sim` was built with.
+    section: WingSection,
     /// Flapping cycles completed (events in `logEvents`).
-    pub cycles: u64,
-    /// Resources directory given at instantiation (the section polars will be loaded from it).
-    pub resources: Option<std::path::PathBuf>,
+    cycles: u64,
+}
+
+/// What a serialized FMU state holds: everything the simulation needs to continue
+/// bit-identically (the configuration rebuilds the strip theory without a warm-up).
+#[derive(Serialize, Deserialize)]
+struct Snapshot {
+    clark_y: Option<SectionModel>,
+    sim: Option<(FlightConfig, FlightState)>,
+    section: WingSection,
+    cycles: u64,
+}
+
+impl Serialize for Plant {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        Snapshot {
+            clark_y: self.clark_y.clone(),
+            sim: self
+                .sim
+                .as_ref()
+                .map(|sim| (sim.config().clone(), sim.state().clone())),
+            section: self.section,
+            cycles: self.cycles,
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Plant {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let snap = Snapshot::deserialize(d)?;
+        let clark_y = snap.clark_y;
+        let sim = match snap.sim {
+            None => None,
+            Some((config, state)) => {
+                let section =
+                    section_for(clark_y.as_ref(), snap.section).map_err(D::Error::custom)?;
+                // The state replaces whatever the warm-up would compute: skip it.
+                let mut sim = FlightSim::new(
+                    FlightConfig {
+                        warm_cycles: 0,
+                        ..config
+                    },
+                    section,
+                )
+                .map_err(D::Error::custom)?;
+                sim.set_state(state).map_err(D::Error::custom)?;
+                Some(sim)
+            }
+        };
+        Ok(Plant {
+            clark_y,
+            sim,
+            section: snap.section,
+            cycles: snap.cycles,
+        })
+    }
+}
+
+/// The section model a configuration asks for.
+fn section_for(
+    clark_y: Option<&SectionModel>,
+    section: WingSection,
+) -> Result<SectionModel, String> {
+    match section {
+        WingSection::FlatPlate => Ok(SectionModel::flat_plate()),
+        WingSection::ClarkY => clark_y.cloned().ok_or_else(|| {
+            "wing.section = clarkY needs the Clark Y polar from the FMU's resources/, but the \
+             master gave no resource location; pass fmuResourceLocation or set wing.section = \
+             flatPlate"
+                .to_string()
+        }),
+    }
+}
+
+/// The flight configuration the parameters and inputs describe.
+fn config_of(values: &Values) -> (FlightConfig, WingSection) {
+    use PlantVar::*;
+    let vehicle = Vehicle::from_values(Plant::table(), values);
+    let config = FlightConfig {
+        vehicle: vehicle.params,
+        strip: StripSettings {
+            count: values.integer(StripCount).max(1) as usize,
+            viscous: values.boolean(AeroViscous),
+        },
+        aero_model: if values.integer(AeroModel) == self::AeroModel::Panel as i32 {
+            FlightAero::Panel
+        } else {
+            FlightAero::Strip
+        },
+        wind_tunnel: values.boolean(WindTunnel),
+        initial: InitialCondition {
+            speed: values.real(V0),
+            alpha: values.real(Alpha0),
+            theta: values.real(Theta0),
+            altitude: values.real(Altitude0),
+            pitch_rate: values.real(Q0),
+        },
+        controls: [values.real(FeatherAmplitude), values.real(TailDeflection)],
+        step_fraction: values.real(IntegratorMaxStepFraction),
+        ..FlightConfig::trimmed_default()
+    };
+    (config, vehicle.section)
 }
 
 impl Plant {
@@ -177,6 +247,28 @@ impl Plant {
     pub fn table() -> &'static VariableTable {
         static TABLE: OnceLock<VariableTable> = OnceLock::new();
         TABLE.get_or_init(|| VariableTable::new::<PlantVar>(vec![AERO_MODEL, WING_SECTION]))
+    }
+
+    /// The simulation, if built.
+    pub fn sim(&self) -> Option<&FlightSim> {
+        self.sim.as_ref()
+    }
+
+    /// Builds the simulation for `values` unless the current one already has that
+    /// configuration (masters read outputs in initialization mode after every set).
+    fn ensure_sim(&mut self, values: &Values) -> Result<&mut FlightSim, String> {
+        let (config, section) = config_of(values);
+        let stale = match &self.sim {
+            Some(sim) => *sim.config() != config || self.section != section,
+            None => true,
+        };
+        if stale {
+            self.sim = None;
+            let model = section_for(self.clark_y.as_ref(), section)?;
+            self.sim = Some(FlightSim::new(config, model)?);
+            self.section = section;
+        }
+        Ok(self.sim.as_mut().expect("built above"))
     }
 }
 
@@ -194,14 +286,16 @@ the paper's wind-tunnel experiment).</p>\n<p>It implements M. Lasek, J. Pietruch
 dynamics and automatic control of an animalopter</em>. Body axes: x forward, y right, z down; SI units, angles in rad (shown in deg). \
 The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the controls; connect them to the outputs of the \
 <code>NidController</code> FMU, and its inputs to <code>V</code>, <code>alpha</code>, <code>theta</code>, <code>q</code>, \
-<code>altitude</code>.</p>";
+<code>altitude</code>. The defaults are a 55.5 g vehicle flapping at 10 Hz through &plusmn;30 deg, trimmed in level flight at \
+10 m/s; for the paper's wind-tunnel case set <code>windTunnel = true</code>, <code>flap.frequency = 5</code>, \
+<code>flap.amplitude = 20 deg</code>.</p>";
 
     fn variables() -> &'static VariableTable {
         Self::table()
     }
 
     fn default_experiment() -> DefaultExperiment {
-        // 1 ms resolves the 5 Hz flapping cycle with 200 points.
+        // 1 ms resolves the 10 Hz flapping cycle with 100 points.
         DefaultExperiment {
             start_time: 0.0,
             stop_time: 2.0,
@@ -211,13 +305,26 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
     }
 
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
-        let table = Self::table();
-        let values = table.start_values();
+        let clark_y = match &ctx.resources {
+            Some(dir) => {
+                let table = PolarTable::load(&dir.join("clarky_polar.csv"))?;
+                Some(SectionModel::from_table(&table).map_err(|e| {
+                    format!("resources/clarky_polar.csv is not a usable polar: {e}")
+                })?)
+            }
+            None => {
+                ctx.logger.warning(
+                    "no fmuResourceLocation: the Clark Y polar cannot be loaded, only \
+                     wing.section = flatPlate will initialize",
+                );
+                None
+            }
+        };
         Ok(Plant {
-            vehicle: Vehicle::from_values(table, &values),
-            body: BodyState::initial(&values),
+            clark_y,
+            sim: None,
+            section: WingSection::ClarkY,
             cycles: 0,
-            resources: ctx.resources.clone(),
         })
     }
 
@@ -227,69 +334,99 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
         values: &Values,
         log: &Logger,
     ) -> Result<(), String> {
-        self.vehicle = Vehicle::from_values(Self::table(), values);
-        self.body = BodyState::initial(values);
         self.cycles = 0;
-        if values.integer(PlantVar::AeroModel) == AeroModel::Panel as i32 {
-            log.event("aeroModel = panel");
-        }
-        // physics wired by the lead after the aero/EOM branches land
+        let sim = self.ensure_sim(values)?;
+        log.event(&format!(
+            "initialized: {} strips per wing, internal step {:.3e} s ({} per flapping cycle)",
+            sim.config().strip.count,
+            sim.internal_step(),
+            sim.steps_per_cycle()
+        ));
         Ok(())
     }
 
-    fn calculate_outputs(&mut self, phase: Phase, t: f64, values: &mut Values) {
+    fn calculate_outputs(&mut self, phase: Phase, _t: f64, values: &mut Values) {
         use PlantVar::*;
-        if phase == Phase::Initialization {
-            // Outputs with initial="calculated" are read before ExitInitializationMode: derive
-            // them from the parameters as they are now.
-            self.vehicle = Vehicle::from_values(Self::table(), values);
-            self.body = BodyState::initial(values);
-        }
-        let b = self.body;
-        let [u, v, w] = b.velocity;
-        let speed = (u * u + v * v + w * w).sqrt();
-        values.set_real(V, speed);
-        values.set_real(Alpha, w.atan2(u));
-        values.set_real(Beta, if speed > 0.0 { (v / speed).asin() } else { 0.0 });
-        for (var, x) in [(U, u), (Vb, v), (W, w)]
-            .into_iter()
-            .chain([P, Q, R].into_iter().zip(b.rates))
-            .chain([Phi, Theta, Psi].into_iter().zip(b.euler))
-            .chain([X, Y, Altitude].into_iter().zip(b.position))
-        {
+        let sim = match phase {
+            // Outputs with initial="calculated" are read before ExitInitializationMode: from
+            // the simulation the parameters as they are now describe (built once per change).
+            Phase::Initialization => match self.ensure_sim(values) {
+                Ok(sim) => sim,
+                // ExitInitializationMode will report why; until then show the initial
+                // condition and no loads rather than anything made up.
+                Err(_) => {
+                    let (v0, a0) = (values.real(V0), values.real(Alpha0));
+                    values.set_real(V, v0);
+                    values.set_real(Alpha, a0);
+                    values.set_real(U, v0 * a0.cos());
+                    values.set_real(W, v0 * a0.sin());
+                    values.set_real(Theta, values.real(Theta0));
+                    values.set_real(Altitude, values.real(Altitude0));
+                    return;
+                }
+            },
+            Phase::Simulation => match self.sim.as_mut() {
+                Some(sim) => sim,
+                None => return,
+            },
+        };
+        sim.set_controls(values.real(FeatherAmplitude), values.real(TailDeflection));
+        let o = sim.outputs();
+        for (var, x) in [
+            (V, o.V),
+            (Alpha, o.alpha),
+            (Beta, o.beta),
+            (U, o.u),
+            (Vb, o.v),
+            (W, o.w),
+            (P, o.p),
+            (Q, o.q),
+            (R, o.r),
+            (Phi, o.phi),
+            (Theta, o.theta),
+            (Psi, o.psi),
+            (X, o.x),
+            (Y, o.y),
+            (Altitude, o.altitude),
+            (FlapAngle, o.flapAngle),
+            (FeatherAngle, o.featherAngle),
+            (CL, o.CL),
+            (CD, o.CD),
+            (Cm, o.Cm),
+            (CLMean, o.CL_mean),
+            (CDMean, o.CD_mean),
+            (Fx, o.Fx),
+            (Fy, o.Fy),
+            (Fz, o.Fz),
+            (Mx, o.Mx),
+            (My, o.My),
+            (Mz, o.Mz),
+            (Power, o.power),
+        ] {
             values.set_real(var, x);
-        }
-        let angles = self
-            .vehicle
-            .kinematics(values.real(FeatherAmplitude))
-            .angles(t);
-        values.set_real(FlapAngle, angles.flap);
-        values.set_real(FeatherAngle, angles.feather);
-        // physics wired by the lead after the aero/EOM branches land: the loads, coefficients
-        // and power stay at zero until then.
-        for var in [CL, CD, Cm, CLMean, CDMean, Fx, Fy, Fz, Mx, My, Mz, Power] {
-            values.set_real(var, 0.0);
         }
     }
 
-    fn do_step(&mut self, t: f64, h: f64, _values: &Values, log: &Logger) -> StepResult {
-        // physics wired by the lead after the aero/EOM branches land: for now the body state
-        // is held; only the flapping cycle count advances.
-        let f = self.vehicle.flap_frequency;
-        let cycles = ((t + h) * f).floor().max(0.0) as u64;
+    fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult {
+        use PlantVar::*;
+        let Some(sim) = self.sim.as_mut() else {
+            return StepResult::Error("the simulation was not initialized".into());
+        };
+        sim.set_controls(values.real(FeatherAmplitude), values.real(TailDeflection));
+        if let Err(e) = sim.advance(h) {
+            // The layer restores the state of the step's start; the master may retry shorter
+            // or stop.
+            return StepResult::Discard(e.to_string());
+        }
+        let cycles = (sim.time() * sim.config().vehicle.wing.frequency + 1e-9).floor() as u64;
         if cycles > self.cycles {
             self.cycles = cycles;
+            let o = sim.outputs();
             log.event(&format!(
-                "flapping cycle {cycles} completed at t = {}",
-                t + h
-            ));
-        }
-        // A state the integrator could not keep finite is not a result: refuse the step
-        // (the layer restores the state of the step's start) so the master can retry shorter.
-        if !self.body.is_finite() {
-            return StepResult::Discard(format!(
-                "the body state became non-finite: {:?}",
-                self.body
+                "flapping cycle {cycles} completed at t = {:.6} s: CL_mean {:.4}, CD_mean {:.4}",
+                t + h,
+                o.CL_mean,
+                o.CD_mean
             ));
         }
         StepResult::Ok
@@ -338,27 +475,106 @@ mod tests {
         }
     }
 
-    /// A plant as `fmi2Instantiate` makes it, and a memory logger.
+    /// A plant as `fmi2Instantiate` makes it from the source tree's resources, and a memory
+    /// logger.
     fn fresh() -> (Plant, Logger) {
+        let log = Logger::memory("t", false);
+        let dir = crate::aero::polar::clark_y_polar_path();
+        let ctx = InstantiateContext {
+            instance_name: "t",
+            resources: dir.parent().map(|d| d.to_path_buf()),
+            logger: &log,
+        };
+        (Plant::instantiate(&ctx).unwrap(), log)
+    }
+
+    /// The FMU is a thin shell: stepping it gives exactly what the simulation gives on its own.
+    #[test]
+    fn the_plant_is_the_flight_simulation() {
+        let (mut plant, log) = fresh();
+        let values = Plant::table().start_values();
+        plant.exit_initialization(0.0, &values, &log).unwrap();
+        let (config, _) = config_of(&values);
+        let mut sim = FlightSim::new(config, SectionModel::clark_y().unwrap()).unwrap();
+        let mut out = values.clone();
+        for k in 0..50 {
+            assert_eq!(
+                plant.do_step(k as f64 * 2e-3, 2e-3, &values, &log),
+                StepResult::Ok
+            );
+            sim.advance(2e-3).unwrap();
+        }
+        plant.calculate_outputs(Phase::Simulation, 0.1, &mut out);
+        let o = sim.outputs();
+        assert_eq!(out.real(PlantVar::V), o.V);
+        assert_eq!(out.real(PlantVar::Theta), o.theta);
+        assert_eq!(out.real(PlantVar::CL), o.CL);
+        assert_eq!(out.real(PlantVar::Power), o.power);
+    }
+
+    /// Flying into the ground is not a result: the step is discarded with the reason.
+    #[test]
+    fn ground_impact_discards_the_step() {
+        let (mut plant, log) = fresh();
+        let mut values = Plant::table().start_values();
+        values.set_real(PlantVar::Altitude0, 0.01);
+        values.set_real(PlantVar::Theta0, -0.6);
+        plant.exit_initialization(0.0, &values, &log).unwrap();
+        let mut t = 0.0;
+        loop {
+            match plant.do_step(t, 0.01, &values, &log) {
+                StepResult::Ok => t += 0.01,
+                StepResult::Discard(why) => {
+                    assert!(why.contains("ground"), "{why}");
+                    break;
+                }
+                other => panic!("{other:?}"),
+            }
+            assert!(t < 2.0, "never hit the ground");
+        }
+    }
+
+    /// Without a resource location the Clark Y wing cannot initialize, and says how to fix it;
+    /// the flat plate can.
+    #[test]
+    fn clark_y_needs_the_resources() {
         let log = Logger::memory("t", false);
         let ctx = InstantiateContext {
             instance_name: "t",
             resources: None,
             logger: &log,
         };
-        (Plant::instantiate(&ctx).unwrap(), log)
+        let mut plant = Plant::instantiate(&ctx).unwrap();
+        let mut values = Plant::table().start_values();
+        let err = plant.exit_initialization(0.0, &values, &log).unwrap_err();
+        assert!(err.contains("fmuResourceLocation"), "{err}");
+        values.set(PlantVar::WingSection.vr(), 2.into());
+        plant.exit_initialization(0.0, &values, &log).unwrap();
     }
 
+    /// A corrupt polar in resources/ makes instantiation fail with a message naming the file.
     #[test]
-    fn a_non_finite_state_discards_the_step() {
-        let (mut plant, log) = fresh();
-        let values = Plant::table().start_values();
-        assert_eq!(plant.do_step(0.0, 1e-3, &values, &log), StepResult::Ok);
-        plant.body.rates[1] = f64::NAN;
-        assert!(matches!(
-            plant.do_step(1e-3, 1e-3, &values, &log),
-            StepResult::Discard(_)
-        ));
+    fn a_corrupt_polar_refuses_instantiation() {
+        let dir =
+            std::env::temp_dir().join(format!("animalopter-bad-polar-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("clarky_polar.csv"),
+            "Re,alpha_deg,CL,CD,CM_c4\n4e4,zero,1,2,3\n",
+        )
+        .unwrap();
+        let log = Logger::memory("t", false);
+        let ctx = InstantiateContext {
+            instance_name: "t",
+            resources: Some(dir.clone()),
+            logger: &log,
+        };
+        let err = Plant::instantiate(&ctx).unwrap_err();
+        std::fs::remove_dir_all(&dir).ok();
+        assert!(
+            err.contains("clarky_polar.csv") || err.contains("line"),
+            "{err}"
+        );
     }
 
     /// The feathering angle output follows the kinematics with the current input: at
@@ -368,8 +584,10 @@ mod tests {
         let (mut plant, log) = fresh();
         let mut values = Plant::table().start_values();
         values.set(PlantVar::FeatherAmplitude.vr(), 0.3.into());
+        values.set(PlantVar::WindTunnel.vr(), true.into());
         plant.exit_initialization(0.0, &values, &log).unwrap();
         let t = 0.25 / values.real(PlantVar::FlapFrequency);
+        plant.do_step(0.0, t, &values, &log);
         plant.calculate_outputs(Phase::Simulation, t, &mut values);
         let lambda = values.real(PlantVar::FeatherPhase);
         let expected =
