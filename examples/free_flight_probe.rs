@@ -1,37 +1,30 @@
-//! Probe: 10 s of free flight from the default trim, cycle means printed every second.
+//! Probe: free flight from the default trim, cycle means of the first cycles and every second.
 use animalopter::aero::polar::SectionModel;
 use animalopter::flight::{FlightConfig, FlightSim};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut sim = FlightSim::new(FlightConfig::trimmed_default(), SectionModel::clark_y()?)?;
-    let t0 = std::time::Instant::now();
-    let period = 0.1;
+    let mut cfg = FlightConfig::trimmed_default();
+    if let Ok(w) = std::env::var("WARM") {
+        cfg.warm_cycles = w.parse()?;
+    }
+    let mut sim = FlightSim::new(cfg, SectionModel::clark_y()?)?;
     let n = sim.steps_per_cycle();
-    for c in 0..100 {
-        // cycle mean of the state: sample at internal steps
+    for c in 0..60 {
         let mut m = [0.0; 5];
         for _ in 0..n {
-            let o = sim.outputs();
-            for (a, b) in m.iter_mut().zip([o.V, o.alpha, o.theta, o.q, o.altitude]) {
-                *a += b / n as f64;
-            }
-            if let Err(e) = sim.advance(period / n as f64) {
-                println!("{e}");
-                return Ok(());
+            sim.advance(sim.internal_step())?;
+            let b = sim.state().body;
+            let (v, a, _) = b.air_data();
+            for (x, y) in m
+                .iter_mut()
+                .zip([v, a, b.euler().theta, b.rates[1], b.altitude()])
+            {
+                *x += y / n as f64;
             }
         }
-        if c % 5 == 4 {
-            println!(
-                "t {:5.2}  V {:.4} alpha {:.3} theta {:.3} q {:.4} h {:.3}  lat {:e}",
-                sim.time(),
-                m[0],
-                m[1].to_degrees(),
-                m[2].to_degrees(),
-                m[3],
-                m[4],
-                sim.outputs().p.abs().max(sim.outputs().v.abs())
-            );
+        if c < 8 || c % 10 == 9 {
+            let b = sim.state().body;
+            println!("cycle {c:3}: mean V {:.5} α {:.5} θ {:.5} q {:.5} h {:.4} | end u {:.5} w {:.5} q {:.5} θ {:.5}", m[0], m[1], m[2], m[3], m[4], b.velocity[0], b.velocity[2], b.rates[1], b.euler().theta);
         }
     }
-    println!("wall {:.2} s", t0.elapsed().as_secs_f64());
     Ok(())
 }

@@ -21,15 +21,17 @@
 //! solved exactly ([`crate::dynamics::eom::accelerations_with_added_mass`]). Lagging the
 //! accelerations instead would be cheaper but is unstable in roll: the air's apparent roll
 //! inertia of the two wings (2 ∫ρπc²/4 y² dy ≈ 3.3e-5 kg·m²) exceeds the vehicle's own
-//! (≈ 2.7e-5 kg·m²), a loop gain above one. The last accelerations are kept in the state only for
-//! the outputs (inertial power); the dynamics does not depend on them.
+//! (≈ 2.7e-5 kg·m²), a loop gain above one. So no accelerations are carried in the state: the
+//! state is the body, the lag states, the clock and the cycle-mean accumulators.
 //!
 //! # Tail downwash and cycle means
 //! The tail sees the downwash of the wings' mean lift: `CL_mean` of the last complete cycle.
 //! `CL_mean`, `CD_mean` (and `Cm_mean`) are trapezoidal integrals of the instantaneous wing
-//! coefficients over the internal steps of a cycle, divided by T. At construction the lag states
-//! are run to periodicity with the body frozen at the initial motion (`warm_cycles` cycles) so
-//! that the cycle means exist from t = 0 and the start carries no circulation transient.
+//! coefficients at the internal grid points over a cycle, divided by T (grid points only, so
+//! the means, and through the downwash the motion, do not depend on where the communication
+//! points fall). At construction the lag states are relaxed over `warm_cycles` cycles from the
+//! initial state (see `warm_up`), so that the cycle means exist from t = 0 and the start
+//! carries no circulation transient.
 //!
 //! # Outputs
 //! `Fx … Mz` are the total aerodynamic load about O in body axes: both wings (including their
@@ -111,7 +113,10 @@ pub struct FlightConfig {
     pub controls: [f64; 2],
     /// Upper bound of the internal RK4 step as a fraction of the flapping period.
     pub step_fraction: f64,
-    /// Cycles the lag states are run with the body frozen at the initial motion before t = 0.
+    /// Cycles over which the lag states and the downwash mean are relaxed before t = 0
+    /// (`warm_up`). The slowest lag state and the downwash feedback relax by about e^-0.5 per
+    /// cycle at 10 m/s: 20 cycles (≈ 1 s of computing) start the default plant within ~1e-4
+    /// of its periodic orbit; 6 leave a kick of ~5e-3 rad/s in Q.
     pub warm_cycles: usize,
     /// Airspeed below which free flight is declared divergent (m/s).
     pub min_speed: f64,
@@ -135,7 +140,7 @@ impl FlightConfig {
             },
             controls: [t.feather_amplitude, t.tail_deflection],
             step_fraction: 1.0 / 200.0,
-            warm_cycles: 6,
+            warm_cycles: 20,
             min_speed: 1.0,
         }
     }
@@ -146,8 +151,8 @@ impl FlightConfig {
 pub struct CycleMeans {
     /// ∫CL dt, ∫CD dt, ∫Cm dt since the start of the current cycle (s).
     pub integral: [f64; 3],
-    /// Wing CL, CD, Cm at the current time (the left end of the next trapezoid).
-    pub current: [f64; 3],
+    /// Wing CL, CD, Cm at the last grid point (the left end of the next trapezoid).
+    pub grid: [f64; 3],
     /// Means over the last complete cycle: CL, CD, Cm.
     pub last: [f64; 3],
 }
@@ -167,8 +172,6 @@ pub struct FlightState {
     pub controls: [f64; 2],
     /// Cycle-mean accumulators.
     pub means: CycleMeans,
-    /// Body accelerations (u̇, v̇, ẇ, Ṗ, Q̇, Ṙ) at the current state (outputs only).
-    pub acceleration: [f64; 6],
 }
 
 /// Why free flight stopped; the state stays at the last good value.
@@ -345,7 +348,6 @@ impl FlightSim {
                 offset: 0.0,
                 controls: config.controls,
                 means: CycleMeans::default(),
-                acceleration: [0.0; 6],
             },
             config,
             theory,
@@ -356,23 +358,32 @@ impl FlightSim {
         Ok(sim)
     }
 
-    /// Runs the lag states for `warm_cycles` periods with the body frozen (the wind-tunnel
-    /// integration), then resets the clock to 0: periodic lag states and valid cycle means.
+    /// Relaxes the lag states and the cycle means: `warm_cycles` times, one flapping cycle
+    /// from the initial body state (free flight, or held in the wind tunnel), the body put
+    /// back at the start of each. At a periodic trim point this converges to the periodic
+    /// orbit's lag states (the fixed point of the trim's shooting, `crate::trim`), so the plant
+    /// starts on the orbit; elsewhere it removes the circulation's starting transient.
     fn warm_up(&mut self) {
-        let held = self.config.wind_tunnel;
-        self.config.wind_tunnel = true;
-        self.refresh_current();
-        for _ in 0..self.config.warm_cycles as u64 * self.steps_per_cycle {
-            self.grid_step(self.h0);
+        let body0 = self.state.body;
+        self.refresh_grid_value();
+        // First guess of the tail's downwash mean: the instantaneous lift.
+        self.state.means.last = self.state.means.grid;
+        for _ in 0..self.config.warm_cycles {
+            self.rewind(body0);
+            for _ in 0..self.steps_per_cycle {
+                self.grid_step(self.h0);
+            }
         }
-        self.config.wind_tunnel = held;
+        self.rewind(body0);
+    }
+
+    /// Back to t = 0 at the body state `body`, keeping the lag states and the last cycle mean.
+    fn rewind(&mut self, body: RigidBodyState<f64>) {
+        self.state.body = body;
         self.state.step = 0;
         self.state.offset = 0.0;
-        if self.config.warm_cycles == 0 {
-            // No cycle yet: start the means from the instantaneous values.
-            self.state.means.last = self.state.means.current;
-        }
-        self.refresh_current();
+        self.state.means.integral = [0.0; 3];
+        self.refresh_grid_value();
     }
 
     /// Restarts at t = 0 from the body state `body`, controls `controls`, with the given lag
@@ -394,9 +405,8 @@ impl FlightSim {
                 last: last_means,
                 ..Default::default()
             },
-            acceleration: [0.0; 6],
         })?;
-        self.refresh_current();
+        self.refresh_grid_value();
         Ok(())
     }
 
@@ -485,7 +495,7 @@ impl FlightSim {
         let time = self.time();
         let finite = s.body.to_vector().iter().all(|x| x.is_finite())
             && s.lag.iter().all(|x| x.is_finite())
-            && s.means.current.iter().all(|x| x.is_finite());
+            && s.means.grid.iter().all(|x| x.is_finite());
         if !finite {
             return Err(FlightError::NonFinite { time });
         }
@@ -543,22 +553,26 @@ impl FlightSim {
         } else {
             self.state.offset = end;
         }
-        // Trapezoid of the wing coefficients over the step; close the cycle at its boundary.
-        let before = self.state.means.current;
-        self.refresh_current();
-        let after = self.state.means.current;
-        for i in 0..3 {
-            self.state.means.integral[i] += 0.5 * dt * (before[i] + after[i]);
-        }
-        if self.state.offset == 0.0 && self.state.step % self.steps_per_cycle == 0 {
-            let period = self.h0 * self.steps_per_cycle as f64;
-            self.state.means.last = self.state.means.integral.map(|x| x / period);
-            self.state.means.integral = [0.0; 3];
+        // Trapezoid of the wing coefficients over the grid intervals (values at grid points
+        // only, so the means do not depend on the communication steps); close the cycle at its
+        // boundary.
+        if self.state.offset == 0.0 {
+            let before = self.state.means.grid;
+            self.refresh_grid_value();
+            let after = self.state.means.grid;
+            for i in 0..3 {
+                self.state.means.integral[i] += 0.5 * self.h0 * (before[i] + after[i]);
+            }
+            if self.state.step % self.steps_per_cycle == 0 {
+                let period = self.h0 * self.steps_per_cycle as f64;
+                self.state.means.last = self.state.means.integral.map(|x| x / period);
+                self.state.means.integral = [0.0; 3];
+            }
         }
     }
 
-    /// Recomputes the instantaneous wing coefficients and accelerations at the current state.
-    fn refresh_current(&mut self) {
+    /// Recomputes the wing coefficients at the current state (a grid point).
+    fn refresh_grid_value(&mut self) {
         let e = self.evaluate(
             self.time(),
             &self.state.body,
@@ -567,8 +581,7 @@ impl FlightSim {
             self.config.wind_tunnel,
         );
         let c = self.coefficients(&e.wings);
-        self.state.means.current = [c.cl, c.cd, c.cm];
-        self.state.acceleration = e.acceleration;
+        self.state.means.grid = [c.cl, c.cd, c.cm];
     }
 
     fn coefficients(&self, wings: &Loads) -> Coefficients {
@@ -730,7 +743,6 @@ impl FlightSim {
             offset: 0.0,
             controls,
             means: CycleMeans::default(),
-            acceleration: [0.0; 6],
         };
         sim.warm_up();
         let n = sim.steps_per_cycle;

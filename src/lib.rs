@@ -13,6 +13,7 @@
 
 pub mod aero;
 pub mod control;
+pub mod controller_model;
 pub mod dynamics;
 pub mod flight;
 pub mod kinematics;

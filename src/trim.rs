@@ -47,15 +47,17 @@ pub struct TrimPoint {
 }
 
 /// The committed start values of the default plant (periodic trim at 10 m/s), as printed by
-/// `examples/trim_table.rs`; `tests/flight.rs` checks them against a fresh [`Trim::at`].
+/// `examples/trim_table.rs` (converged with a 5× tighter tolerance than [`Trim::periodic`]'s:
+/// 2e-5 m/s, 1e-4 rad/s, 2e-6 rad per cycle); `tests/flight.rs` checks them against a fresh
+/// [`Trim::at`].
 pub const DEFAULT_TRIM: TrimPoint = TrimPoint {
     speed: 10.0,
-    initial_speed: 9.976_941_8,
-    alpha: -0.159_265_6,
-    theta: -0.149_256_4,
-    pitch_rate: 0.001_971_0,
-    feather_amplitude: 0.282_470_6,
-    tail_deflection: 0.064_202_2,
+    initial_speed: 9.977_007_9,
+    alpha: -0.159_334_5,
+    theta: -0.149_316_6,
+    pitch_rate: -0.001_607_9,
+    feather_amplitude: 0.282_579_5,
+    tail_deflection: 0.064_280_4,
 };
 
 /// A converged trim.

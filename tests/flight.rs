@@ -109,6 +109,9 @@ fn communication_steps_do_not_change_the_result() {
     };
     let (d_comm, d_grid) = (diff(&a, &c), diff(&a, &fine));
     println!("0.7 ms vs 1 ms: {d_comm:.2e}; T/200 vs T/400 grid: {d_grid:.2e}");
+    let (va, vc) = (body_vector(a.state()), body_vector(c.state()));
+    let k = (0..va.len()).max_by(|&i, &j| (va[i] - vc[i]).abs().total_cmp(&(va[j] - vc[j]).abs()));
+    println!("largest at component {k:?} of {}", va.len());
     assert!(d_comm > 0.0 && d_comm < d_grid, "{d_comm} vs {d_grid}");
 }
 
@@ -161,8 +164,9 @@ fn divergence_is_reported_and_the_last_good_state_kept() {
 #[test]
 fn committed_start_values_match_a_fresh_trim() {
     // DEFAULT_TRIM was printed by examples/trim_table.rs. The periodic trim converges to a
-    // periodicity of 1e-4 m/s per cycle; with Jacobian entries of order 0.1–1 per unit that
-    // leaves the unknowns uncertain by ~1e-4, so 5e-4 (m/s, rad, rad/s) is the tolerance.
+    // periodicity of 1e-4 m/s, 1e-5 rad and 1e-3 rad/s per cycle; with Jacobian entries of order
+    // 0.1–1 per unit that leaves V0, α0, θ0 and the controls uncertain by ~1e-4 (tolerance 5e-4)
+    // and Q0 by ~1e-3 / |e^{λT} − 1| ≈ 1.3e-3 for the short period (tolerance 5e-3 rad/s).
     let t = Trim::at(DEFAULT_TRIM.speed).unwrap();
     let (p, d) = (t.point, DEFAULT_TRIM);
     println!("fresh {p:?}\ncommitted {d:?}");
@@ -170,12 +174,12 @@ fn committed_start_values_match_a_fresh_trim() {
         (p.initial_speed, d.initial_speed),
         (p.alpha, d.alpha),
         (p.theta, d.theta),
-        (p.pitch_rate, d.pitch_rate),
         (p.feather_amplitude, d.feather_amplitude),
         (p.tail_deflection, d.tail_deflection),
     ] {
         assert!((a - b).abs() < 5e-4, "{a} vs {b}");
     }
+    assert!((p.pitch_rate - d.pitch_rate).abs() < 5e-3);
 }
 
 #[test]
@@ -214,7 +218,48 @@ fn ten_seconds_of_free_flight_from_trim_stay_at_trim() {
             println!("t = {:.1} s: mean V, α, θ = {m:.5?}", sim.time());
         }
     }
-    println!("largest relative deviations of the cycle means (V, α, θ): {worst:.2e?}");
+    println!("largest relative deviations of the cycle means (V, α, θ): {worst:?}");
     assert!(eig.iter().all(|e| e.re < 0.0), "unstable mode: {eig}");
     assert!(worst.iter().all(|w| *w < 0.01), "{worst:?}");
+}
+
+#[test]
+fn controller_model_trims_where_the_plant_does() {
+    // The controller's LongitudinalModel filled from cycle-averaged strip-theory runs must trim
+    // where the plant's cycle-averaged model does (same physics, affine fit about a base point
+    // within ~0.5° of the trim: the fit's own error is second order in that distance) and near
+    // the plant's periodic trim (which adds the body's ripple: 0.7° of γ0 at 10 m/s).
+    let sim = trimmed();
+    let t0 = std::time::Instant::now();
+    let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
+    let model = animalopter::controller_model::controller_model(&sim, &speeds).unwrap();
+    println!(
+        "controller model built in {:.2} s",
+        t0.elapsed().as_secs_f64()
+    );
+    let (x, u) = model.trim(10.0, 10.0).expect("model trim");
+    let averaged = Trim::averaged(&sim, 10.0, &DEFAULT_TRIM).unwrap().point;
+    let periodic = Trim::at(10.0).unwrap();
+    println!(
+        "model: α {:.3}°, γ0 {:.3}°, δ_H {:.3}°",
+        x[1].to_degrees(),
+        u[0].to_degrees(),
+        u[1].to_degrees()
+    );
+    println!(
+        "averaged trim: α {:.3}°, γ0 {:.3}°, δ_H {:.3}°; periodic: mean α {:.3}°, γ0 {:.3}°, δ_H {:.3}°",
+        averaged.alpha.to_degrees(),
+        averaged.feather_amplitude.to_degrees(),
+        averaged.tail_deflection.to_degrees(),
+        periodic.mean_alpha.to_degrees(),
+        periodic.point.feather_amplitude.to_degrees(),
+        periodic.point.tail_deflection.to_degrees()
+    );
+    let deg = 1f64.to_radians();
+    assert!((x[1] - averaged.alpha).abs() < 0.1 * deg);
+    assert!((u[0] - averaged.feather_amplitude).abs() < 0.3 * deg);
+    assert!((u[1] - averaged.tail_deflection).abs() < 0.1 * deg);
+    assert!((x[1] - periodic.mean_alpha).abs() < 0.2 * deg);
+    assert!((u[0] - periodic.point.feather_amplitude).abs() < 1.0 * deg);
+    assert!((u[1] - periodic.point.tail_deflection).abs() < 0.2 * deg);
 }
