@@ -7,15 +7,17 @@
 //! `cargo run --release --example fig_open_loop`
 
 #[path = "support/plot.rs"]
-#[allow(dead_code)]
 mod plot;
 
 use animalopter::aero::polar::SectionModel;
 use animalopter::flight::{FlightConfig, FlightSim};
 use plot::{Figure, PanelSpec, Series, Style};
 
-/// Histories (t, α°, θ°, V, Q, x, h) at every internal step and the cycle means.
-fn fly(cfg: FlightConfig, seconds: f64) -> Result<(Vec<[f64; 7]>, Vec<[f64; 7]>), String> {
+/// One sample: (t, α°, θ°, V, Q, x, h).
+type Row = [f64; 7];
+
+/// Histories at every internal step and the cycle means.
+fn fly(cfg: FlightConfig, seconds: f64) -> Result<(Vec<Row>, Vec<Row>), String> {
     let mut sim = FlightSim::new(cfg, SectionModel::clark_y()?)?;
     let n = sim.steps_per_cycle() as usize;
     let h0 = sim.internal_step();
@@ -54,11 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     fast.initial.speed += 0.5;
     let mut nose_up = base.clone();
     nose_up.initial.theta += 2f64.to_radians();
-    let runs = [
-        ("trim", base),
-        ("V0 + 0.5 m/s", fast),
-        ("θ0 + 2°", nose_up),
-    ];
+    let runs = [("trim", base), ("V0 + 0.5 m/s", fast), ("θ0 + 2°", nose_up)];
     let mut panels: Vec<(String, Vec<Series>)> = ["α (deg)", "θ (deg)", "V (m/s)", "Q (rad/s)"]
         .iter()
         .map(|l| (l.to_string(), Vec::new()))
@@ -92,8 +90,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
-    let mut fig = Figure::new("Open loop from the 10 m/s trim (strip theory, fixed controls)")
-        .size(960, 260);
+    let mut fig =
+        Figure::new("Open loop from the 10 m/s trim (strip theory, fixed controls)").size(960, 260);
     for (label, series) in panels {
         fig = fig.panel(PanelSpec::new(label, "t (s)", series));
     }

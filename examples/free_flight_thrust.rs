@@ -30,7 +30,7 @@ fn main() -> Result<(), String> {
                     ..p.wing
                 };
                 let wt = WindTunnel {
-                    theory: StripTheory::new(StripParams::new(&kin, clark.clone()), kin.span)?,
+                    theory: StripTheory::new(StripParams::new(&kin, clark.clone()))?,
                     kin,
                     v0,
                     alpha0: alpha.to_radians(),
