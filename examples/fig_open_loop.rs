@@ -3,7 +3,7 @@
 //! for 6 s from the trim and from two perturbed starts (V0 + 0.5 m/s; θ0 + 2°). Thin lines are
 //! the instantaneous values at every internal step, the markers the cycle means.
 //!
-//! Writes `figures/open_loop.svg` (and `.csv`). Run:
+//! Writes `out/figures/open_loop.{svg,csv}`. Run:
 //! `cargo run --release --example fig_open_loop`
 
 #[path = "support/plot.rs"]
@@ -96,8 +96,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         fig = fig.panel(PanelSpec::new(label, "t (s)", series));
     }
     fig = fig.panel(PanelSpec::new("altitude (m)", "x (m)", traj));
-    std::fs::create_dir_all("figures")?;
-    fig.save(std::path::Path::new("figures/open_loop"))?;
-    println!("wrote figures/open_loop.svg");
+    let stem = concat!(env!("CARGO_MANIFEST_DIR"), "/out/figures/open_loop");
+    std::fs::create_dir_all(std::path::Path::new(stem).parent().unwrap())?;
+    fig.save(std::path::Path::new(stem))?;
     Ok(())
 }

@@ -490,3 +490,52 @@ pub fn longitudinal_jacobian(sim: &FlightSim, trim: &TrimPoint) -> Matrix4<f64> 
     }
     jac
 }
+
+/// Floquet exponents λ of the periodic orbit through `trim` (controls fixed): eigenvalues of
+/// the one-cycle map's Jacobian Φ in (u, w, Q, θ) at flapping phase 0, λ = ln(μ)/T. Central
+/// differences of the free-flight cycle (the same shooting as [`Trim::periodic`], lag states
+/// relaxed at the trim and carried unperturbed: they follow the body within a cycle). Unlike
+/// [`longitudinal_jacobian`] this keeps the body's ripple; the two differ by the ripple's
+/// effect on the slow dynamics.
+pub fn floquet_exponents(
+    sim: &FlightSim,
+    trim: &TrimPoint,
+) -> Result<Vec<nalgebra::Complex<f64>>, TrimError> {
+    let mut c = sim.config().clone();
+    c.initial.speed = trim.initial_speed;
+    c.initial.alpha = trim.alpha;
+    c.initial.theta = trim.theta;
+    c.initial.pitch_rate = trim.pitch_rate;
+    c.controls = [trim.feather_amplitude, trim.tail_deflection];
+    c.wind_tunnel = false;
+    let relaxed =
+        FlightSim::new(c, sim.theory().params().section.clone()).map_err(TrimError::Config)?;
+    let (lag, means) = (relaxed.state().lag.clone(), relaxed.state().means.last);
+    let z0 = Vector6::new(
+        trim.initial_speed * trim.alpha.cos(),
+        trim.initial_speed * trim.alpha.sin(),
+        trim.pitch_rate,
+        trim.theta,
+        trim.feather_amplitude,
+        trim.tail_deflection,
+    );
+    let steps = [1e-3, 1e-3, 1e-3, 1e-4];
+    let mut phi = Matrix4::zeros();
+    for k in 0..4 {
+        let (mut zp, mut zm) = (z0, z0);
+        zp[k] += steps[k];
+        zm[k] -= steps[k];
+        let d = shoot(sim, trim.speed, &zp, &lag, means).residual
+            - shoot(sim, trim.speed, &zm, &lag, means).residual;
+        // Residual rows 0..4 are x(T) − x(0): their derivative is Φ − I.
+        for i in 0..4 {
+            phi[(i, k)] = d[i] / (2.0 * steps[k]) + if i == k { 1.0 } else { 0.0 };
+        }
+    }
+    let period = sim.internal_step() * sim.steps_per_cycle() as f64;
+    Ok(phi
+        .complex_eigenvalues()
+        .iter()
+        .map(|mu| mu.ln() / period)
+        .collect())
+}

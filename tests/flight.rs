@@ -263,3 +263,66 @@ fn controller_model_trims_where_the_plant_does() {
     assert!((u[0] - periodic.point.feather_amplitude).abs() < 1.0 * deg);
     assert!((u[1] - periodic.point.tail_deflection).abs() < 0.2 * deg);
 }
+
+#[test]
+fn the_phugoid_decays_as_the_linearizations_predict() {
+    // A 0.3 m/s kick in V0 from the trim excites mainly the phugoid (the short period decays
+    // within 0.3 s). Its cycle-mean airspeed response, measured from successive extrema
+    // (decay rate σ) and the zero crossings (damped frequency ω), against the Floquet exponent
+    // of the periodic orbit and the eigenvalue of the cycle-averaged model. σ must agree with
+    // both within 15 % (extrema of a signal sampled once per cycle are off by up to half a
+    // cycle, ≈ 3 % of σ over the 8 s measured, plus the linearizations' finite differences).
+    // ω is printed, not asserted: the measured 1.21 rad/s is 15–17 % below both
+    // linearizations (1.42, 1.46). Both treat the lag states as relaxed within a cycle, but
+    // the slowest term of the Theodorsen fit decays at (2U/c)·0.0069 ≈ 1.7 1/s at 10 m/s, as
+    // slow as the phugoid itself (docs/vehicle.md).
+    let sim0 = trimmed();
+    let floquet = animalopter::trim::floquet_exponents(&sim0, &DEFAULT_TRIM).unwrap();
+    let averaged = longitudinal_jacobian(&sim0, &DEFAULT_TRIM).complex_eigenvalues();
+    println!("Floquet exponents {floquet:.4?}\naveraged-model eigenvalues {averaged:.4}");
+    let phugoid = *floquet
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .min_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .expect("oscillatory phugoid");
+    let mut cfg = FlightConfig::trimmed_default();
+    cfg.initial.speed += 0.3;
+    let mut sim = FlightSim::new(cfg, clark()).unwrap();
+    let n = sim.steps_per_cycle() as usize;
+    let period = sim.internal_step() * n as f64;
+    let mut means = Vec::new();
+    for _ in 0..100 {
+        let mut m = 0.0;
+        for _ in 0..n {
+            sim.advance(sim.internal_step()).unwrap();
+            m += sim.state().body.air_data().0 / n as f64;
+        }
+        means.push(m);
+    }
+    // Deviation from the trim's mean speed; the periodic trim's own mean is DEFAULT_TRIM.speed.
+    let dev: Vec<f64> = means.iter().map(|m| m - DEFAULT_TRIM.speed).collect();
+    let t = |i: usize| (i as f64 + 0.5) * period;
+    let zeros: Vec<f64> = (5..dev.len() - 1)
+        .filter(|&i| dev[i] * dev[i + 1] < 0.0)
+        .map(|i| t(i) + period * dev[i] / (dev[i] - dev[i + 1]))
+        .collect();
+    let extrema: Vec<(f64, f64)> = (5..dev.len() - 1)
+        .filter(|&i| dev[i].abs() > dev[i - 1].abs() && dev[i].abs() >= dev[i + 1].abs())
+        .map(|i| (t(i), dev[i].abs()))
+        .collect();
+    let half = (zeros[zeros.len() - 1] - zeros[0]) / (zeros.len() - 1) as f64;
+    let omega = std::f64::consts::PI / half;
+    let (first, last) = (extrema[0], extrema[extrema.len() - 1]);
+    let sigma = (last.1 / first.1).ln() / (last.0 - first.0);
+    println!(
+        "measured phugoid: σ = {sigma:.4} 1/s, ω = {omega:.4} rad/s (zeros {zeros:.2?}); \
+         Floquet {phugoid:.4}"
+    );
+    let averaged_phugoid = averaged
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .min_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .unwrap();
+    assert!((sigma - phugoid.re).abs() < 0.15 * phugoid.re.abs());
+    assert!((sigma - averaged_phugoid.re).abs() < 0.15 * averaged_phugoid.re.abs());
+}
