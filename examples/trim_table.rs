@@ -56,5 +56,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("{p:#?}");
     println!("FMU start values: V0 = {:.7}, alpha0 = {:.7} rad ({:.3} deg), theta0 = {:.7} rad ({:.3} deg), q0 = {:.7} rad/s, featherAmplitude = {:.7} rad ({:.3} deg), tailDeflection = {:.7} rad ({:.3} deg), altitude0 = 10",
         p.initial_speed, p.alpha, p.alpha.to_degrees(), p.theta, p.theta.to_degrees(), p.pitch_rate, p.feather_amplitude, p.feather_amplitude.to_degrees(), p.tail_deflection, p.tail_deflection.to_degrees());
+    let t0 = std::time::Instant::now();
+    let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
+    let model = animalopter::controller_model::controller_model(&sim, &speeds)?;
+    println!(
+        "\ncontroller model (LongitudinalModel) on V = {speeds:?} built in {:.3} s",
+        t0.elapsed().as_secs_f64()
+    );
+    for v in [9.0, 10.0, 11.0, 12.0, 13.0] {
+        match model.trim(v, 10.0) {
+            Some((x, u)) => println!(
+                "  model trim {v:4.1} m/s: alpha {:.3} deg, gamma0 {:.3} deg, delta_H {:.3} deg",
+                x[1].to_degrees(),
+                u[0].to_degrees(),
+                u[1].to_degrees()
+            ),
+            None => println!("  model trim {v:4.1} m/s: none"),
+        }
+    }
+    let a = animalopter::trim::longitudinal_jacobian(&sim, &DEFAULT_TRIM);
+    println!(
+        "cycle-averaged linearization at 10 m/s, eigenvalues {:.4}",
+        a.complex_eigenvalues()
+    );
+    println!(
+        "Floquet exponents at 10 m/s {:.4?}",
+        animalopter::trim::floquet_exponents(&sim, &DEFAULT_TRIM)?
+    );
     Ok(())
 }

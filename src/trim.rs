@@ -330,6 +330,9 @@ fn shoot(sim: &FlightSim, speed: f64, z: &Vector6<f64>, lag: &[f64], means: [f64
     }
 }
 
+/// Cycles the lag states are relaxed at each new iterate of the periodic trim.
+const RELAX_CYCLES: usize = 4;
+
 /// Periodic trim tolerance: periodicity 1e-4 m/s, 1e-3 rad/s, 1e-5 rad per cycle (the stable
 /// modes damp such a mismatch; it is 1e-5 of V), mean speed 1e-4 m/s, climb rate 1e-4 m/s (1 mm
 /// in 10 s). The strip theory's stall switching makes the cycle map non-smooth at about
@@ -377,7 +380,7 @@ impl Trim {
         };
         let (mut lag, mut means) = (held.state().lag.clone(), held.state().means.last);
         let converged = |r: &Vector6<f64>| (0..6).all(|i| r[i].abs() < PERIODIC_TOL[i]);
-        let steps = [1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4];
+        let steps = [1e-2, 1e-2, 1e-2, 1e-3, 1e-3, 1e-3];
         let jacobian = |z: &Vector6<f64>, lag: &[f64], means: [f64; 3]| {
             let mut j = Matrix6::zeros();
             for k in 0..6 {
@@ -398,10 +401,17 @@ impl Trim {
             let Some(dz) = jac.lu().solve(&(-shot.residual)) else {
                 break;
             };
+            // Relax the slow states at the new point first: the slowest lag term decays by
+            // only ~0.84 per cycle at 10 m/s, so carrying them one cycle per iteration would
+            // leave Newton chasing a moving target.
             lag = shot.lag.clone();
             means = shot.means;
-            // Backtrack on the full step if it does not reduce the residual (the slow states
-            // have just been updated, so the first trial also absorbs their relaxation).
+            for _ in 0..RELAX_CYCLES {
+                let r = shoot(sim, speed, &(z + dz), &lag, means);
+                lag = r.lag;
+                means = r.means;
+            }
+            // Backtrack on the full step if it does not reduce the residual.
             let mut lambda = 1.0;
             let mut next = shoot(sim, speed, &(z + dz), &lag, means);
             while next.residual.norm() > shot.residual.norm() && lambda > 0.1 {
