@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sim.steps_per_cycle()
     );
     println!("periodic-orbit trim (level, cycle-mean airspeed V); angles are cycle means, alpha0/theta0/q0 the orbit at t = 0");
-    println!("  V (m/s)  alpha (deg)  theta (deg)  gamma0 (deg)  delta_H (deg)  CL_w    CD_w     alpha0 (deg)  theta0 (deg)  q0 (rad/s)  V0 (m/s)  iters  time (s)");
+    println!("  V (m/s)  alpha (deg)  theta (deg)  gamma0 (deg)  delta_H (deg)  CL_w    CD_w     power (W)  alpha0 (deg)  theta0 (deg)  q0 (rad/s)  V0 (m/s)  iters  time (s)");
     let mut rows = Vec::new();
     // Continue from the committed 10 m/s trim downwards, then upwards.
     for speeds in [vec![10.0, 9.0, 8.0, 7.0, 6.0], vec![11.0, 12.0, 13.0, 14.0]] {
@@ -26,13 +26,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 Ok(t) => {
                     let p = t.point;
                     rows.push((v, format!(
-                        "  {v:5.1}    {:8.3}     {:8.3}      {:8.3}      {:8.3}      {:6.4}  {:7.4}  {:9.3}     {:9.3}     {:9.5}  {:8.4}   {:3}   {:.2}",
+                        "  {v:5.1}    {:8.3}     {:8.3}      {:8.3}      {:8.3}      {:6.4}  {:7.4}  {:7.3}    {:9.3}     {:9.3}     {:9.5}  {:8.4}   {:3}   {:.2}",
                         t.mean_alpha.to_degrees(),
                         t.mean_theta.to_degrees(),
                         p.feather_amplitude.to_degrees(),
                         p.tail_deflection.to_degrees(),
                         t.wing_coefficients[0],
                         t.wing_coefficients[1],
+                        t.power,
                         p.alpha.to_degrees(),
                         p.theta.to_degrees(),
                         p.pitch_rate,

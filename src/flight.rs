@@ -784,3 +784,52 @@ fn motion_of(b: &RigidBodyState<f64>) -> BodyMotion {
         rates: b.rates(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::eom::accelerations;
+
+    #[test]
+    fn apparent_mass_loop_is_solved_consistently() {
+        // The accelerations from (M + A) a = F' must reproduce themselves when the strip loads
+        // are evaluated directly at them (the loop's fixed point), to round-off: this checks
+        // both that the loads are affine in the accelerations and the assembled solve.
+        let mut cfg = FlightConfig::trimmed_default();
+        cfg.warm_cycles = 1;
+        let sim = FlightSim::new(cfg, SectionModel::flat_plate()).unwrap();
+        let mut body = sim.state().body;
+        body.rates = [0.4, -0.7, 0.2];
+        body.velocity[1] = 0.8;
+        for &t in &[0.013, 0.047, 0.081] {
+            let s = sim.state();
+            let e = sim.evaluate(t, &body, &s.lag, s.controls, false);
+            let [ax, ay, az, px, py, pz] = e.acceleration;
+            let acc = BodyAcceleration {
+                linear: Vector3::new(ax, ay, az),
+                angular: Vector3::new(px, py, pz),
+            };
+            let p = &sim.config.vehicle;
+            let kin = p.kinematics(s.controls[0]);
+            let mut d = vec![0.0; sim.theory.n_states()];
+            let direct =
+                sim.theory
+                    .evaluate_accelerating(t, &kin, &motion_of(&body), &acc, &s.lag, &mut d);
+            let direct = direct[0] + direct[1];
+            let scale = direct.force.norm() + direct.moment.norm();
+            assert!((direct.force - e.wings.force).norm() < 1e-12 * scale);
+            assert!((direct.moment - e.wings.moment).norm() < 1e-12 * scale);
+            assert!((direct.power - e.wings.power).abs() < 1e-12 * direct.power.abs().max(1.0));
+            // The rigid-body EOM with these loads as plain external loads gives back `acc`.
+            let parts = p.mass_model().parts(&kin.poses(t));
+            let g = gravity_body(&body.quaternion(), p.gravity);
+            let ext = Wrench::from(&direct) + e.airframe;
+            let (vd, wd) = accelerations(&parts, &body.velocity(), &body.rates(), &g, &ext);
+            let a_norm = acc.linear.norm() + acc.angular.norm();
+            assert!(
+                (vd - acc.linear).norm() + (wd - acc.angular).norm() < 1e-10 * a_norm,
+                "{vd} {wd} vs {acc:?}"
+            );
+        }
+    }
+}

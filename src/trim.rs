@@ -75,7 +75,7 @@ pub struct Trim {
     pub residual: [f64; 3],
     /// Wings' CL, CD, Cm (about O) means at trim.
     pub wing_coefficients: [f64; 3],
-    /// Mean actuator power (W).
+    /// Mean actuator power, aerodynamic + inertial (W).
     pub power: f64,
     /// Newton/Broyden iterations used.
     pub iterations: usize,
@@ -431,12 +431,33 @@ impl Trim {
         }
         let r = shot.residual;
         if !converged(&r) {
-            return Err(TrimError::NotConverged {
-                speed,
-                residual: [r.rows(0, 4).amax(), r[4].abs(), r[5]],
-                periodicity: [r[0], r[1], r[2], r[3]],
+            // Say why if the cycle-averaged model can: no averaged trim near the guess either
+            // (thrust insufficient, control out of limits) is the likely reason.
+            return Err(match Self::averaged(sim, speed, &start) {
+                Err(
+                    e @ (TrimError::ThrustInsufficient { .. }
+                    | TrimError::ControlOutOfLimits { .. }),
+                ) => e,
+                _ => TrimError::NotConverged {
+                    speed,
+                    residual: [r.rows(0, 4).amax(), r[4].abs(), r[5]],
+                    periodicity: [r[0], r[1], r[2], r[3]],
+                },
             });
         }
+        // Mean actuator power over the converged cycle (outputs at every internal step).
+        let power = {
+            let mut s = sim.clone();
+            s.restart_from(body_of(&z), [z[4], z[5]], lag.clone(), means)
+                .map_err(TrimError::Config)?;
+            let n = s.steps_per_cycle();
+            let mut p = 0.0;
+            for _ in 0..n {
+                let _ = s.advance(s.internal_step());
+                p += s.outputs().power / n as f64;
+            }
+            p
+        };
         let initial_speed = (z[0] * z[0] + z[1] * z[1]).sqrt();
         let point = TrimPoint {
             speed,
@@ -458,7 +479,7 @@ impl Trim {
             mean_theta: shot.mean_theta,
             residual: [r.rows(0, 4).amax(), r[4].abs(), r[5]],
             wing_coefficients: shot.means,
-            power: f64::NAN,
+            power,
             iterations,
         })
     }
