@@ -47,15 +47,17 @@ pub struct TrimPoint {
 }
 
 /// The committed start values of the default plant (periodic trim at 10 m/s), as printed by
-/// `examples/trim_table.rs`; `tests/flight.rs` checks them against a fresh [`Trim::at`].
+/// `examples/trim_table.rs` (converged with a 5× tighter tolerance than [`Trim::periodic`]'s:
+/// 2e-5 m/s, 1e-4 rad/s, 2e-6 rad per cycle); `tests/flight.rs` checks them against a fresh
+/// [`Trim::at`].
 pub const DEFAULT_TRIM: TrimPoint = TrimPoint {
     speed: 10.0,
-    initial_speed: 9.976_941_8,
-    alpha: -0.159_265_6,
-    theta: -0.149_256_4,
-    pitch_rate: 0.001_971_0,
-    feather_amplitude: 0.282_470_6,
-    tail_deflection: 0.064_202_2,
+    initial_speed: 9.977_007_9,
+    alpha: -0.159_334_5,
+    theta: -0.149_316_6,
+    pitch_rate: -0.001_607_9,
+    feather_amplitude: 0.282_579_5,
+    tail_deflection: 0.064_280_4,
 };
 
 /// A converged trim.
@@ -73,7 +75,7 @@ pub struct Trim {
     pub residual: [f64; 3],
     /// Wings' CL, CD, Cm (about O) means at trim.
     pub wing_coefficients: [f64; 3],
-    /// Mean actuator power (W).
+    /// Mean actuator power, aerodynamic + inertial (W).
     pub power: f64,
     /// Newton/Broyden iterations used.
     pub iterations: usize,
@@ -328,6 +330,9 @@ fn shoot(sim: &FlightSim, speed: f64, z: &Vector6<f64>, lag: &[f64], means: [f64
     }
 }
 
+/// Cycles the lag states are relaxed at each new iterate of the periodic trim.
+const RELAX_CYCLES: usize = 4;
+
 /// Periodic trim tolerance: periodicity 1e-4 m/s, 1e-3 rad/s, 1e-5 rad per cycle (the stable
 /// modes damp such a mismatch; it is 1e-5 of V), mean speed 1e-4 m/s, climb rate 1e-4 m/s (1 mm
 /// in 10 s). The strip theory's stall switching makes the cycle map non-smooth at about
@@ -375,7 +380,7 @@ impl Trim {
         };
         let (mut lag, mut means) = (held.state().lag.clone(), held.state().means.last);
         let converged = |r: &Vector6<f64>| (0..6).all(|i| r[i].abs() < PERIODIC_TOL[i]);
-        let steps = [1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4];
+        let steps = [1e-2, 1e-2, 1e-2, 1e-3, 1e-3, 1e-3];
         let jacobian = |z: &Vector6<f64>, lag: &[f64], means: [f64; 3]| {
             let mut j = Matrix6::zeros();
             for k in 0..6 {
@@ -396,10 +401,17 @@ impl Trim {
             let Some(dz) = jac.lu().solve(&(-shot.residual)) else {
                 break;
             };
+            // Relax the slow states at the new point first: the slowest lag term decays by
+            // only ~0.84 per cycle at 10 m/s, so carrying them one cycle per iteration would
+            // leave Newton chasing a moving target.
             lag = shot.lag.clone();
             means = shot.means;
-            // Backtrack on the full step if it does not reduce the residual (the slow states
-            // have just been updated, so the first trial also absorbs their relaxation).
+            for _ in 0..RELAX_CYCLES {
+                let r = shoot(sim, speed, &(z + dz), &lag, means);
+                lag = r.lag;
+                means = r.means;
+            }
+            // Backtrack on the full step if it does not reduce the residual.
             let mut lambda = 1.0;
             let mut next = shoot(sim, speed, &(z + dz), &lag, means);
             while next.residual.norm() > shot.residual.norm() && lambda > 0.1 {
@@ -419,12 +431,33 @@ impl Trim {
         }
         let r = shot.residual;
         if !converged(&r) {
-            return Err(TrimError::NotConverged {
-                speed,
-                residual: [r.rows(0, 4).amax(), r[4].abs(), r[5]],
-                periodicity: [r[0], r[1], r[2], r[3]],
+            // Say why if the cycle-averaged model can: no averaged trim near the guess either
+            // (thrust insufficient, control out of limits) is the likely reason.
+            return Err(match Self::averaged(sim, speed, &start) {
+                Err(
+                    e @ (TrimError::ThrustInsufficient { .. }
+                    | TrimError::ControlOutOfLimits { .. }),
+                ) => e,
+                _ => TrimError::NotConverged {
+                    speed,
+                    residual: [r.rows(0, 4).amax(), r[4].abs(), r[5]],
+                    periodicity: [r[0], r[1], r[2], r[3]],
+                },
             });
         }
+        // Mean actuator power over the converged cycle (outputs at every internal step).
+        let power = {
+            let mut s = sim.clone();
+            s.restart_from(body_of(&z), [z[4], z[5]], lag.clone(), means)
+                .map_err(TrimError::Config)?;
+            let n = s.steps_per_cycle();
+            let mut p = 0.0;
+            for _ in 0..n {
+                let _ = s.advance(s.internal_step());
+                p += s.outputs().power / n as f64;
+            }
+            p
+        };
         let initial_speed = (z[0] * z[0] + z[1] * z[1]).sqrt();
         let point = TrimPoint {
             speed,
@@ -446,7 +479,7 @@ impl Trim {
             mean_theta: shot.mean_theta,
             residual: [r.rows(0, 4).amax(), r[4].abs(), r[5]],
             wing_coefficients: shot.means,
-            power: f64::NAN,
+            power,
             iterations,
         })
     }
@@ -487,4 +520,53 @@ pub fn longitudinal_jacobian(sim: &FlightSim, trim: &TrimPoint) -> Matrix4<f64> 
         jac.set_column(k, &((f(&xp) - f(&xm)) / (2.0 * steps[k])));
     }
     jac
+}
+
+/// Floquet exponents λ of the periodic orbit through `trim` (controls fixed): eigenvalues of
+/// the one-cycle map's Jacobian Φ in (u, w, Q, θ) at flapping phase 0, λ = ln(μ)/T. Central
+/// differences of the free-flight cycle (the same shooting as [`Trim::periodic`], lag states
+/// relaxed at the trim and carried unperturbed: they follow the body within a cycle). Unlike
+/// [`longitudinal_jacobian`] this keeps the body's ripple; the two differ by the ripple's
+/// effect on the slow dynamics.
+pub fn floquet_exponents(
+    sim: &FlightSim,
+    trim: &TrimPoint,
+) -> Result<Vec<nalgebra::Complex<f64>>, TrimError> {
+    let mut c = sim.config().clone();
+    c.initial.speed = trim.initial_speed;
+    c.initial.alpha = trim.alpha;
+    c.initial.theta = trim.theta;
+    c.initial.pitch_rate = trim.pitch_rate;
+    c.controls = [trim.feather_amplitude, trim.tail_deflection];
+    c.wind_tunnel = false;
+    let relaxed =
+        FlightSim::new(c, sim.theory().params().section.clone()).map_err(TrimError::Config)?;
+    let (lag, means) = (relaxed.state().lag.clone(), relaxed.state().means.last);
+    let z0 = Vector6::new(
+        trim.initial_speed * trim.alpha.cos(),
+        trim.initial_speed * trim.alpha.sin(),
+        trim.pitch_rate,
+        trim.theta,
+        trim.feather_amplitude,
+        trim.tail_deflection,
+    );
+    let steps = [1e-3, 1e-3, 1e-3, 1e-4];
+    let mut phi = Matrix4::zeros();
+    for k in 0..4 {
+        let (mut zp, mut zm) = (z0, z0);
+        zp[k] += steps[k];
+        zm[k] -= steps[k];
+        let d = shoot(sim, trim.speed, &zp, &lag, means).residual
+            - shoot(sim, trim.speed, &zm, &lag, means).residual;
+        // Residual rows 0..4 are x(T) − x(0): their derivative is Φ − I.
+        for i in 0..4 {
+            phi[(i, k)] = d[i] / (2.0 * steps[k]) + if i == k { 1.0 } else { 0.0 };
+        }
+    }
+    let period = sim.internal_step() * sim.steps_per_cycle() as f64;
+    Ok(phi
+        .complex_eigenvalues()
+        .iter()
+        .map(|mu| mu.ln() / period)
+        .collect())
 }

@@ -109,6 +109,9 @@ fn communication_steps_do_not_change_the_result() {
     };
     let (d_comm, d_grid) = (diff(&a, &c), diff(&a, &fine));
     println!("0.7 ms vs 1 ms: {d_comm:.2e}; T/200 vs T/400 grid: {d_grid:.2e}");
+    let (va, vc) = (body_vector(a.state()), body_vector(c.state()));
+    let k = (0..va.len()).max_by(|&i, &j| (va[i] - vc[i]).abs().total_cmp(&(va[j] - vc[j]).abs()));
+    println!("largest at component {k:?} of {}", va.len());
     assert!(d_comm > 0.0 && d_comm < d_grid, "{d_comm} vs {d_grid}");
 }
 
@@ -161,8 +164,9 @@ fn divergence_is_reported_and_the_last_good_state_kept() {
 #[test]
 fn committed_start_values_match_a_fresh_trim() {
     // DEFAULT_TRIM was printed by examples/trim_table.rs. The periodic trim converges to a
-    // periodicity of 1e-4 m/s per cycle; with Jacobian entries of order 0.1–1 per unit that
-    // leaves the unknowns uncertain by ~1e-4, so 5e-4 (m/s, rad, rad/s) is the tolerance.
+    // periodicity of 1e-4 m/s, 1e-5 rad and 1e-3 rad/s per cycle; with Jacobian entries of order
+    // 0.1–1 per unit that leaves V0, α0, θ0 and the controls uncertain by ~1e-4 (tolerance 5e-4)
+    // and Q0 by ~1e-3 / |e^{λT} − 1| ≈ 1.3e-3 for the short period (tolerance 5e-3 rad/s).
     let t = Trim::at(DEFAULT_TRIM.speed).unwrap();
     let (p, d) = (t.point, DEFAULT_TRIM);
     println!("fresh {p:?}\ncommitted {d:?}");
@@ -170,12 +174,12 @@ fn committed_start_values_match_a_fresh_trim() {
         (p.initial_speed, d.initial_speed),
         (p.alpha, d.alpha),
         (p.theta, d.theta),
-        (p.pitch_rate, d.pitch_rate),
         (p.feather_amplitude, d.feather_amplitude),
         (p.tail_deflection, d.tail_deflection),
     ] {
         assert!((a - b).abs() < 5e-4, "{a} vs {b}");
     }
+    assert!((p.pitch_rate - d.pitch_rate).abs() < 5e-3);
 }
 
 #[test]
@@ -214,7 +218,111 @@ fn ten_seconds_of_free_flight_from_trim_stay_at_trim() {
             println!("t = {:.1} s: mean V, α, θ = {m:.5?}", sim.time());
         }
     }
-    println!("largest relative deviations of the cycle means (V, α, θ): {worst:.2e?}");
+    println!("largest relative deviations of the cycle means (V, α, θ): {worst:?}");
     assert!(eig.iter().all(|e| e.re < 0.0), "unstable mode: {eig}");
     assert!(worst.iter().all(|w| *w < 0.01), "{worst:?}");
+}
+
+#[test]
+fn controller_model_trims_where_the_plant_does() {
+    // The controller's LongitudinalModel filled from cycle-averaged strip-theory runs must trim
+    // where the plant's cycle-averaged model does (same physics, affine fit about a base point
+    // within ~0.5° of the trim: the fit's own error is second order in that distance) and near
+    // the plant's periodic trim (which adds the body's ripple: 0.7° of γ0 at 10 m/s).
+    let sim = trimmed();
+    let t0 = std::time::Instant::now();
+    let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
+    let model = animalopter::controller_model::controller_model(&sim, &speeds).unwrap();
+    println!(
+        "controller model built in {:.2} s",
+        t0.elapsed().as_secs_f64()
+    );
+    let (x, u) = model.trim(10.0, 10.0).expect("model trim");
+    let averaged = Trim::averaged(&sim, 10.0, &DEFAULT_TRIM).unwrap().point;
+    let periodic = Trim::at(10.0).unwrap();
+    println!(
+        "model: α {:.3}°, γ0 {:.3}°, δ_H {:.3}°",
+        x[1].to_degrees(),
+        u[0].to_degrees(),
+        u[1].to_degrees()
+    );
+    println!(
+        "averaged trim: α {:.3}°, γ0 {:.3}°, δ_H {:.3}°; periodic: mean α {:.3}°, γ0 {:.3}°, δ_H {:.3}°",
+        averaged.alpha.to_degrees(),
+        averaged.feather_amplitude.to_degrees(),
+        averaged.tail_deflection.to_degrees(),
+        periodic.mean_alpha.to_degrees(),
+        periodic.point.feather_amplitude.to_degrees(),
+        periodic.point.tail_deflection.to_degrees()
+    );
+    let deg = 1f64.to_radians();
+    assert!((x[1] - averaged.alpha).abs() < 0.1 * deg);
+    assert!((u[0] - averaged.feather_amplitude).abs() < 0.3 * deg);
+    assert!((u[1] - averaged.tail_deflection).abs() < 0.1 * deg);
+    assert!((x[1] - periodic.mean_alpha).abs() < 0.2 * deg);
+    assert!((u[0] - periodic.point.feather_amplitude).abs() < 1.0 * deg);
+    assert!((u[1] - periodic.point.tail_deflection).abs() < 0.2 * deg);
+}
+
+#[test]
+fn the_phugoid_decays_as_the_linearizations_predict() {
+    // A 0.3 m/s kick in V0 from the trim excites mainly the phugoid (the short period decays
+    // within 0.3 s). Its cycle-mean airspeed response, measured from successive extrema
+    // (decay rate σ) and the zero crossings (damped frequency ω), against the Floquet exponent
+    // of the periodic orbit and the eigenvalue of the cycle-averaged model. σ must agree with
+    // both within 15 % (extrema of a signal sampled once per cycle are off by up to half a
+    // cycle, ≈ 3 % of σ over the 8 s measured, plus the linearizations' finite differences).
+    // ω is printed, not asserted: the measured 1.21 rad/s is 15–17 % below both
+    // linearizations (1.42, 1.46). Both treat the lag states as relaxed within a cycle, but
+    // the slowest term of the Theodorsen fit decays at (2U/c)·0.0069 ≈ 1.7 1/s at 10 m/s, as
+    // slow as the phugoid itself (docs/vehicle.md).
+    let sim0 = trimmed();
+    let floquet = animalopter::trim::floquet_exponents(&sim0, &DEFAULT_TRIM).unwrap();
+    let averaged = longitudinal_jacobian(&sim0, &DEFAULT_TRIM).complex_eigenvalues();
+    println!("Floquet exponents {floquet:.4?}\naveraged-model eigenvalues {averaged:.4}");
+    let phugoid = *floquet
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .min_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .expect("oscillatory phugoid");
+    let mut cfg = FlightConfig::trimmed_default();
+    cfg.initial.speed += 0.3;
+    let mut sim = FlightSim::new(cfg, clark()).unwrap();
+    let n = sim.steps_per_cycle() as usize;
+    let period = sim.internal_step() * n as f64;
+    let mut means = Vec::new();
+    for _ in 0..100 {
+        let mut m = 0.0;
+        for _ in 0..n {
+            sim.advance(sim.internal_step()).unwrap();
+            m += sim.state().body.air_data().0 / n as f64;
+        }
+        means.push(m);
+    }
+    // Deviation from the trim's mean speed; the periodic trim's own mean is DEFAULT_TRIM.speed.
+    let dev: Vec<f64> = means.iter().map(|m| m - DEFAULT_TRIM.speed).collect();
+    let t = |i: usize| (i as f64 + 0.5) * period;
+    let zeros: Vec<f64> = (5..dev.len() - 1)
+        .filter(|&i| dev[i] * dev[i + 1] < 0.0)
+        .map(|i| t(i) + period * dev[i] / (dev[i] - dev[i + 1]))
+        .collect();
+    let extrema: Vec<(f64, f64)> = (5..dev.len() - 1)
+        .filter(|&i| dev[i].abs() > dev[i - 1].abs() && dev[i].abs() >= dev[i + 1].abs())
+        .map(|i| (t(i), dev[i].abs()))
+        .collect();
+    let half = (zeros[zeros.len() - 1] - zeros[0]) / (zeros.len() - 1) as f64;
+    let omega = std::f64::consts::PI / half;
+    let (first, last) = (extrema[0], extrema[extrema.len() - 1]);
+    let sigma = (last.1 / first.1).ln() / (last.0 - first.0);
+    println!(
+        "measured phugoid: σ = {sigma:.4} 1/s, ω = {omega:.4} rad/s (zeros {zeros:.2?}); \
+         Floquet {phugoid:.4}"
+    );
+    let averaged_phugoid = averaged
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .min_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .unwrap();
+    assert!((sigma - phugoid.re).abs() < 0.15 * phugoid.re.abs());
+    assert!((sigma - averaged_phugoid.re).abs() < 0.15 * averaged_phugoid.re.abs());
 }
