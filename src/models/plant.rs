@@ -134,6 +134,14 @@ pub struct BodyState {
 }
 
 impl BodyState {
+    /// Whether every component is finite.
+    pub fn is_finite(&self) -> bool {
+        [self.velocity, self.rates, self.euler, self.position]
+            .iter()
+            .flatten()
+            .all(|x| x.is_finite())
+    }
+
     /// The initial state from the parameters: speed V0 at incidence alpha0, pitch theta0
     /// (alpha0 in the wind tunnel, where the stream is horizontal), wings level, at altitude0.
     pub fn initial(values: &Values) -> Self {
@@ -276,6 +284,14 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
                 t + h
             ));
         }
+        // A state the integrator could not keep finite is not a result: refuse the step
+        // (the layer restores the state of the step's start) so the master can retry shorter.
+        if !self.body.is_finite() {
+            return StepResult::Discard(format!(
+                "the body state became non-finite: {:?}",
+                self.body
+            ));
+        }
         StepResult::Ok
     }
 }
@@ -322,17 +338,34 @@ mod tests {
         }
     }
 
-    /// The feathering angle output follows the kinematics with the current input: at
-    /// t = 1/(4f) the flapping phase is 90 deg, so γ = γm + γ0 sin(90° + λ).
-    #[test]
-    fn feather_angle_output_uses_the_input() {
+    /// A plant as `fmi2Instantiate` makes it, and a memory logger.
+    fn fresh() -> (Plant, Logger) {
         let log = Logger::memory("t", false);
         let ctx = InstantiateContext {
             instance_name: "t",
             resources: None,
             logger: &log,
         };
-        let mut plant = Plant::instantiate(&ctx).unwrap();
+        (Plant::instantiate(&ctx).unwrap(), log)
+    }
+
+    #[test]
+    fn a_non_finite_state_discards_the_step() {
+        let (mut plant, log) = fresh();
+        let values = Plant::table().start_values();
+        assert_eq!(plant.do_step(0.0, 1e-3, &values, &log), StepResult::Ok);
+        plant.body.rates[1] = f64::NAN;
+        assert!(matches!(
+            plant.do_step(1e-3, 1e-3, &values, &log),
+            StepResult::Discard(_)
+        ));
+    }
+
+    /// The feathering angle output follows the kinematics with the current input: at
+    /// t = 1/(4f) the flapping phase is 90 deg, so γ = γm + γ0 sin(90° + λ).
+    #[test]
+    fn feather_angle_output_uses_the_input() {
+        let (mut plant, log) = fresh();
         let mut values = Plant::table().start_values();
         values.set(PlantVar::FeatherAmplitude.vr(), 0.3.into());
         plant.exit_initialization(0.0, &values, &log).unwrap();
