@@ -240,11 +240,21 @@ struct Fmu {
     log: Box<LogEnv>,
     callbacks: Box<CallbackFunctions>,
     step: f64,
-    /// Which Real input and value make DoStep return fmi2Discard, if any.
-    discard_trigger: Option<(Vr, f64)>,
+    /// What makes DoStep return fmi2Discard, if anything does.
+    discard_trigger: Option<Trigger>,
     calls: usize,
     /// Deviations from the standard found so far (see `check!`).
     violations: RefCell<Vec<String>>,
+}
+
+/// A Real variable and a value that make the next DoStep return fmi2Discard.
+#[derive(Debug, Clone)]
+struct Trigger {
+    name: String,
+    vr: Vr,
+    value: f64,
+    /// Set in Instantiated (a parameter), else after the first step (an input).
+    before_init: bool,
 }
 
 /// A live instance in a known state, with what a master would know about it.
@@ -348,6 +358,13 @@ impl Fmu {
         }
         let c = self.instantiate_with(self.guid.as_ptr(), CO_SIMULATION);
         assert!(!c.is_null(), "{}: fmi2Instantiate failed", self.id);
+        let early = match &self.discard_trigger {
+            Some(t) if state == State::StepFailed && t.before_init => Some(t),
+            _ => None,
+        };
+        if let Some(t) = early {
+            assert_eq!(unsafe { (self.api.set_real)(c, &t.vr, 1, &t.value) }, OK);
+        }
         let mut inst = Inst {
             c,
             time: self.md.start_time,
@@ -368,6 +385,12 @@ impl Fmu {
                 return Some(inst);
             }
             assert_eq!((api.exit_initialization_mode)(c), OK);
+            if early.is_some() {
+                assert_eq!((api.get_fmu_state)(c, &mut inst.saved), OK);
+                assert_eq!((api.do_step)(c, inst.time, self.step, 1), DISCARD);
+                self.take_log();
+                return Some(inst);
+            }
             let status = (api.do_step)(c, inst.time, self.step, 1);
             assert!(
                 status == OK || status == WARNING,
@@ -379,8 +402,8 @@ impl Fmu {
             match state {
                 State::StepComplete => {}
                 State::StepFailed => {
-                    let (vr, value) = self.discard_trigger.unwrap();
-                    assert_eq!((api.set_real)(c, &vr, 1, &value), OK);
+                    let t = self.discard_trigger.as_ref().unwrap();
+                    assert_eq!((api.set_real)(c, &t.vr, 1, &t.value), OK);
                     assert_eq!((api.do_step)(c, inst.time, self.step, 1), DISCARD);
                 }
                 State::Terminated => assert_eq!((api.terminate)(c), OK),
@@ -395,20 +418,20 @@ impl Fmu {
         Some(inst)
     }
 
-    /// Tries each Real input at NaN and at ±1e30; returns the first that makes DoStep discard.
-    fn find_discard_trigger(&self) -> Option<(Vr, f64)> {
-        let inputs: Vec<Vr> = self
-            .md
-            .vars
-            .iter()
-            .filter(|v| v.kind == "Real" && v.causality == "input")
-            .map(|v| v.vr)
-            .collect();
-        for vr in inputs {
+    /// Looks for a way into StepFailed: each Real input at NaN and ±1e30 after a first step, then
+    /// each Real parameter at NaN and ±1e30, set in Instantiated. Returns the first that makes DoStep discard.
+    fn find_discard_trigger(&self) -> Option<Trigger> {
+        let reals = |causality: &str| -> Vec<(String, Vr)> {
+            self.md
+                .vars
+                .iter()
+                .filter(|v| v.kind == "Real" && v.causality == causality)
+                .map(|v| (v.name.clone(), v.vr))
+                .collect()
+        };
+        for (name, vr) in reals("input") {
             for value in [f64::NAN, 1e30, -1e30] {
-                let Some(inst) = self.enter(State::StepComplete) else {
-                    continue;
-                };
+                let inst = self.enter(State::StepComplete).unwrap();
                 let status = unsafe {
                     let set = (self.api.set_real)(inst.c, &vr, 1, &value);
                     if set == OK {
@@ -420,8 +443,40 @@ impl Fmu {
                 self.free(inst);
                 self.take_log();
                 if status == DISCARD {
-                    return Some((vr, value));
+                    let before_init = false;
+                    return Some(Trigger {
+                        name,
+                        vr,
+                        value,
+                        before_init,
+                    });
                 }
+            }
+        }
+        let parameters = reals("parameter");
+        for ((name, vr), value) in parameters
+            .iter()
+            .flat_map(|p| [f64::NAN, 1e30, -1e30].map(|x| (p.clone(), x)))
+        {
+            let c = self.instantiate_with(self.guid.as_ptr(), CO_SIMULATION);
+            let t0 = self.md.start_time;
+            let discarded = unsafe {
+                (self.api.set_real)(c, &vr, 1, &value) == OK
+                    && (self.api.setup_experiment)(c, 0, 0.0, t0, 0, 0.0) == OK
+                    && (self.api.enter_initialization_mode)(c) == OK
+                    && (self.api.exit_initialization_mode)(c) == OK
+                    && (self.api.do_step)(c, t0, self.step, 1) == DISCARD
+            };
+            unsafe { (self.api.free_instance)(c) };
+            self.take_log();
+            if discarded {
+                let before_init = true;
+                return Some(Trigger {
+                    name,
+                    vr,
+                    value,
+                    before_init,
+                });
             }
         }
         None
@@ -1203,7 +1258,9 @@ impl Fmu {
             "vr=NULL, nvr=1" => get(null(), 1, false),
             _ => get(&one, 1, true),
         };
-        if st == OK && label == "all variables of the type" && s != Error {
+        // Values must be finite, except in Error and StepFailed, where the state may be the one
+        // that could not be stepped (e.g. a NaN parameter).
+        if st == OK && label == "all variables of the type" && !matches!(s, Error | StepFailed) {
             match kind {
                 "Real" => check!(
                     self,
@@ -1388,10 +1445,20 @@ fn run_suite(id: &'static str, logger: *const c_void) -> Vec<String> {
         !fmu.md.capability("canRunAsynchronuously"),
         "{id} declares canRunAsynchronuously: StepInProgress/StepCanceled would be reachable and need probes"
     );
-    match fmu.discard_trigger {
-        Some((vr, value)) => println!("{id}: StepFailed reached by setting vr {vr} to {value} and stepping"),
+    match &fmu.discard_trigger {
+        Some(t) => println!(
+            "{id}: StepFailed reached by setting {} = {} {} and stepping",
+            t.name,
+            t.value,
+            if t.before_init {
+                "in Instantiated"
+            } else {
+                "after a first step"
+            }
+        ),
         None => println!(
-            "{id}: StepFailed skipped: no Real input value (NaN, ±1e30) makes DoStep return fmi2Discard"
+            "{id}: StepFailed skipped: no Real input (NaN, ±1e30) or Real parameter (NaN, ±1e30) makes \
+             DoStep return fmi2Discard"
         ),
     }
     println!("{id}: StepInProgress and StepCanceled are unreachable (no asynchronous DoStep)");
