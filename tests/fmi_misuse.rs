@@ -15,8 +15,9 @@
 //!   after any outcome (fmi2Reset then a complete short run; an instance in the Error state may only
 //!   be reset, freed, restored from an FMU state, or read for debugging).
 //!
-//! States: StepFailed is reached only if some input makes DoStep return fmi2Discard (tried: each Real
-//! input set to NaN, then to ±1e30); otherwise it is skipped, and said so. StepInProgress and
+//! States: StepFailed is reached only if something makes DoStep return fmi2Discard (tried: each Real
+//! input at NaN and ±1e30 after a first step, each Real parameter at NaN and ±1e30 set in
+//! Instantiated); otherwise it is skipped, and said so. StepInProgress and
 //! StepCanceled need an asynchronous DoStep (canRunAsynchronuously="true", which neither FMU declares):
 //! DoStep never returns fmi2Pending, so no master can reach them; the suite checks the flag is absent.
 //!
@@ -900,15 +901,16 @@ impl Fmu {
                     }
                 }
                 "fmi2Instantiate" => {
-                    self.probe_instantiate(label, c);
+                    self.probe_instantiate(label);
                     status(OK)
                 }
                 "fmi2FreeInstance" => {
-                    (api.free_instance)(c);
-                    if let Some(inst) = inst {
-                        // The saved state belongs to the freed instance; it cannot be freed anymore.
-                        let _ = inst.saved;
+                    // The saved FMU state needs its instance to be freed, so it goes first.
+                    if let Some(inst) = inst.filter(|i| !i.saved.is_null()) {
+                        let mut saved = inst.saved;
+                        (api.free_fmu_state)(c, &mut saved);
                     }
+                    (api.free_instance)(c);
                     Outcome {
                         status: None,
                         freed: true,
@@ -1111,7 +1113,7 @@ impl Fmu {
         }
     }
 
-    unsafe fn probe_instantiate(&self, label: &str, existing: Component) {
+    unsafe fn probe_instantiate(&self, label: &str) {
         let api = &self.api;
         let resources = self.resources.as_ptr();
         let instantiate = |name: *const c_char,
@@ -1224,9 +1226,8 @@ impl Fmu {
                 }
             }
         }
-        // The existing instance is untouched by whatever happened to the other one
-        // (check_usable, run after every probe, verifies it).
-        let _ = existing;
+        // The instance already open must be untouched by what happened to the other one:
+        // check_usable, run after every probe, verifies it.
     }
 
     unsafe fn probe_get(&self, function: &str, label: &str, c: Component, s: State) -> Status {
