@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Animalopter" guid="{9de6a8fc-ceab-6528-380c-f7e1578d0f3b}" description="Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Animalopter" guid="{cf0a4a23-adf5-a6bf-4b71-3ceabef81a58}" description="Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Animalopter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -78,11 +78,11 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="featherAmplitude" valueReference="0" description="gamma0, feathering amplitude (control)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0.2824706"/>
+      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0.2825795"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="tailDeflection" valueReference="1" description="delta_H, horizontal tail (elevator) deflection, positive trailing edge down (control)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="0.0642022"/>
+      <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="0.0642804"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="aeroModel" valueReference="2" description="Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)" causality="parameter" variability="fixed" initial="exact">
@@ -94,19 +94,19 @@
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="V0" valueReference="4" description="Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.1" max="60" start="9.9769418"/>
+      <Real unit="m/s" min="0.1" max="60" start="9.9770079"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="alpha0" valueReference="5" description="Initial angle of attack; in the wind tunnel, the body&apos;s incidence to the stream" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="-0.1592656"/>
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="-0.1593345"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="theta0" valueReference="6" description="Initial pitch angle (free flight)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="-0.1492564"/>
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="-0.1493166"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="q0" valueReference="7" description="Initial pitch rate Q (free flight; the periodic trim&apos;s value at t = 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" displayUnit="deg/s" min="-100" max="100" start="0.001971"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="-100" max="100" start="-0.0016079"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="altitude0" valueReference="8" description="Initial altitude above the flat earth" causality="parameter" variability="fixed" initial="exact">
