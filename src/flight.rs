@@ -17,8 +17,10 @@
 //! determine. The loads are exactly affine in the six accelerations (they enter only the
 //! mid-chord upwash rate and the section pitch acceleration; whether a strip is stalled does not
 //! depend on them), so at every evaluation the 6×6 added-mass matrix `A` is obtained by
-//! evaluating the strip theory at the six unit accelerations, and `(M + A)(v̇, ω̇) = (F', M')` is
-//! solved exactly ([`crate::dynamics::eom::accelerations_with_added_mass`]). Lagging the
+//! summing each strip's rank-one apparent-mass term in the same pass over the strips that gives the
+//! loads ([`StripTheory::evaluate_with_added_mass`]; equal to the loads' changes at the six unit
+//! accelerations to ~1e-12, which [`FlightSim::set_unit_acceleration_added_mass`] computes for
+//! reference), and `(M + A)(v̇, ω̇) = (F', M')` is solved exactly ([`crate::dynamics::eom::accelerations_with_added_mass`]). Lagging the
 //! accelerations instead would be cheaper but is unstable in roll: the air's apparent roll
 //! inertia of the two wings (2 ∫ρπc²/4 y² dy ≈ 3.3e-5 kg·m²) exceeds the vehicle's own
 //! (≈ 2.7e-5 kg·m²), a loop gain above one. So no accelerations are carried in the state: the
@@ -40,7 +42,7 @@
 //! wings' aerodynamic power plus the actuators' power against the wings' inertia and weight.
 
 use crate::aero::polar::SectionModel;
-use crate::aero::strip::{BodyAcceleration, StripParams, StripTheory};
+use crate::aero::strip::{AddedMass, StripParams, StripTheory};
 use crate::aero::{BodyMotion, Coefficients, Loads};
 use crate::dynamics::eom::{
     accelerations_with_added_mass, gravity_body, wing_inertial_power, Wrench,
@@ -48,7 +50,7 @@ use crate::dynamics::eom::{
 use crate::dynamics::state::{dcm, quaternion_rate};
 use crate::dynamics::{RigidBodyState, SystemMass, VehicleParams};
 use crate::kinematics::WingKinematics;
-use nalgebra::{Matrix6, Vector3};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Which wing aerodynamics drives the plant (`aeroModel`).
@@ -296,6 +298,9 @@ pub struct FlightSim {
     steps_per_cycle: u64,
     h0: f64,
     state: FlightState,
+    /// Reference path: the added mass from six more strip evaluations at unit accelerations
+    /// instead of the one-pass analytic one (benchmark baseline, tests).
+    unit_acceleration_added_mass: bool,
 }
 
 impl FlightSim {
@@ -353,6 +358,7 @@ impl FlightSim {
             theory,
             steps_per_cycle,
             h0,
+            unit_acceleration_added_mass: false,
         };
         sim.warm_up();
         Ok(sim)
@@ -446,6 +452,13 @@ impl FlightSim {
     /// next call.
     pub fn set_controls(&mut self, feather_amplitude: f64, tail_deflection: f64) {
         self.state.controls = [feather_amplitude, tail_deflection];
+    }
+    /// true: compute the added-mass matrix by six extra strip evaluations at unit body
+    /// accelerations (the definition; 7 evaluations per right-hand side) instead of in the one
+    /// pass of [`StripTheory::evaluate_with_added_mass`]. Equal to round-off (≈1e-12 relative);
+    /// the slower reference for benchmarks and tests, not a model option.
+    pub fn set_unit_acceleration_added_mass(&mut self, on: bool) {
+        self.unit_acceleration_added_mass = on;
     }
     /// The strip theory.
     pub fn theory(&self) -> &StripTheory {
@@ -611,9 +624,29 @@ impl FlightSim {
         let n = self.theory.n_states();
         let mut dlag = vec![0.0; n];
         let sum = |l: [Loads; 2]| l[0] + l[1];
-        let wings0 = sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag));
+        let (wings0, added) = if held {
+            (
+                sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag)),
+                None,
+            )
+        } else if self.unit_acceleration_added_mass {
+            let w = sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag));
+            let a = self
+                .theory
+                .added_mass_by_unit_accelerations(t, &kin, &motion, lag, &w);
+            (w, Some(a))
+        } else {
+            let (l, a) = self
+                .theory
+                .evaluate_with_added_mass(t, &kin, &motion, lag, &mut dlag);
+            (sum(l), Some(a))
+        };
         let airframe = p.airframe_loads(body, controls[1], self.state.means.last[0]);
-        if held {
+        let Some(AddedMass {
+            matrix: added,
+            power: dpower,
+        }) = added
+        else {
             return Evaluation {
                 body: RigidBodyState::from_vector(&crate::dynamics::StateVector::zeros()),
                 lag: dlag,
@@ -623,31 +656,7 @@ impl FlightSim {
                 inertial_power: 0.0,
                 cg: Vector3::zeros(),
             };
-        }
-        // Added-mass matrix: the loads (and the wings' power) are affine in the accelerations
-        // (module docs); column k is minus the change of the loads for a unit acceleration k.
-        let mut added = Matrix6::zeros();
-        let mut dpower = nalgebra::Vector6::zeros();
-        let mut scratch = vec![0.0; n];
-        for k in 0..6 {
-            let mut acc = BodyAcceleration::default();
-            if k < 3 {
-                acc.linear[k] = 1.0;
-            } else {
-                acc.angular[k - 3] = 1.0;
-            }
-            let l =
-                sum(self
-                    .theory
-                    .evaluate_accelerating(t, &kin, &motion, &acc, lag, &mut scratch));
-            let df = l.force - wings0.force;
-            let dm = l.moment - wings0.moment;
-            for i in 0..3 {
-                added[(i, k)] = -df[i];
-                added[(i + 3, k)] = -dm[i];
-            }
-            dpower[k] = l.power - wings0.power;
-        }
+        };
         let poses = kin.poses(t);
         let parts = p.mass_model().parts(&poses);
         let q = body.quaternion();

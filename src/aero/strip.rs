@@ -78,7 +78,7 @@ use super::polar::{SectionConstants, SectionModel};
 use super::wagner::IndicialLag;
 use super::{BodyMotion, Coefficients, Loads};
 use crate::kinematics::{WingKinematics, WingPose};
-use nalgebra::Vector3;
+use nalgebra::{Matrix6, Vector3, Vector6};
 use std::f64::consts::PI;
 
 /// Cross-flow drag coefficient of the separated strip (flat plate, Hoerner; DeLaurier).
@@ -133,6 +133,19 @@ pub struct BodyAcceleration {
     pub angular: Vector3<f64>,
 }
 
+/// The apparent-mass loads' dependence on the body accelerations a = (u̇, v̇, ẇ, Ṗ, Q̇, Ṙ)
+/// (body axes, about O): the loads of both wings are exactly affine in a (the accelerations
+/// enter only the mid-chord upwash rate ẇ½ and the section pitch acceleration θ̈, and whether a
+/// strip is stalled does not depend on them), so that at acceleration a
+/// `(F, M)(a) = (F, M)(0) − matrix · a` and `P(a) = P(0) + power · a`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AddedMass {
+    /// Added-mass matrix A (kg, kg·m, kg·m²), symmetric positive semi-definite.
+    pub matrix: Matrix6<f64>,
+    /// Gradient of the wings' actuator power P with respect to a (W per unit acceleration).
+    pub power: Vector6<f64>,
+}
+
 /// A strip: its span station and width as fractions of the wing length, so that the strips
 /// follow `WingKinematics::span` at evaluation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -166,6 +179,10 @@ struct StripForce {
     fx: f64,
     /// Pitching couple, nose up (about e_p).
     m: f64,
+    /// Share of the full apparent mass in `n_mid` (1 attached, ½ separated).
+    apparent_share: f64,
+    /// Whether the apparent-mass couple (θ̈ term of `m`) acts (attached only).
+    attached: bool,
 }
 
 impl StripTheory {
@@ -236,6 +253,7 @@ impl StripTheory {
             &BodyAcceleration::default(),
             &x.clone(),
             &mut d,
+            None,
             |k, y| {
                 let n = self.lag.n;
                 self.lag.equilibrium(y, &mut x[k * n..(k + 1) * n]);
@@ -268,7 +286,81 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> [Loads; 2] {
-        self.visit(t, kin, body, acc, states, dstates, |_, _| {})
+        self.visit(t, kin, body, acc, states, dstates, None, |_, _| {})
+    }
+
+    /// As [`Self::evaluate`] (loads at zero body acceleration), and in the same pass over the
+    /// strips the added-mass matrix of both wings: the loads at body acceleration a are
+    /// `(F, M)(a) = (F, M) − A·a`, the power `P(a) = P + p·a` ([`AddedMass`]).
+    ///
+    /// Per strip, the apparent-mass normal force s·(ρπc²/4)ẇ½ dy at mid-chord p (s = 1
+    /// attached, ½ separated: module docs, items 5 and 7) depends on a through
+    /// ẇ½ = … − (a_O + ω̇ × p)·e_n = … − Jᵀa with J = (e_n, p × e_n), and its load on the body
+    /// is J times the force: a rank-one term s(ρπc²/4)dy J Jᵀ of A. Attached strips add the
+    /// couple −(ρπc⁴/128)θ̈ dy about e_p, θ̈ = … + ω̇·e_p: (ρπc⁴/128)dy E Eᵀ with E = (0, e_p).
+    /// Power per wing is −ω_rel·(M − A_pivot × F) = G·(F, M), G = (ω_rel × A_pivot, −ω_rel),
+    /// so its gradient is −A_wing G.
+    pub fn evaluate_with_added_mass(
+        &self,
+        t: f64,
+        kin: &WingKinematics<f64>,
+        body: &BodyMotion,
+        states: &[f64],
+        dstates: &mut [f64],
+    ) -> ([Loads; 2], AddedMass) {
+        let mut added = AddedMass {
+            matrix: Matrix6::zeros(),
+            power: Vector6::zeros(),
+        };
+        let acc = BodyAcceleration::default();
+        let loads = self.visit(
+            t,
+            kin,
+            body,
+            &acc,
+            states,
+            dstates,
+            Some(&mut added),
+            |_, _| {},
+        );
+        (loads, added)
+    }
+
+    /// The added mass by its definition: the loads' change at the six unit body accelerations
+    /// (six more evaluations of [`Self::evaluate_accelerating`]), `loads0` being those at zero
+    /// acceleration. The reference for [`Self::evaluate_with_added_mass`] (tests, benchmark);
+    /// exact up to the round-off of the differences since the loads are affine in a.
+    pub fn added_mass_by_unit_accelerations(
+        &self,
+        t: f64,
+        kin: &WingKinematics<f64>,
+        body: &BodyMotion,
+        states: &[f64],
+        loads0: &Loads,
+    ) -> AddedMass {
+        let mut added = AddedMass {
+            matrix: Matrix6::zeros(),
+            power: Vector6::zeros(),
+        };
+        let mut scratch = vec![0.0; self.n_states()];
+        for k in 0..6 {
+            let mut acc = BodyAcceleration::default();
+            if k < 3 {
+                acc.linear[k] = 1.0;
+            } else {
+                acc.angular[k - 3] = 1.0;
+            }
+            let [r, l] = self.evaluate_accelerating(t, kin, body, &acc, states, &mut scratch);
+            let sum = r + l;
+            let df = sum.force - loads0.force;
+            let dm = sum.moment - loads0.moment;
+            for i in 0..3 {
+                added.matrix[(i, k)] = -df[i];
+                added.matrix[(i + 3, k)] = -dm[i];
+            }
+            added.power[k] = sum.power - loads0.power;
+        }
+        added
     }
 
     /// The strip loop; `seen(k, y)` receives each strip's (global index, lag input y).
@@ -281,6 +373,7 @@ impl StripTheory {
         acc: &BodyAcceleration,
         states: &[f64],
         dstates: &mut [f64],
+        mut added: Option<&mut AddedMass>,
         mut seen: impl FnMut(usize, f64),
     ) -> [Loads; 2] {
         assert_eq!(states.len(), self.n_states(), "state vector length");
@@ -294,6 +387,9 @@ impl StripTheory {
             let e_n = pose.upper_normal();
             let e_p = e_n.cross(&e_c);
             let (theta_dot, theta_ddot) = pitch_rate(pose, body, acc, &e_p);
+            // This wing's added mass: Σ k_n J Jᵀ, and k_m E Eᵀ with Σ k_m (E is the wing's).
+            let mut a_wing = Matrix6::zeros();
+            let mut k_couple = 0.0;
             for (j, strip) in self.strips.iter().enumerate() {
                 let k = w * self.strips.len() + j;
                 let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
@@ -325,10 +421,28 @@ impl StripTheory {
                 let force = (force_q + force_m) * dy;
                 loads.force += force;
                 loads.moment += (p_q.cross(&force_q) + p_m.cross(&force_m) + couple) * dy;
+                if added.is_some() {
+                    let k_n = f.apparent_share * self.params.density * PI * c * c / 4.0 * dy;
+                    let r = p_m.cross(&e_n);
+                    let jac = Vector6::new(e_n.x, e_n.y, e_n.z, r.x, r.y, r.z);
+                    a_wing.ger(k_n, &jac, &jac, 1.0);
+                    if f.attached {
+                        k_couple += self.params.density * PI * c.powi(4) / 128.0 * dy;
+                    }
+                }
             }
             // Power the actuators deliver: −ω_rel · M_A, M_A = M_O − A × F.
             let m_a = loads.moment - pose.pivot.cross(&loads.force);
             loads.power = -pose.omega_rel.dot(&m_a);
+            if let Some(added) = added.as_deref_mut() {
+                let e = Vector6::new(0.0, 0.0, 0.0, e_p.x, e_p.y, e_p.z);
+                a_wing.ger(k_couple, &e, &e, 1.0);
+                let o = &pose.omega_rel;
+                let r = o.cross(&pose.pivot);
+                let g = Vector6::new(r.x, r.y, r.z, -o.x, -o.y, -o.z);
+                added.power -= a_wing * g;
+                added.matrix += a_wing;
+            }
             out[w] = loads;
         }
         out
@@ -372,6 +486,8 @@ impl StripTheory {
                 n_mid: apparent,
                 fx: suction + camber - friction,
                 m: m_ac + m_app,
+                apparent_share: 1.0,
+                attached: true,
             }
         } else {
             let v_hat = (f.u * f.u + f.w_mid * f.w_mid).sqrt();
@@ -380,6 +496,8 @@ impl StripTheory {
                 n_mid: CROSS_FLOW_DRAG * 0.5 * rho * v_hat * f.w_mid * c + 0.5 * apparent,
                 fx: 0.0,
                 m: 0.0,
+                apparent_share: 0.5,
+                attached: false,
             }
         };
         (force, y, 2.0 * big_u / c)
@@ -584,6 +702,61 @@ impl WindTunnel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aero::polar::SectionModel;
+
+    #[test]
+    fn one_pass_added_mass_equals_unit_acceleration_differences() {
+        // Second method: the loads' changes at the six unit accelerations (the definition).
+        // Both are exact for affine loads, so they differ by the round-off of the differences:
+        // loads of O(1 N) lose ~1e-16 N each against entries of A of O(1e-3 kg), hence the
+        // 1e-12 relative to the norm of A (and of the power gradient).
+        // The plant's wing at its trim feathering.
+        let kin = crate::dynamics::VehicleParams::default()
+            .kinematics(crate::trim::DEFAULT_TRIM.feather_amplitude);
+        let section = SectionModel::clark_y().unwrap();
+        let theory = StripTheory::new(StripParams::new(&kin, section)).unwrap();
+        let cases = [
+            (BodyMotion::wind_tunnel(10.0, 0.05), 0.0),
+            // Mostly separated (45°): separated strips halve their k_n and lose the couple.
+            (BodyMotion::wind_tunnel(6.0, 0.8), 0.0),
+            (BodyMotion::wind_tunnel(10.0, 0.05), 0.013),
+            (BodyMotion::wind_tunnel(8.0, 0.25), 0.031),
+            (
+                BodyMotion {
+                    velocity: Vector3::new(9.0, 1.3, 1.8),
+                    rates: Vector3::new(2.1, -0.7, 0.9),
+                },
+                0.047,
+            ),
+        ];
+        let mut d = vec![0.0; theory.n_states()];
+        let mut matrices = Vec::new();
+        for (body, t) in cases {
+            // Lag states in equilibrium with the flow (so that 45° is separated).
+            let states = theory.initial_states(t, &kin, &body);
+            let (loads, one) = theory.evaluate_with_added_mass(t, &kin, &body, &states, &mut d);
+            let mut d0 = vec![0.0; theory.n_states()];
+            let plain = theory.evaluate(t, &kin, &body, &states, &mut d0);
+            assert_eq!(loads, plain, "loads at zero acceleration");
+            assert_eq!(d, d0, "lag derivatives");
+            let sum = loads[0] + loads[1];
+            let reference = theory.added_mass_by_unit_accelerations(t, &kin, &body, &states, &sum);
+            let err = (one.matrix - reference.matrix).norm() / reference.matrix.norm();
+            let perr = (one.power - reference.power).norm() / reference.power.norm();
+            println!(
+                "t = {t}: |A| = {:.4e}, rel. err A {err:.2e}, power {perr:.2e}",
+                reference.matrix.norm()
+            );
+            assert!(err < 1e-12 && perr < 1e-12, "{err} {perr}");
+            let asym = (one.matrix - one.matrix.transpose()).norm() / one.matrix.norm();
+            assert!(asym < 1e-15, "A symmetric to round-off: {asym}");
+            matrices.push(one.matrix);
+        }
+        // Same wing geometry at t = 0 (cases 0 and 1): only the stall state differs.
+        let change = (matrices[1] - matrices[0]).norm() / matrices[0].norm();
+        println!("separated strips change A by {change:.3}");
+        assert!(change > 0.2, "separated strips change A by {change}");
+    }
 
     #[test]
     fn upwash_and_pitch_rates_match_finite_differences_of_the_kinematics() {

@@ -1,0 +1,57 @@
+//! Real-time factor of the free-flying plant (`FlightSim`, the physics of the `Animalopter`
+//! FMU): 20 s of free flight from the default trim at 1 ms communication steps
+//! (`FlightSim::advance(1e-3)` 20 000 times), with the baseline measured in the same run:
+//! the same flight with the added-mass matrix from six extra strip evaluations at unit body
+//! accelerations (`FlightSim::set_unit_acceleration_added_mass`, the pre-optimisation path:
+//! 7 strip evaluations per right-hand side instead of 1). Construction (warm-up) is not timed.
+//!
+//! Prints wall time, real-time factor (simulated / wall time) of each and their ratio, and
+//! the largest difference of the final body states (the two agree to round-off growth).
+//! The machine is shared: run it twice; the ratio is more stable than the absolute factors.
+//!
+//! Run: `cargo run --release --example bench_plant [seconds]` (default 20).
+
+use animalopter::aero::polar::SectionModel;
+use animalopter::flight::{FlightConfig, FlightSim};
+use std::time::Instant;
+
+fn main() {
+    let seconds: f64 = std::env::args()
+        .nth(1)
+        .map(|s| s.parse().expect("flight time in seconds"))
+        .unwrap_or(20.0);
+    let steps = (seconds / 1e-3).round() as usize;
+    let section = SectionModel::clark_y().expect("Clark Y polar (shared/reference/polar)");
+    let cfg = FlightConfig::trimmed_default();
+    println!(
+        "plant: strip theory, {} strips/wing, internal step T/{} , {steps} steps of 1 ms",
+        cfg.strip.count,
+        (1.0 / cfg.step_fraction).ceil()
+    );
+    let run = |reference: bool| {
+        let mut sim = FlightSim::new(cfg.clone(), section.clone()).unwrap();
+        sim.set_unit_acceleration_added_mass(reference);
+        let start = Instant::now();
+        for _ in 0..steps {
+            sim.advance(1e-3)
+                .expect("free flight from trim stays bounded");
+        }
+        let wall = start.elapsed().as_secs_f64();
+        (wall, sim.state().body.to_vector())
+    };
+    let (fast, x_fast) = run(false);
+    println!(
+        "one-pass added mass:        {fast:8.3} s wall, real-time factor {:8.1}",
+        seconds / fast
+    );
+    let (slow, x_slow) = run(true);
+    println!(
+        "unit-acceleration baseline: {slow:8.3} s wall, real-time factor {:8.1}",
+        seconds / slow
+    );
+    println!("speed-up: {:.2}×", slow / fast);
+    println!(
+        "max |final body state difference|: {:.3e}",
+        (x_fast - x_slow).amax()
+    );
+}
