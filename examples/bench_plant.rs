@@ -9,7 +9,8 @@
 //! the largest difference of the final body states (the two agree to round-off growth).
 //! The machine is shared: run it twice; the ratio is more stable than the absolute factors.
 //!
-//! Run: `cargo run --release --example bench_plant [seconds]` (default 20).
+//! Run: `cargo run --release --example bench_plant [seconds] [--no-baseline]` (default 20 s;
+//! `--no-baseline` times the one-pass plant only, e.g. under a profiler).
 
 use animalopter::aero::polar::SectionModel;
 use animalopter::flight::{FlightConfig, FlightSim};
@@ -44,6 +45,9 @@ fn main() {
         "one-pass added mass:        {fast:8.3} s wall, real-time factor {:8.1}",
         seconds / fast
     );
+    if std::env::args().any(|a| a == "--no-baseline") {
+        return;
+    }
     let (slow, x_slow) = run(true);
     println!(
         "unit-acceleration baseline: {slow:8.3} s wall, real-time factor {:8.1}",

@@ -797,6 +797,7 @@ fn motion_of(b: &RigidBodyState<f64>) -> BodyMotion {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aero::strip::BodyAcceleration;
     use crate::dynamics::eom::accelerations;
 
     #[test]

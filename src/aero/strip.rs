@@ -381,61 +381,93 @@ impl StripTheory {
         let poses = kin.poses(t);
         let nl = self.lag.n;
         let mut out = [Loads::default(); 2];
+        let c = kin.chord;
+        let rho = self.params.density;
         for (w, pose) in poses.iter().enumerate() {
             let mut loads = Loads::default();
             let e_c = pose.chordwise();
             let e_n = pose.upper_normal();
             let e_p = e_n.cross(&e_c);
             let (theta_dot, theta_ddot) = pitch_rate(pose, body, acc, &e_p);
-            // This wing's added mass: Σ k_n J Jᵀ, and k_m E Eᵀ with Σ k_m (E is the wing's).
-            let mut a_wing = Matrix6::zeros();
-            let mut k_couple = 0.0;
+            // A chord point s at span station y is p = p0(s) + y e_s (p0 on the root chord,
+            // e_s spanwise), and the velocities, upwashes and upwash rate are affine in p: the
+            // flow of every strip is a value at the root plus y times a slope, computed once per
+            // wing. Likewise the strips' loads about O need only span sums of the section
+            // forces and of their first moments in y (assembled after the loop).
+            let e_s = pose.spanwise();
+            let root = |s: f64| pose.pivot + e_c * (s - kin.feather_axis * c);
+            let (q0, m0, t0) = (root(0.25 * c), root(0.5 * c), root(0.75 * c));
+            let v_m0 = pose.inertial_velocity(&m0, &body.velocity, &body.rates);
+            let v_t0 = pose.inertial_velocity(&t0, &body.velocity, &body.rates);
+            let v_1 = (body.rates + pose.omega_rel).cross(&e_s);
+            let affine = |v0: &Vector3<f64>, e: &Vector3<f64>| (-v0.dot(e), -v_1.dot(e));
+            let (u0, u1) = affine(&v_m0, &e_c);
+            let (w_mid0, w_mid1) = affine(&v_m0, &e_n);
+            let (w_340, w_341) = (-v_t0.dot(&e_n), -v_1.dot(&e_n));
+            let w_dot0 = -upwash_rate(pose, body, acc, &m0, &v_m0, &e_n);
+            let w_dot1 = -upwash_rate_slope(pose, body, acc, &e_s, &v_1, &e_n);
+            // Span sums (× dy): normal forces at ¼ and ½ chord, chordwise force, couple, and
+            // the first three times y; apparent-mass factors Σk, Σky, Σky² and the couple's.
+            let (mut nq, mut nm, mut fx, mut m) = (0.0, 0.0, 0.0, 0.0);
+            let (mut nq_y, mut nm_y, mut fx_y) = (0.0, 0.0, 0.0);
+            let (mut k0, mut k1, mut k2, mut k_couple) = (0.0, 0.0, 0.0, 0.0);
+            let k_apparent = rho * PI * c * c / 4.0;
+            let k_pitch = rho * PI * c.powi(4) / 128.0;
             for (j, strip) in self.strips.iter().enumerate() {
                 let k = w * self.strips.len() + j;
                 let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
-                let at = |s: f64| pose.position(&kin.wing_point(pose.side, s, y, 0.0));
-                let c = kin.chord;
-                let (p_q, p_m, p_t) = (at(0.25 * c), at(0.5 * c), at(0.75 * c));
-                let v_m = pose.inertial_velocity(&p_m, &body.velocity, &body.rates);
-                let v_t = pose.inertial_velocity(&p_t, &body.velocity, &body.rates);
-                let u = -v_m.dot(&e_c);
-                let w_mid = -v_m.dot(&e_n);
-                let w_34 = -v_t.dot(&e_n);
-                let w_mid_dot = -upwash_rate(pose, body, acc, &p_m, &v_m, &e_n);
                 let x = &states[k * nl..(k + 1) * nl];
                 let flow = SectionFlow {
-                    u,
-                    w_mid,
-                    w_34,
-                    w_mid_dot,
+                    u: u0 + y * u1,
+                    w_mid: w_mid0 + y * w_mid1,
+                    w_34: w_340 + y * w_341,
+                    w_mid_dot: w_dot0 + y * w_dot1,
                     theta_dot,
                     theta_ddot,
                 };
-                let (f, y, rate) = self.section(&flow, c, x);
-                seen(k, y);
+                let (f, lag_in, rate) = self.section(&flow, c, x);
+                seen(k, lag_in);
                 self.lag
-                    .derivatives(y, rate, x, &mut dstates[k * nl..(k + 1) * nl]);
-                let force_q = e_n * f.n_quarter - e_c * f.fx;
-                let force_m = e_n * f.n_mid;
-                let couple = e_p * f.m;
-                let force = (force_q + force_m) * dy;
-                loads.force += force;
-                loads.moment += (p_q.cross(&force_q) + p_m.cross(&force_m) + couple) * dy;
+                    .derivatives(lag_in, rate, x, &mut dstates[k * nl..(k + 1) * nl]);
+                let (q, n, ch) = (f.n_quarter * dy, f.n_mid * dy, f.fx * dy);
+                nq += q;
+                nm += n;
+                fx += ch;
+                m += f.m * dy;
+                nq_y += q * y;
+                nm_y += n * y;
+                fx_y += ch * y;
                 if added.is_some() {
-                    let k_n = f.apparent_share * self.params.density * PI * c * c / 4.0 * dy;
-                    let r = p_m.cross(&e_n);
-                    let jac = Vector6::new(e_n.x, e_n.y, e_n.z, r.x, r.y, r.z);
-                    a_wing.ger(k_n, &jac, &jac, 1.0);
+                    let kn = f.apparent_share * k_apparent * dy;
+                    k0 += kn;
+                    k1 += kn * y;
+                    k2 += kn * y * y;
                     if f.attached {
-                        k_couple += self.params.density * PI * c.powi(4) / 128.0 * dy;
+                        k_couple += k_pitch * dy;
                     }
                 }
             }
+            // Σ (p_q × F_q + p_m × F_m + e_p m) dy with p = p0 + y e_s, F_q = e_n nq − e_c fx.
+            loads.force = e_n * (nq + nm) - e_c * fx;
+            loads.moment = q0.cross(&(e_n * nq - e_c * fx))
+                + e_s.cross(&(e_n * (nq_y + nm_y) - e_c * fx_y))
+                + m0.cross(&e_n) * nm
+                + e_p * m;
             // Power the actuators deliver: −ω_rel · M_A, M_A = M_O − A × F.
             let m_a = loads.moment - pose.pivot.cross(&loads.force);
             loads.power = -pose.omega_rel.dot(&m_a);
             if let Some(added) = added.as_deref_mut() {
+                // This wing's A: Σ k J Jᵀ with J = J0 + y J1 (J0 = (e_n, p0 × e_n),
+                // J1 = (0, e_s × e_n)), and Σ k_couple E Eᵀ, E = (0, e_p).
+                let (r0, r1) = (m0.cross(&e_n), e_s.cross(&e_n));
+                let j0 = Vector6::new(e_n.x, e_n.y, e_n.z, r0.x, r0.y, r0.z);
+                let j1 = Vector6::new(0.0, 0.0, 0.0, r1.x, r1.y, r1.z);
                 let e = Vector6::new(0.0, 0.0, 0.0, e_p.x, e_p.y, e_p.z);
+                let mut a_wing = Matrix6::zeros();
+                a_wing.ger(k0, &j0, &j0, 1.0);
+                a_wing.ger(k1, &j0, &j1, 1.0);
+                a_wing.ger(k1, &j1, &j0, 1.0);
+                a_wing.ger(k2, &j1, &j1, 1.0);
                 a_wing.ger(k_couple, &e, &e, 1.0);
                 let o = &pose.omega_rel;
                 let r = o.cross(&pose.pivot);
@@ -553,6 +585,24 @@ fn upwash_rate(
         + pose.alpha_rel.cross(&r)
         + pose.omega_rel.cross(&p_dot);
     v_dot.dot(e_n) + v.dot(&pose.omega_rel.cross(e_n))
+}
+
+/// The part of [`upwash_rate`] proportional to a displacement `e` of the point along the wing
+/// (body axes), its velocity changing by `v1`: the slope of the upwash rate along the span.
+fn upwash_rate_slope(
+    pose: &WingPose<f64>,
+    body: &BodyMotion,
+    acc: &BodyAcceleration,
+    e: &Vector3<f64>,
+    v1: &Vector3<f64>,
+    e_n: &Vector3<f64>,
+) -> f64 {
+    let p_dot = pose.omega_rel.cross(e);
+    let v_dot = acc.angular.cross(e)
+        + body.rates.cross(&p_dot)
+        + pose.alpha_rel.cross(e)
+        + pose.omega_rel.cross(&p_dot);
+    v_dot.dot(e_n) + v1.dot(&pose.omega_rel.cross(e_n))
 }
 
 /// Wind-tunnel run of the strip theory: body fixed, stream `v0` at incidence `alpha0`, wings
@@ -787,6 +837,20 @@ mod tests {
             let (_, pose, b, p, v) = upwash(t, side);
             let an = -upwash_rate(&pose, &b, &acc, &p, &v, &pose.upper_normal());
             assert!((fd - an).abs() < 1e-6 * an.abs().max(1.0), "{fd} vs {an}");
+            // Its span slope: the difference of the rates at two points 1 m apart along e_s
+            // (exact for the affine rate up to round-off of values O(100)).
+            let (e_s, e_n) = (pose.spanwise(), pose.upper_normal());
+            let v1 = (b.rates + pose.omega_rel).cross(&e_s);
+            let p1 = p + e_s;
+            let v_p1 = pose.inertial_velocity(&p1, &b.velocity, &b.rates);
+            assert!((v_p1 - v - v1).norm() < 1e-13 * v.norm());
+            let diff = upwash_rate(&pose, &b, &acc, &p1, &v_p1, &e_n)
+                - upwash_rate(&pose, &b, &acc, &p, &v, &e_n);
+            let slope = upwash_rate_slope(&pose, &b, &acc, &e_s, &v1, &e_n);
+            assert!(
+                (diff - slope).abs() < 1e-12 * slope.abs().max(1.0),
+                "{diff} vs {slope}"
+            );
             let rate = |t: f64| {
                 let (_, pose, b, _, _) = upwash(t, side);
                 let e_p = pose.upper_normal().cross(&pose.chordwise());
