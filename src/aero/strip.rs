@@ -254,6 +254,7 @@ impl StripTheory {
             &x.clone(),
             &mut d,
             None,
+            false,
             |k, y| {
                 let n = self.lag.n;
                 self.lag.equilibrium(y, &mut x[k * n..(k + 1) * n]);
@@ -286,7 +287,7 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> [Loads; 2] {
-        self.visit(t, kin, body, acc, states, dstates, None, |_, _| {})
+        self.visit(t, kin, body, acc, states, dstates, None, true, |_, _| {})
     }
 
     /// As [`Self::evaluate`] (loads at zero body acceleration), and in the same pass over the
@@ -321,6 +322,7 @@ impl StripTheory {
             states,
             dstates,
             Some(&mut added),
+            true,
             |_, _| {},
         );
         (loads, added)
@@ -374,6 +376,7 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
         mut added: Option<&mut AddedMass>,
+        mirror_ok: bool,
         mut seen: impl FnMut(usize, f64),
     ) -> [Loads; 2] {
         assert_eq!(states.len(), self.n_states(), "state vector length");
@@ -383,7 +386,39 @@ impl StripTheory {
         let mut out = [Loads::default(); 2];
         let c = kin.chord;
         let rho = self.params.density;
+        // Mirror symmetry: in exactly symmetric motion (no sideslip, roll or yaw rate or their
+        // rates, equal lag states on both wings) the left wing's evaluation is the right one's
+        // mirror image, operation by operation (the left pose is built with the signs flipped,
+        // and negation is exact), so it is copied instead of computed: bit-identical
+        // (`tests::mirrored_evaluation_is_bit_identical`), and the state stays exactly symmetric.
+        let half = self.strips.len() * nl;
+        let mirrored = mirror_ok
+            && body.velocity.y == 0.0
+            && body.rates.x == 0.0
+            && body.rates.z == 0.0
+            && acc.linear.y == 0.0
+            && acc.angular.x == 0.0
+            && acc.angular.z == 0.0
+            && states[..half] == states[half..];
         for (w, pose) in poses.iter().enumerate() {
+            if mirrored && w == 1 {
+                let r = out[0];
+                let (fo, mo) = (r.force, r.moment);
+                out[1] = Loads {
+                    force: Vector3::new(fo.x, -fo.y, fo.z),
+                    moment: Vector3::new(-mo.x, mo.y, -mo.z),
+                    power: r.power,
+                };
+                dstates.copy_within(..half, half);
+                if let Some(added) = added.as_deref_mut() {
+                    let right = added.matrix;
+                    let s = Vector6::new(1.0, -1.0, 1.0, -1.0, 1.0, -1.0);
+                    let left = Matrix6::from_fn(|i, j| s[i] * s[j] * right[(i, j)]);
+                    added.matrix += left;
+                    added.power += added.power.component_mul(&s);
+                }
+                break;
+            }
             let mut loads = Loads::default();
             let e_c = pose.chordwise();
             let e_n = pose.upper_normal();
@@ -753,6 +788,52 @@ impl WindTunnel {
 mod tests {
     use super::*;
     use crate::aero::polar::SectionModel;
+
+    #[test]
+    fn mirrored_evaluation_is_bit_identical() {
+        // Symmetric flight at the trim's feathering: the mirrored left wing against its full
+        // evaluation, bit for bit (loads, lag derivatives, added mass and power gradient), over
+        // a cycle with attached and separated strips; and an asymmetric state is not mirrored.
+        let kin = crate::dynamics::VehicleParams::default()
+            .kinematics(crate::trim::DEFAULT_TRIM.feather_amplitude);
+        let section = SectionModel::clark_y().unwrap();
+        let theory = StripTheory::new(StripParams::new(&kin, section)).unwrap();
+        let body = BodyMotion {
+            velocity: Vector3::new(9.7, 0.0, 0.83),
+            rates: Vector3::new(0.0, -0.31, 0.0),
+        };
+        let n = theory.n_states();
+        let zero = BodyAcceleration::default();
+        let full = |t: f64, body: &BodyMotion, x: &[f64], d: &mut [f64]| {
+            let mut a = AddedMass {
+                matrix: Matrix6::zeros(),
+                power: Vector6::zeros(),
+            };
+            let l = theory.visit(t, &kin, body, &zero, x, d, Some(&mut a), false, |_, _| {});
+            (l, a)
+        };
+        let (mut d, mut d_full) = (vec![0.0; n], vec![0.0; n]);
+        for i in 0..20 {
+            let t = 0.005 * i as f64;
+            // Lag states in equilibrium at a neighbouring time: symmetric, not trivial.
+            let x = theory.initial_states(t + 0.01, &kin, &body);
+            let (l, a) = theory.evaluate_with_added_mass(t, &kin, &body, &x, &mut d);
+            let (l_full, a_full) = full(t, &body, &x, &mut d_full);
+            assert_eq!(l, l_full, "loads at t = {t}");
+            assert_eq!(a, a_full, "added mass at t = {t}");
+            assert_eq!(d, d_full, "lag derivatives at t = {t}");
+        }
+        // Asymmetric (sideslip): the full path runs and the wings differ.
+        let skew = BodyMotion {
+            velocity: Vector3::new(9.7, 0.2, 0.83),
+            ..body
+        };
+        let x = theory.initial_states(0.0, &kin, &skew);
+        let (l, _) = theory.evaluate_with_added_mass(0.03, &kin, &skew, &x, &mut d);
+        let (l_full, _) = full(0.03, &skew, &x, &mut d_full);
+        assert_eq!(l, l_full);
+        assert_ne!(l[0].force.y, -l[1].force.y);
+    }
 
     #[test]
     fn one_pass_added_mass_equals_unit_acceleration_differences() {
