@@ -9,21 +9,31 @@
 //! the largest difference of the final body states (the two agree to round-off growth).
 //! The machine is shared: run it twice; the ratio is more stable than the absolute factors.
 //!
-//! Run: `cargo run --release --example bench_plant [seconds] [--no-baseline]` (default 20 s;
-//! `--no-baseline` times the one-pass plant only, e.g. under a profiler).
+//! Run: `cargo run --release --example bench_plant [seconds] [--no-baseline]
+//! [--steps-per-cycle=N]` (default 20 s at the default internal step; `--no-baseline` times
+//! the one-pass plant only, e.g. under a profiler).
 
 use animalopter::aero::polar::SectionModel;
 use animalopter::flight::{FlightConfig, FlightSim};
 use std::time::Instant;
 
 fn main() {
-    let seconds: f64 = std::env::args()
-        .nth(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let seconds: f64 = args
+        .iter()
+        .find(|a| !a.starts_with("--"))
         .map(|s| s.parse().expect("flight time in seconds"))
         .unwrap_or(20.0);
+    let steps_per_cycle: Option<f64> = args
+        .iter()
+        .find_map(|a| a.strip_prefix("--steps-per-cycle="))
+        .map(|s| s.parse().expect("internal steps per flapping cycle"));
     let steps = (seconds / 1e-3).round() as usize;
     let section = SectionModel::clark_y().expect("Clark Y polar (shared/reference/polar)");
-    let cfg = FlightConfig::trimmed_default();
+    let mut cfg = FlightConfig::trimmed_default();
+    if let Some(n) = steps_per_cycle {
+        cfg.step_fraction = 1.0 / n;
+    }
     println!(
         "plant: strip theory, {} strips/wing, internal step T/{} , {steps} steps of 1 ms",
         cfg.strip.count,
@@ -45,7 +55,7 @@ fn main() {
         "one-pass added mass:        {fast:8.3} s wall, real-time factor {:8.1}",
         seconds / fast
     );
-    if std::env::args().any(|a| a == "--no-baseline") {
+    if args.iter().any(|a| a == "--no-baseline") {
         return;
     }
     let (slow, x_slow) = run(true);

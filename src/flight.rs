@@ -453,12 +453,14 @@ impl FlightSim {
     pub fn set_controls(&mut self, feather_amplitude: f64, tail_deflection: f64) {
         self.state.controls = [feather_amplitude, tail_deflection];
     }
-    /// true: compute the added-mass matrix by six extra strip evaluations at unit body
-    /// accelerations (the definition; 7 evaluations per right-hand side) instead of in the one
-    /// pass of [`StripTheory::evaluate_with_added_mass`]. Equal to round-off (≈1e-12 relative);
-    /// the slower reference for benchmarks and tests, not a model option.
+    /// true: the pre-optimisation evaluation, for reference (benchmarks, tests): the added-mass
+    /// matrix by six extra strip evaluations at unit body accelerations (7 evaluations per
+    /// right-hand side) instead of in the one pass of [`StripTheory::evaluate_with_added_mass`],
+    /// and both wings evaluated also in symmetric flight ([`StripTheory::set_mirror`]). Equal
+    /// to round-off (≈1e-12 relative); not a model option.
     pub fn set_unit_acceleration_added_mass(&mut self, on: bool) {
         self.unit_acceleration_added_mass = on;
+        self.theory.set_mirror(!on);
     }
     /// The strip theory.
     pub fn theory(&self) -> &StripTheory {

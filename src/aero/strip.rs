@@ -166,6 +166,8 @@ pub struct StripTheory {
     pi_ar: f64,
     /// Section constants of the inviscid section (used when not viscous).
     inviscid: SectionConstants,
+    /// Whether exactly symmetric motion evaluates one wing and mirrors it (default true).
+    mirror: bool,
 }
 
 /// Section-level results of one strip (per unit span, N/m and N).
@@ -223,7 +225,14 @@ impl StripTheory {
             lag,
             pi_ar,
             inviscid,
+            mirror: true,
         })
+    }
+
+    /// false: always evaluate both wings, also in exactly symmetric motion where the left is
+    /// otherwise the mirrored right (bit-identical either way; for benchmarks and tests).
+    pub fn set_mirror(&mut self, on: bool) {
+        self.mirror = on;
     }
 
     /// The parameters.
@@ -393,6 +402,7 @@ impl StripTheory {
         // (`tests::mirrored_evaluation_is_bit_identical`), and the state stays exactly symmetric.
         let half = self.strips.len() * nl;
         let mirrored = mirror_ok
+            && self.mirror
             && body.velocity.y == 0.0
             && body.rates.x == 0.0
             && body.rates.z == 0.0
