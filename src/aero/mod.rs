@@ -9,6 +9,7 @@
 
 pub mod panel;
 pub mod polar;
+pub mod serde_vec3;
 pub mod strip;
 pub mod wagner;
 
@@ -36,11 +37,13 @@ impl BodyMotion {
 }
 
 /// Aerodynamic loads of one wing (or a sum of wings).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Loads {
     /// Force, body axes (N).
+    #[serde(with = "serde_vec3")]
     pub force: Vector3<f64>,
     /// Moment about O, body axes (N·m).
+    #[serde(with = "serde_vec3")]
     pub moment: Vector3<f64>,
     /// Aerodynamic power the wing's actuators deliver to the air (W): the rate of work the
     /// wing's motion relative to the body does against the aerodynamic loads.

@@ -26,7 +26,7 @@ const CORE_FLOOR_FRACTION: f64 = 1.220_703_125e-4; // f64::EPSILON^(1/4)
 /// Growth law of a wake vortex core: `r_c² = r_c0² + 4 λ (ν + a_s |Γ|) t` with Lamb's
 /// constant λ = 1.25643 (Lamb–Oseen vortex), kinematic viscosity ν, Squire's parameter a_s
 /// (turbulent viscosity ∝ |Γ|) and the age t of the filament. Bound filaments have t = 0.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CoreModel {
     /// Initial core radius r_c0 of wake filaments (m).
     pub initial_radius: f64,

@@ -13,7 +13,7 @@
 //! (Kelvin) by construction.
 
 /// Vertex grid, row-major, structure of arrays.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Grid {
     /// Vertices per row.
     pub cols: usize,

@@ -43,8 +43,29 @@ fn arr(v: &V3) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
+/// Serde adapter for the pair of wing-frame corner sets.
+mod corner_serde {
+    use super::V3;
+    use crate::aero::serde_vec3;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    struct Pair(
+        #[serde(with = "serde_vec3::vec")] Vec<V3>,
+        #[serde(with = "serde_vec3::vec")] Vec<V3>,
+    );
+
+    pub fn serialize<S: Serializer>(c: &[Vec<V3>; 2], s: S) -> Result<S::Ok, S::Error> {
+        Pair(c[0].clone(), c[1].clone()).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[Vec<V3>; 2], D::Error> {
+        Pair::deserialize(d).map(|p| [p.0, p.1])
+    }
+}
+
 /// Parameters of the vortex-lattice model.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PanelConfig {
     /// Chordwise panels per wing (uniform spacing).
     pub chordwise: usize,
@@ -108,7 +129,7 @@ impl PanelConfig {
 }
 
 /// One wing's lattice, wake and loads.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 struct WingState {
     side: Side,
     /// Ring loop orientation: +1 on the right wing; −1 on the left, whose grid is the mirror
@@ -116,15 +137,23 @@ struct WingState {
     sign: f64,
     /// Ring vertices, (chordwise + 1) rows.
     rings: Grid,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     te: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     prev_te: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     colloc: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     prev_colloc: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     normal: Vec<V3>,
     area: Vec<f64>,
     /// Wing edges in `for_each_edge` order: midpoints, vectors, previous midpoints.
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     edge_mid: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     edge_vec: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     prev_edge_mid: Vec<V3>,
     gamma: Vec<f64>,
     gamma_prev: Vec<f64>,
@@ -134,6 +163,7 @@ struct WingState {
     wake_gamma: Vec<f64>,
     /// Age of each wake ring row (s), oldest first.
     wake_age: Vec<f64>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     panel_force: Vec<V3>,
     loads: Loads,
 }
@@ -197,7 +227,10 @@ fn mirror_loads(l: &Loads) -> Loads {
 }
 
 /// The unsteady vortex-lattice solver for the wing pair.
-#[derive(Clone, Debug)]
+///
+/// Serializable (serde) as a whole — lattice, wake, circulations and clock — so that a
+/// co-simulation can save and restore it (`fmi2SerializeFMUstate`).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct PanelSolver {
     cfg: PanelConfig,
     kin: WingKinematics<f64>,
@@ -207,11 +240,12 @@ pub struct PanelSolver {
     mirror: bool,
     wings: Vec<WingState>,
     /// Wing-frame panel corners (chordwise + 1) × (spanwise + 1), right/left.
+    #[serde(with = "corner_serde")]
     corners_w: [Vec<V3>; 2],
 }
 
 /// Result of one time step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepLoads {
     /// Time of the step (s).
     pub time: f64,
@@ -876,6 +910,29 @@ impl PanelSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A solver restored from its serialized state continues exactly as the original
+    /// (bit for bit): the state holds everything the next step needs.
+    #[test]
+    fn serialized_state_continues_identically() {
+        let cfg = PanelConfig {
+            chordwise: 2,
+            spanwise: 3,
+            steps_per_cycle: 12,
+            ..PanelConfig::reference()
+        };
+        let body = BodyMotion::wind_tunnel(8.0, 0.0);
+        let mut a = PanelSolver::new(cfg, WingKinematics::paper(), 0.0);
+        for _ in 0..5 {
+            a.step(&body);
+        }
+        let bytes = postcard::to_stdvec(&a).unwrap();
+        let mut b: PanelSolver = postcard::from_bytes(&bytes).unwrap();
+        for _ in 0..4 {
+            assert_eq!(a.step(&body), b.step(&body));
+        }
+        assert_eq!(a.wake_rows(), b.wake_rows());
+    }
 
     #[test]
     fn advance_to_takes_every_due_step_once() {
