@@ -4,11 +4,14 @@
 //! usage: cargo run --release --example bench_panel -- [V] [--prescribed] [--threads N]
 //!        [--cycles N] [--wake-cycles N] [--theta θ] [--full] [--flap deg] [--core m]
 //!        [--bound-core m] [--csv out.csv]; GAP=<m> sets the root gap (default 1 mm).
+//!        `--convergence` prints the lattice × time-step convergence table of the
+//!        prescribed-wake case at V (4×12, 6×16, 8×24 panels; 40, 80, 160 steps per cycle).
 //!
 //! PteraSoftware 5.1.0 takes 120 s for this case (4 × 12, 80 steps/cycle, 3 cycles, free
 //! wake, 8 m/s) on a quiet machine of this class (`shared/reference/README.md`).
 
 use animalopter::aero::panel::{PanelConfig, PanelSolver};
+use animalopter::aero::strip::first_harmonic;
 use animalopter::aero::BodyMotion;
 use animalopter::kinematics::WingKinematics;
 use std::io::Write;
@@ -21,9 +24,11 @@ fn main() {
     let mut cycles = 3;
     let mut csv = None;
     let mut flap = 20f64.to_radians();
+    let mut convergence = false;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
+            "--convergence" => convergence = true,
             "--prescribed" => cfg.free_wake = false,
             "--full" => cfg.mirror = false,
             "--threads" => {
@@ -70,6 +75,9 @@ fn main() {
         flap_amplitude: flap,
         ..WingKinematics::paper()
     };
+    if convergence {
+        return convergence_table(cfg, kin, v, cycles);
+    }
     // Ptera's default step: a wake row as long as a chordwise panel.
     cfg.steps_per_cycle = (kin.period() * v / (kin.chord / cfg.chordwise as f64)).round() as usize;
     let body = BodyMotion::wind_tunnel(v, 0.0);
@@ -120,5 +128,74 @@ fn main() {
     for (k, rows, ws) in report {
         let filaments = 2 * ((rows + 1) * cfg.spanwise + rows * (cfg.spanwise + 1));
         println!("{k:5} {rows:10} {filaments:15} {ws:14.6}");
+    }
+}
+
+/// Last-cycle statistics of a run of `cycles` cycles: mean CL (trapezoid, both end points),
+/// first-harmonic amplitude of CL, mean of the 5-point median-filtered CD (as
+/// `shared/reference/ptera/analyze_ptera.py`).
+fn run_stats(cfg: PanelConfig, kin: WingKinematics<f64>, v: f64, cycles: usize) -> [f64; 3] {
+    let body = BodyMotion::wind_tunnel(v, 0.0);
+    let mut s = PanelSolver::new(cfg, kin, 0.0);
+    let n = cfg.steps_per_cycle;
+    let (mut t, mut cl, mut cd) = (vec![], vec![], vec![]);
+    for _ in 0..=cycles * n {
+        let l = s.step(&body);
+        let c = s.coefficients(&l.total(), &body);
+        t.push(l.time);
+        cl.push(c.cl);
+        cd.push(c.cd);
+    }
+    let med: Vec<f64> = (0..cd.len())
+        .map(|i| {
+            let mut w: Vec<f64> = (i as isize - 2..=i as isize + 2)
+                .map(|j| {
+                    cd.get(j as usize)
+                        .copied()
+                        .filter(|_| j >= 0)
+                        .unwrap_or(0.0)
+                })
+                .collect();
+            w.sort_by(f64::total_cmp);
+            w[2]
+        })
+        .collect();
+    let last = cl.len() - 1 - n;
+    let trap = |y: &[f64]| {
+        (0..n)
+            .map(|i| 0.5 * (y[last + i] + y[last + i + 1]))
+            .sum::<f64>()
+            / n as f64
+    };
+    let (_, (re, im)) = first_harmonic(&t[last..last + n], &cl[last..last + n], kin.omega());
+    [trap(&cl), re.hypot(im), trap(&med)]
+}
+
+/// Convergence of the prescribed-wake case in lattice and time step.
+fn convergence_table(base: PanelConfig, kin: WingKinematics<f64>, v: f64, cycles: usize) {
+    println!(
+        "prescribed wake, V = {v} m/s, root gap {} mm, {cycles} cycles, last cycle; tree θ = {}, {} threads",
+        kin.root_offset * 1e3,
+        base.tree_theta,
+        base.threads
+    );
+    println!("| lattice (c×s) | steps/cycle | CL mean | CL first harmonic | CD mean | wall (s) |");
+    println!("|---|---|---|---|---|---|");
+    for (nc, ns) in [(4, 12), (6, 16), (8, 24)] {
+        for steps in [40, 80, 160] {
+            let cfg = PanelConfig {
+                chordwise: nc,
+                spanwise: ns,
+                steps_per_cycle: steps,
+                free_wake: false,
+                ..base
+            };
+            let t0 = Instant::now();
+            let [m, a, d] = run_stats(cfg, kin, v, cycles);
+            println!(
+                "| {nc}×{ns} | {steps} | {m:.4} | {a:.4} | {d:.4} | {:.1} |",
+                t0.elapsed().as_secs_f64()
+            );
+        }
     }
 }

@@ -222,17 +222,13 @@ fn flapping_prescribed_wake_matches_ptera_5mm_root_gap() {
     );
 }
 
-// The cases with the 1 mm root gap: the wing roots, pitched 10 deg about the leading
-// edge and flapped about the body x axis, swing through the plane of symmetry near the
-// trailing edge at the bottom of the stroke (root TE at y = 1 mm − 4.7 mm), so the two
-// wings' root filaments pass within micrometres of each other. Our loads there differ
-// from PteraSoftware's, whose histories show no sign of the encounter: with the prescribed
-// wake, 8 m/s, mean CL +2.5 %, first harmonic +1.8 %, mean CD 0.066 against 0.048; at
-// 16 m/s +2.3 %, +9 %, 0.079 against 0.063; the free wake is chaotic there (whole wake:
-// +0.4 %, −0.8 %, 0.054 against 0.050; one cycle of wake: −10 %, +1.5 %, 0.076 against
-// 0.048). These tests document the open discrepancy; run them with `--ignored`.
+// The reference geometry, 1 mm root gap: the wing roots, pitched 10 deg about the leading
+// edge and flapped about the root leading edge, swing through the plane of symmetry near
+// the trailing edge at the bottom of the stroke (root TE at y = 1 mm − 3.75 mm), so the
+// wing and its mirror image interpenetrate there, in PteraSoftware as here (its
+// "Reflected wing" has the same panel corners). With PteraSoftware's bound-ring core
+// (2.4 mm = 0.03 × chord, as its wake's) the prescribed-wake histories agree.
 #[test]
-#[ignore = "open discrepancy: root interpenetration at 1 mm gap (see module comment)"]
 fn flapping_prescribed_wake_matches_ptera_1mm_root_gap() {
     let (cfg, kin) = flapping_case(8.0, 1e-3, false, 0);
     compare_with_ptera(
@@ -244,23 +240,43 @@ fn flapping_prescribed_wake_matches_ptera_1mm_root_gap() {
 }
 
 #[test]
-#[ignore = "open discrepancy: root interpenetration at 1 mm gap (see module comment)"]
-fn flapping_free_wake_matches_ptera_1mm_root_gap() {
-    let (cfg, kin) = flapping_case(8.0, 1e-3, true, 1);
-    compare_with_ptera(
-        "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc1.csv",
-        cfg,
-        kin,
-        8.0,
-    );
-}
-
-#[test]
-#[ignore = "open discrepancy: root interpenetration at 1 mm gap (see module comment)"]
-fn flapping_16ms_matches_ptera_1mm_root_gap() {
+fn flapping_16ms_prescribed_wake_matches_ptera_1mm_root_gap() {
     let (cfg, kin) = flapping_case(16.0, 1e-3, false, 0);
     compare_with_ptera(
         "hist_V16_pitch0_inc10_clarky_prescribed_c4s12.csv",
+        cfg,
+        kin,
+        16.0,
+    );
+}
+
+// Free wake, 1 mm root gap: open discrepancy. Up to step ~50 of the first cycle the
+// bound circulations agree with PteraSoftware's (root trailing-edge ring 0.672 against
+// 0.679 at step 50); from there, as the root wake vertices of the wing and of its mirror
+// image cross the plane of symmetry, this wake's root vertices are thrown about (tens of
+// m/s) and the root rings' Γ grows to 3× PteraSoftware's (1.7 against 0.5 at step 60),
+// while PteraSoftware's root Γ stays smooth. The prescribed wake, identical lattice and
+// kernel, agrees, so the difference is in the free-wake convection near the plane of
+// symmetry; it is not identified. Run with `--ignored`.
+#[test]
+#[ignore = "open discrepancy: free wake at the interpenetrating roots (see comment)"]
+fn flapping_free_wake_matches_ptera_1mm_root_gap() {
+    for (wc, file) in [
+        (0, "hist_V8_pitch0_inc10_clarky_free_c4s12.csv"),
+        (1, "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc1.csv"),
+        (2, "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc2.csv"),
+    ] {
+        let (cfg, kin) = flapping_case(8.0, 1e-3, true, wc);
+        compare_with_ptera(file, cfg, kin, 8.0);
+    }
+}
+
+#[test]
+#[ignore = "open discrepancy: free wake at the interpenetrating roots (see comment)"]
+fn flapping_16ms_free_wake_matches_ptera_1mm_root_gap() {
+    let (cfg, kin) = flapping_case(16.0, 1e-3, true, 2);
+    compare_with_ptera(
+        "hist_V16_pitch0_inc10_clarky_free_c4s12_mwc2.csv",
         cfg,
         kin,
         16.0,

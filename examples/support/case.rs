@@ -79,40 +79,36 @@ pub fn last_cycle(r: &WindTunnelResult, kin: &WingKinematics<f64>) -> Vec<[f64; 
         .collect()
 }
 
-// ===================================================================================
-// PANEL METHOD HOOK (to be wired by the lead once `animalopter::aero::panel` lands)
-// ===================================================================================
-/// Panel method (UVLM) in the same wind-tunnel case: its last flapping cycle as
-/// (t/T from the cycle's start, CL, CD), CL and CD on S = 2·span·chord.
+/// Panel method (UVLM, `animalopter::aero::panel`) in the same wind-tunnel case: its last
+/// flapping cycle as (t/T from the cycle's start, CL, CD), CL and CD on S = 2·span·chord.
 ///
-/// Returns `None` until the panel method exists; both figures (`fig_strip_cycle`: the curve;
-/// `fig_strip_speed`: its cycle means) pick it up from here with no other change. To wire it:
-/// build the panel model for `kin`, run it at `v0` and incidence [`ALPHA0`] for a few cycles
-/// and map the last cycle's coefficients to `[t/T, CL, CD]` (include both end points).
-/// This body, pasted in, built and ran on a trial merge of branch `panel` (14f95e2): 15 s at
-/// 8 m/s on this machine, the curve on PteraSoftware's for the first half cycle. Whole wake
-/// at 16 m/s costs about 4× that; `cfg.wake_cycles = 2` (as PteraSoftware's run) bounds it.
-///
-/// ```text
-/// use animalopter::aero::panel::{PanelConfig, PanelSolver};
-/// use animalopter::aero::BodyMotion;
-/// let mut cfg = PanelConfig::reference();
-/// // PteraSoftware's step: a wake row as long as a chordwise panel, Δt = (c / n_c) / V
-/// // (80 steps per cycle at 8 m/s, 160 at 16 m/s); its 16 m/s run kept 2 cycles of wake.
-/// cfg.steps_per_cycle = (v0 * cfg.chordwise as f64 / kin.chord / kin.frequency).round() as usize;
-/// let n = cfg.steps_per_cycle;
-/// let body = BodyMotion::wind_tunnel(v0, ALPHA0);
-/// let mut s = PanelSolver::new(cfg, *kin, 0.0);
-/// let steps: Vec<_> = (0..=3 * n).map(|_| s.step(&body)).collect();
-/// let t0 = steps[2 * n].time;
-/// Some(steps[2 * n..].iter().map(|l| {
-///     let c = s.coefficients(&l.total(), &body);
-///     [(l.time - t0) * kin.frequency, c.cl, c.cd]
-/// }).collect())
-/// ```
+/// PteraSoftware's set-up of the reference case: its time step (a wake row as long as a
+/// chordwise panel, Δt = (c / n_c) / V: 80 steps per cycle at 8 m/s, 160 at 16 m/s), three
+/// cycles, force-free wake; above 100 steps per cycle only the last 2 cycles of wake are
+/// kept (as PteraSoftware's 16 m/s run), which bounds the cost. Barnes–Hut far wake
+/// (θ = 0.25, < 0.2 % on the loads) on 2 threads.
 pub fn panel_method(kin: &WingKinematics<f64>, v0: f64) -> Option<Vec<[f64; 3]>> {
-    let _ = (kin, v0);
-    None
+    use animalopter::aero::panel::{PanelConfig, PanelSolver};
+    use animalopter::aero::BodyMotion;
+    let mut cfg = PanelConfig::reference();
+    cfg.steps_per_cycle = (v0 * cfg.chordwise as f64 / kin.chord / kin.frequency).round() as usize;
+    cfg.wake_cycles = if cfg.steps_per_cycle > 100 { 2 } else { 0 };
+    cfg.tree_theta = 0.25;
+    cfg.threads = 2;
+    let n = cfg.steps_per_cycle;
+    let body = BodyMotion::wind_tunnel(v0, ALPHA0);
+    let mut s = PanelSolver::new(cfg, *kin, 0.0);
+    let steps: Vec<_> = (0..=3 * n).map(|_| s.step(&body)).collect();
+    let t0 = steps[2 * n].time;
+    Some(
+        steps[2 * n..]
+            .iter()
+            .map(|l| {
+                let c = s.coefficients(&l.total(), &body);
+                [(l.time - t0) * kin.frequency, c.cl, c.cd]
+            })
+            .collect(),
+    )
 }
 
 /// Name of the panel-method series in the legends.

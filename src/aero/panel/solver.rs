@@ -84,13 +84,13 @@ pub struct PanelConfig {
     pub rho: f64,
     /// Vortex core regularisation of wake filaments.
     pub core: CoreModel,
-    /// Core radius of the bound filaments (m). Zero reproduces PteraSoftware's *steady* ring
-    /// VLM (`steady_ref.csv`, 0.2 %); 1.2 mm (1.5 % of the 80 mm chord), with the 2.4 mm
-    /// wake core, brings the static wing within 1.6 % of its *unsteady* solver
-    /// (`static_unsteady.csv`, which sits 2.5 % above its own steady solver); the flapping
-    /// history with a 5 mm root gap then agrees within 1.5 %. The value was inferred from
-    /// those data, not read from PteraSoftware's code. The trailing-edge filament takes the wake's initial core
-    /// instead (it coincides with the first wake row's front leg).
+    /// Core radius of the bound filaments (m). PteraSoftware 5.1.0 regularises its bound
+    /// rings exactly as its wake rings, with `r_c0 = 0.03 × standard mean chord` (its
+    /// `_collapse_geometry`: `_currentStackBoundRc0s = wing_r_c0`, age 0), i.e. 2.4 mm for
+    /// the 80 mm chord; zero reproduces its *steady* ring VLM (`steady_ref.csv`, 0.2 %),
+    /// which has no core. The core matters where the two wing roots interpenetrate (1 mm
+    /// root gap, bottom of the stroke): there the root filaments of the wing and its mirror
+    /// image cross, and a smaller core lets them induce large spurious root forces.
     pub bound_core: f64,
     /// Barnes–Hut opening parameter θ for the wake's induced velocities (0 = direct sums).
     pub tree_theta: f64,
@@ -104,8 +104,8 @@ impl PanelConfig {
     /// PteraSoftware's set-up of the reference case (`shared/reference/ptera`): 4 × 12
     /// panels, Clark Y mean line, 80 steps per cycle, whole free wake, ρ = 1.225,
     /// ν = 1.5e-5, Squire 1e-4; initial wake core 2.4 mm (3 % of the 80 mm chord, the value
-    /// PteraSoftware recommends after Ramasamy & Leishman), 1.2 mm bound core (see
-    /// [`PanelConfig::bound_core`]).
+    /// PteraSoftware uses after Ramasamy & Leishman), the same 2.4 mm for the bound rings
+    /// (see [`PanelConfig::bound_core`]).
     pub fn reference() -> Self {
         Self {
             chordwise: 4,
@@ -120,7 +120,7 @@ impl PanelConfig {
                 viscosity: 1.5e-5,
                 squire: 1e-4,
             },
-            bound_core: 1.2e-3,
+            bound_core: 2.4e-3,
             tree_theta: 0.0,
             threads: 1,
             mirror: true,
@@ -769,8 +769,10 @@ impl PanelSolver {
             let te_row = (nc - 1) * ns;
             w.wake_gamma
                 .extend_from_slice(&w.gamma[te_row..te_row + ns]);
+            // PteraSoftware's age of wake row c (0 = newest) when it next induces velocity:
+            // (c + 1) Δt — the newest row has lived through the step that shed it.
             w.wake_age.iter_mut().for_each(|a| *a += dt);
-            w.wake_age.push(0.0);
+            w.wake_age.push(dt);
             let rows = w.wake_rows();
             if rows > max_rows {
                 let k = rows - max_rows;
