@@ -3,7 +3,7 @@
 //!
 //! usage: cargo run --release --example bench_panel -- [V] [--prescribed] [--threads N]
 //!        [--cycles N] [--wake-cycles N] [--theta θ] [--full] [--flap deg] [--core m]
-//!        [--bound-core m] [--csv out.csv]; GAP=<m> sets the root gap (default 1 mm).
+//!        [--bound-core m] [--net-edges] [--csv out.csv]; GAP=<m> sets the root gap (default 1 mm).
 //!        `--convergence` prints the lattice × time-step convergence table of the
 //!        prescribed-wake case at V (4×12, 6×16, 8×24 panels; 40, 80, 160 steps per cycle).
 //!
@@ -29,6 +29,7 @@ fn main() {
     while i < args.len() {
         match args[i].as_str() {
             "--convergence" => convergence = true,
+            "--net-edges" => cfg.ring_cores = false,
             "--prescribed" => cfg.free_wake = false,
             "--full" => cfg.mirror = false,
             "--threads" => {

@@ -7,8 +7,9 @@
 #
 # Creates .venv-ptera (git-ignored) with `pip install pterasoftware==5.1.0` on first use,
 # times `python run_ptera.py V` (the whole process, and PteraSoftware's own solver time
-# from its summary), then times our `bench_panel` on the same case: direct sums on one
-# thread, and with the Barnes-Hut tree (theta = 0.25) on 1 and 2 threads. Prints wall
+# from its summary), then times our `bench_panel` on the same case: Barnes-Hut tree
+# (theta = 0.25) on 1 thread (ring-by-ring wake cores as PteraSoftware, and net edges), on
+# 2 threads, and direct sums on 1 thread (whose per-step cost against wake size it lists). Prints wall
 # times, the ratios, and the last-cycle statistics of both histories.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -54,11 +55,11 @@ run_ours() { # label, args...
         "$label" "$w" "$(echo "$PT / $w" | bc -l)" "$(echo "$PS / $w" | bc -l)"
 }
 echo "== ours (bench_panel $V $PRESCRIBED), whole process"
-run_ours "direct, 1 thread" --threads 1
 run_ours "tree 0.25, 1 thread" --threads 1 --theta 0.25
+run_ours "tree 0.25, net edges, 1 thread" --threads 1 --theta 0.25 --net-edges
 run_ours "tree 0.25, 2 threads" --threads 2 --theta 0.25
-run_ours "direct, 2 threads" --threads 2
-echo "== cost of one step vs wake size (ours, direct, 2 threads)"
+run_ours "direct, 1 thread" --threads 1
+echo "== cost of one step vs wake size (ours, direct, 1 thread)"
 tail -n +2 "$WORK/ours.log"
 
 echo "== last cycle (CD after a 5-point median filter)"
@@ -75,7 +76,7 @@ def medfilt5(a):
 def stats(t, cl, cd):
     n = int(round(0.2 / (t[1] - t[0])))
     s = slice(len(cl) - n - 1, len(cl))
-    ph = 2 * np.pi * np.arange(len(cl))[s][:-1] % n / n
+    ph = 2 * np.pi * (np.arange(len(cl))[s][:-1] % n) / n
     h1 = 2 * np.hypot(np.mean(cl[s][:-1] * np.sin(ph)), np.mean(cl[s][:-1] * np.cos(ph)))
     return np.trapezoid(cl[s]) / n, h1, np.trapezoid(medfilt5(cd)[s]) / n
 a = stats(*load(sys.argv[1])); b = stats(*load(sys.argv[2]))

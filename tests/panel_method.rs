@@ -227,7 +227,8 @@ fn flapping_prescribed_wake_matches_ptera_5mm_root_gap() {
 // the trailing edge at the bottom of the stroke (root TE at y = 1 mm − 3.75 mm), so the
 // wing and its mirror image interpenetrate there, in PteraSoftware as here (its
 // "Reflected wing" has the same panel corners). With PteraSoftware's bound-ring core
-// (2.4 mm = 0.03 × chord, as its wake's) the prescribed-wake histories agree.
+// (2.4 mm = 0.03 × chord, as its wake's) and its ring-by-ring wake cores the
+// prescribed-wake histories agree to four digits.
 #[test]
 fn flapping_prescribed_wake_matches_ptera_1mm_root_gap() {
     let (cfg, kin) = flapping_case(8.0, 1e-3, false, 0);
@@ -250,29 +251,30 @@ fn flapping_16ms_prescribed_wake_matches_ptera_1mm_root_gap() {
     );
 }
 
-// Free wake, 1 mm root gap: open discrepancy. Up to step ~50 of the first cycle the
-// bound circulations agree with PteraSoftware's (root trailing-edge ring 0.672 against
-// 0.679 at step 50); from there, as the root wake vertices of the wing and of its mirror
-// image cross the plane of symmetry, this wake's root vertices are thrown about (tens of
-// m/s) and the root rings' Γ grows to 3× PteraSoftware's (1.7 against 0.5 at step 60),
-// while PteraSoftware's root Γ stays smooth. The prescribed wake, identical lattice and
-// kernel, agrees, so the difference is in the free-wake convection near the plane of
-// symmetry; it is not identified. Run with `--ignored`.
+// Free wake, 1 mm root gap. With the same model (the prescribed-wake histories agree to
+// four digits) the free wake follows PteraSoftware's to four digits up to step 46 of the
+// first cycle; from step 47, as the root wake vertices of the wing and of its mirror image
+// cross the plane of symmetry and pass within a core radius of the other wing's root
+// filaments, the two diverge — round-off amplified by a near-singular encounter, in
+// PteraSoftware's histories as spikes and here as larger excursions of the root rings'
+// circulation. The last-cycle statistics then agree for some wake lengths and not for
+// others (8 m/s: 2 cycles of wake pass; 1 cycle: CD +0.0053; whole wake: mean CL −7.7 %;
+// 16 m/s with 2 cycles: passes). The passing cases take minutes (free wake, direct sums):
+// run them with `--ignored`.
 #[test]
-#[ignore = "open discrepancy: free wake at the interpenetrating roots (see comment)"]
-fn flapping_free_wake_matches_ptera_1mm_root_gap() {
-    for (wc, file) in [
-        (0, "hist_V8_pitch0_inc10_clarky_free_c4s12.csv"),
-        (1, "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc1.csv"),
-        (2, "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc2.csv"),
-    ] {
-        let (cfg, kin) = flapping_case(8.0, 1e-3, true, wc);
-        compare_with_ptera(file, cfg, kin, 8.0);
-    }
+#[ignore = "minutes (free wake): run with --ignored"]
+fn flapping_free_wake_2_cycles_matches_ptera_1mm_root_gap() {
+    let (cfg, kin) = flapping_case(8.0, 1e-3, true, 2);
+    compare_with_ptera(
+        "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc2.csv",
+        cfg,
+        kin,
+        8.0,
+    );
 }
 
 #[test]
-#[ignore = "open discrepancy: free wake at the interpenetrating roots (see comment)"]
+#[ignore = "minutes (free wake): run with --ignored"]
 fn flapping_16ms_free_wake_matches_ptera_1mm_root_gap() {
     let (cfg, kin) = flapping_case(16.0, 1e-3, true, 2);
     compare_with_ptera(
@@ -281,6 +283,18 @@ fn flapping_16ms_free_wake_matches_ptera_1mm_root_gap() {
         kin,
         16.0,
     );
+}
+
+#[test]
+#[ignore = "open discrepancy: free wake through the interpenetrating roots (see comment)"]
+fn flapping_free_wake_1_cycle_and_whole_match_ptera_1mm_root_gap() {
+    for (wc, file) in [
+        (1, "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc1.csv"),
+        (0, "hist_V8_pitch0_inc10_clarky_free_c4s12.csv"),
+    ] {
+        let (cfg, kin) = flapping_case(8.0, 1e-3, true, wc);
+        compare_with_ptera(file, cfg, kin, 8.0);
+    }
 }
 
 #[test]

@@ -8,21 +8,36 @@
 //! * [`tree`]: Barnes–Hut approximation of the far wake;
 //! * [`vtk`]: `.vtp` output of lattice and wake for ParaView (the paper's Fig. 5).
 //!
-//! The model follows PteraSoftware's unsteady ring VLM (same lattice, time step, wake
-//! shedding, Lamb–Oseen/Squire core growth) so that its histories in
-//! `shared/reference/ptera` are a direct check; see `tests/panel_method.rs`. Validation:
-//! steady wing against PteraSoftware's steady solver (0.2 %), static wing against its
-//! unsteady solver for root gaps 0.01–5 mm (≤ 1.6 %), flapping wing with a 5 mm root gap
-//! (mean CL −1.5 %, first harmonic −0.8 %, CD −0.001), mid-span section of an aspect
-//! ratio 40 wing in plunge against Theodorsen (|L| −0.8 %, phase 0.05 deg), Kelvin's
-//! theorem and mirror symmetry to round-off.
+//! The model follows PteraSoftware 5.1.0's unsteady ring VLM (same lattice, time step,
+//! wake shedding, Lamb–Oseen/Squire core growth, and its core radius r_c0 = 0.03 × chord
+//! on the bound rings as on the wake rings) so that its histories in
+//! `shared/reference/ptera` are a direct check; see `tests/panel_method.rs`. What
+//! PteraSoftware does, read from its source (`unsteady_ring_vortex_lattice_method.py`,
+//! `_aerodynamics_functions.py`, `_core.py`): type-5 symmetry builds a second, "Reflected
+//! wing" whose panel corners are the mirror images of the first wing's (nothing is merged or
+//! removed near the plane of symmetry, and its induced velocities are summed like any
+//! other wing's) — our mirror image; the flapping rotation `angles_Gs_to_Wn_ixyz` is
+//! applied intrinsically x then y about the leading-edge root point (rotationPointOffset
+//! 0), the root cross section rotating with the wing — our R = Rx(∓δ) Ry(γ) about the root
+//! leading edge; every line vortex is regularised as `c = r0² r_c²`,
+//! `r_c² = r_c0² + 4 λ (ν + a_s |Γ|) age` (age 0 for bound rings, (c + 1) Δt for wake row c
+//! counted from the newest).
 //!
-//! Known limitation: with the reference case's 1 mm root gap the two wing roots (pitched
-//! 10 deg about the leading edge, flapped about the body x axis) swing through the plane of
-//! symmetry near the trailing edge at the bottom of the stroke, so the wings interpenetrate
-//! there. This lattice then develops large root circulations and root-filament forces (mean
-//! CD 0.066 against PteraSoftware's 0.048 with the prescribed wake), which PteraSoftware's
-//! histories do not show; the cause of the difference is not identified.
+//! Validation: steady wing against PteraSoftware's steady solver (0.2 %), static wing
+//! against its unsteady solver for root gaps 0.01–5 mm (≤ 1 %), flapping wing with the
+//! prescribed wake and the reference 1 mm root gap at 8 and 16 m/s and with a 5 mm gap
+//! (mean CL within 1 %, first harmonic within 1.5 %, mean CD within 0.0012), mid-span
+//! section of an aspect ratio 40 wing in plunge against Theodorsen (|L| −0.8 %, phase
+//! 0.05 deg), Kelvin's theorem and mirror symmetry to round-off.
+//!
+//! Known limitation: with the 1 mm root gap the two wing roots (pitched 10 deg about the
+//! leading edge, flapped about the root leading edge) swing through the plane of symmetry
+//! near the trailing edge at the bottom of the stroke, so the wing and its mirror image
+//! interpenetrate there — in PteraSoftware too. With the force-free wake the root wake
+//! vertices follow PteraSoftware's to 0.1 mm up to step ~47 of the first cycle, then, as
+//! they cross the plane of symmetry, this wake's are thrown about and the root rings'
+//! circulation grows to 3× PteraSoftware's; the free-wake histories then differ at the
+//! bottom of the stroke (see the ignored tests). The cause is not identified.
 //!
 //! Cost: one step evaluates the wake's filaments (each shared ring edge once, with its net
 //! circulation; mirrored in symmetric flight) at every wake vertex: O(N²) directly, or

@@ -92,6 +92,14 @@ pub struct PanelConfig {
     /// root gap, bottom of the stroke): there the root filaments of the wing and its mirror
     /// image cross, and a smaller core lets them induce large spurious root forces.
     pub bound_core: f64,
+    /// Wake filaments ring by ring, each ring's four legs with that ring's own core (age and
+    /// |Γ| in the Squire term), as PteraSoftware sums them (true); or each shared edge once
+    /// with its net circulation and the mean core of the rings it borders (false: half the
+    /// wake filaments, loads within 0.1 % with the prescribed wake). With true the
+    /// prescribed-wake histories of the reference case agree with PteraSoftware's to four
+    /// digits.
+    #[serde(default)]
+    pub ring_cores: bool,
     /// Barnes–Hut opening parameter θ for the wake's induced velocities (0 = direct sums).
     pub tree_theta: f64,
     /// Threads for the Biot–Savart sums (1 = no thread spawned).
@@ -121,6 +129,7 @@ impl PanelConfig {
                 squire: 1e-4,
             },
             bound_core: 2.4e-3,
+            ring_cores: true,
             tree_theta: 0.0,
             threads: 1,
             mirror: true,
@@ -449,6 +458,22 @@ impl PanelSolver {
         for w in &self.wings {
             let m = w.wake_rows();
             if m == 0 {
+                continue;
+            }
+            if self.cfg.ring_cores {
+                // PteraSoftware's sums: every ring's four legs, each with the ring's own core
+                // (its age and |Γ|), so a shared edge is two filaments of different cores.
+                for q in 0..m {
+                    let rc2 =
+                        |j: usize| core.radius_sq(w.wake_ring_age(q), w.wake_ring(q, j).abs());
+                    for j in 0..cols - 1 {
+                        let g = w.sign * w.wake_ring(q, j);
+                        let c2 = rc2(j);
+                        for (a, b) in ring_legs(q, j, |q, c| w.wake_pt(q, c)) {
+                            seg.push(a, b, g, c2);
+                        }
+                    }
+                }
                 continue;
             }
             for_each_edge(
