@@ -61,6 +61,11 @@ pub struct Segments {
     g: Vec<f64>,
     /// r_c² |r0|².
     c2: Vec<f64>,
+    /// A second filament on the same line (a ring edge shared by two rings of different
+    /// cores, as PteraSoftware sums them): its Γ / 4π (0 if none) ...
+    g2: Vec<f64>,
+    /// ... and its r_c² |r0|². The geometric part of the kernel is computed once for both.
+    c2b: Vec<f64>,
 }
 
 impl Segments {
@@ -90,6 +95,8 @@ impl Segments {
             &mut self.bz,
             &mut self.g,
             &mut self.c2,
+            &mut self.g2,
+            &mut self.c2b,
         ] {
             v.clear();
         }
@@ -99,7 +106,20 @@ impl Segments {
     /// `core_sq` (m², raised to the numerical floor). Segments with zero circulation are
     /// skipped: they induce nothing.
     pub fn push(&mut self, a: [f64; 3], b: [f64; 3], gamma: f64, core_sq: f64) {
-        if gamma == 0.0 {
+        self.push_pair(a, b, (gamma, core_sq), (0.0, core_sq));
+    }
+
+    /// Add two coincident segments `a → b` with circulations and core radii squared
+    /// `(gamma, core_sq)` and `(gamma2, core_sq2)` (m²/s, m²): exactly the sum of the two,
+    /// at the cost of one (a shared ring edge whose rings have different cores).
+    pub fn push_pair(
+        &mut self,
+        a: [f64; 3],
+        b: [f64; 3],
+        (gamma, core_sq): (f64, f64),
+        (gamma2, core_sq2): (f64, f64),
+    ) {
+        if gamma == 0.0 && gamma2 == 0.0 {
             return;
         }
         let r0 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
@@ -116,6 +136,8 @@ impl Segments {
         self.bz.push(b[2]);
         self.g.push(gamma / (4.0 * std::f64::consts::PI));
         self.c2.push(core_sq.max(floor) * l2);
+        self.g2.push(gamma2 / (4.0 * std::f64::consts::PI));
+        self.c2b.push(core_sq2.max(floor) * l2);
     }
 
     /// Append the mirror images in the plane y = 0 of all segments present: the image of a
@@ -132,6 +154,8 @@ impl Segments {
             self.bz.push(self.bz[i]);
             self.g.push(-self.g[i]);
             self.c2.push(self.c2[i]);
+            self.g2.push(-self.g2[i]);
+            self.c2b.push(self.c2b[i]);
         }
     }
 
@@ -145,7 +169,7 @@ impl Segments {
 
     /// Circulation Γ of segment `i` (m²/s).
     pub fn circulation(&self, i: usize) -> f64 {
-        4.0 * std::f64::consts::PI * self.g[i]
+        4.0 * std::f64::consts::PI * (self.g[i] + self.g2[i])
     }
 
     /// The segments in the order `order`.
@@ -160,6 +184,8 @@ impl Segments {
             bz: p(&self.bz),
             g: p(&self.g),
             c2: p(&self.c2),
+            g2: p(&self.g2),
+            c2b: p(&self.c2b),
         }
     }
 
@@ -170,9 +196,10 @@ impl Segments {
         let mut s = [0.0; 3];
         let k = 4.0 * std::f64::consts::PI;
         for i in 0..self.len() {
-            s[0] += k * self.g[i] * (self.bx[i] - self.ax[i]);
-            s[1] += k * self.g[i] * (self.by[i] - self.ay[i]);
-            s[2] += k * self.g[i] * (self.bz[i] - self.az[i]);
+            let g = k * (self.g[i] + self.g2[i]);
+            s[0] += g * (self.bx[i] - self.ax[i]);
+            s[1] += g * (self.by[i] - self.ay[i]);
+            s[2] += g * (self.bz[i] - self.az[i]);
         }
         s
     }
@@ -316,6 +343,7 @@ pub(crate) fn induce_block(
             let (ax, ay, az) = (seg.ax[e], seg.ay[e], seg.az[e]);
             let (bx, by, bz) = (seg.bx[e], seg.by[e], seg.bz[e]);
             let (g, c2) = (seg.g[e], seg.c2[e]);
+            let (g2, c2b) = (seg.g2[e], seg.c2b[e]);
             for k in 0..m {
                 let (r1x, r1y, r1z) = (x[k] - ax, y[k] - ay, z[k] - az);
                 let (r2x, r2y, r2z) = (x[k] - bx, y[k] - by, z[k] - bz);
@@ -329,7 +357,11 @@ pub(crate) fn induce_block(
                 let dot = r1x * r2x + r1y * r2y + r1z * r2z;
                 // On a vertex r12 = 0 and the numerator vanishes with it: the tiny addend
                 // turns 0/0 into 0 without a branch, keeping the loop vectorised.
-                let f = g * (r1 + r2) * (r12 - dot) / (r12 * (cross2 + c2) + f64::MIN_POSITIVE);
+                // Both filaments on this line share the geometry; one division for the two:
+                // g/d1 + g2/d2 = (g d2 + g2 d1) / (d1 d2).
+                let (d1, d2) = (cross2 + c2, cross2 + c2b);
+                let f = (r1 + r2) * (r12 - dot) * (g * d2 + g2 * d1)
+                    / (r12 * d1 * d2 + f64::MIN_POSITIVE);
                 u[k] += f * cx;
                 v[k] += f * cy;
                 w[k] += f * cz;
@@ -418,6 +450,36 @@ mod tests {
         }
     }
 
+    /// A pair of coincident filaments of different cores induces exactly the sum of the two
+    /// pushed separately.
+    #[test]
+    fn pair_equals_sum_of_its_filaments() {
+        let (a, b) = ([0.1, -0.2, 0.05], [0.3, 0.5, -0.1]);
+        let mut one = Segments::new();
+        one.push(a, b, 1.3, 4e-4);
+        one.push(a, b, -0.9, 9e-3);
+        let mut pair = Segments::new();
+        pair.push_pair(a, b, (1.3, 4e-4), (-0.9, 9e-3));
+        let pts = [[0.2, 0.1, 0.0], [0.2, 0.15, -0.02], [1.0, -1.0, 0.5]];
+        let (mut f, mut g) = (Field::default(), Field::default());
+        for p in pts {
+            f.push(p);
+            g.push(p);
+        }
+        f.add_induced(&one, 1);
+        g.add_induced(&pair, 1);
+        for i in 0..pts.len() {
+            let (u, v) = (f.velocity(i), g.velocity(i));
+            for k in 0..3 {
+                assert!(
+                    (u[k] - v[k]).abs() <= 1e-13 * u[k].abs().max(1e-12),
+                    "{u:?} {v:?}"
+                );
+            }
+        }
+        assert!((pair.circulation(0) - one.circulation(0) - one.circulation(1)).abs() < 1e-15);
+    }
+
     #[test]
     fn on_filament_and_vertices_give_zero_and_threads_agree() {
         let mut s = Segments::new();
@@ -437,6 +499,8 @@ mod tests {
             bz: vec![0.3],
             g: vec![s.g[1]],
             c2: vec![s.c2[1]],
+            g2: vec![0.0],
+            c2b: vec![s.c2[1]],
         };
         let mut g = Field::default();
         for i in 0..3 {

@@ -23,24 +23,26 @@
 //! `r_c² = r_c0² + 4 λ (ν + a_s |Γ|) age` (age 0 for bound rings, (c + 1) Δt for wake row c
 //! counted from the newest).
 //!
-//! Validation: steady wing against PteraSoftware's steady solver (0.2 %), static wing
-//! against its unsteady solver for root gaps 0.01–5 mm (≤ 1 %), flapping wing with the
-//! prescribed wake and the reference 1 mm root gap at 8 and 16 m/s and with a 5 mm gap
-//! (mean CL within 1 %, first harmonic within 1.5 %, mean CD within 0.0012), mid-span
-//! section of an aspect ratio 40 wing in plunge against Theodorsen (|L| −0.8 %, phase
-//! 0.05 deg), Kelvin's theorem and mirror symmetry to round-off.
+//! Validation: steady wing against PteraSoftware's steady solver (0.7 %), static wing
+//! against its unsteady solver for root gaps 0.01–5 mm (prescribed wake: four digits),
+//! flapping wing with the prescribed wake, 1 mm root gap at 8 and 16 m/s and 5 mm gap: mean
+//! CL, first harmonic and mean CD to four digits; mid-span section of an aspect ratio 40
+//! wing in plunge against Theodorsen (|L| −0.8 %, phase 0.05 deg), Kelvin's theorem and
+//! mirror symmetry to round-off. Details and the benchmark: `docs/panel-method.md`.
 //!
 //! Known limitation: with the 1 mm root gap the two wing roots (pitched 10 deg about the
 //! leading edge, flapped about the root leading edge) swing through the plane of symmetry
 //! near the trailing edge at the bottom of the stroke, so the wing and its mirror image
-//! interpenetrate there — in PteraSoftware too. With the force-free wake the root wake
-//! vertices follow PteraSoftware's to 0.1 mm up to step ~47 of the first cycle, then, as
-//! they cross the plane of symmetry, this wake's are thrown about and the root rings'
-//! circulation grows to 3× PteraSoftware's; the free-wake histories then differ at the
-//! bottom of the stroke (see the ignored tests). The cause is not identified.
+//! interpenetrate there — in PteraSoftware too. The force-free wake follows
+//! PteraSoftware's to four digits until its root vertices cross the plane of symmetry (step
+//! 47 of the first cycle) and pass within a core radius of the other wing's root filaments;
+//! from there round-off is amplified and the two histories differ at the bottom of the
+//! stroke. The last-cycle statistics agree within the tests' tolerances for 2 cycles of
+//! wake (8 and 16 m/s) but not for 1 cycle (CD +0.0053) or the whole wake (mean CL −7.7 %).
 //!
-//! Cost: one step evaluates the wake's filaments (each shared ring edge once, with its net
-//! circulation; mirrored in symmetric flight) at every wake vertex: O(N²) directly, or
+//! Cost: one step evaluates the wake's filaments (each ring's four legs, as PteraSoftware; or,
+//! with `PanelConfig::ring_cores = false`, each shared edge once with its net circulation —
+//! half as many; mirrored in symmetric flight) at every wake vertex: O(N²) directly, or
 //! O(N log N) with the Barnes–Hut tree (`PanelConfig::tree_theta`, θ = 0.2–0.3 changes the
 //! loads by < 0.1 %).
 

@@ -463,15 +463,29 @@ impl PanelSolver {
             if self.cfg.ring_cores {
                 // PteraSoftware's sums: every ring's four legs, each with the ring's own core
                 // (its age and |Γ|), so a shared edge is two filaments of different cores.
+                // Each edge is still evaluated once, with both (Γ, core) pairs.
+                let ns = cols - 1;
+                let ring = |q: usize, j: usize| {
+                    let g = w.wake_ring(q, j);
+                    (w.sign * g, core.radius_sq(w.wake_ring_age(q), g.abs()))
+                };
+                let none = (0.0, core.initial_radius * core.initial_radius);
+                for q in 0..=m {
+                    for j in 0..ns {
+                        // Front leg of ring q (+Γ), back leg of ring q − 1 (−Γ).
+                        let (a, b) = edge_ends(EdgeKind::Spanwise, q, j, |q, c| w.wake_pt(q, c));
+                        let f = if q < m { ring(q, j) } else { none };
+                        let r = if q > 0 { ring(q - 1, j) } else { none };
+                        seg.push_pair(a, b, f, (-r.0, r.1));
+                    }
+                }
                 for q in 0..m {
-                    let rc2 =
-                        |j: usize| core.radius_sq(w.wake_ring_age(q), w.wake_ring(q, j).abs());
-                    for j in 0..cols - 1 {
-                        let g = w.sign * w.wake_ring(q, j);
-                        let c2 = rc2(j);
-                        for (a, b) in ring_legs(q, j, |q, c| w.wake_pt(q, c)) {
-                            seg.push(a, b, g, c2);
-                        }
+                    for j in 0..cols {
+                        // Right leg of ring (q, j − 1) (+Γ), left leg of ring (q, j) (−Γ).
+                        let (a, b) = edge_ends(EdgeKind::Chordwise, q, j, |q, c| w.wake_pt(q, c));
+                        let l = if j > 0 { ring(q, j - 1) } else { none };
+                        let r = if j < ns { ring(q, j) } else { none };
+                        seg.push_pair(a, b, l, (-r.0, r.1));
                     }
                 }
                 continue;
