@@ -257,12 +257,14 @@ fn flapping_16ms_prescribed_wake_matches_ptera_1mm_root_gap() {
 // cross the plane of symmetry and pass within a core radius of the other wing's root
 // filaments, the two diverge — round-off amplified by a near-singular encounter, in
 // PteraSoftware's histories as spikes and here as larger excursions of the root rings'
-// circulation. The last-cycle statistics then agree for some wake lengths and not for
-// others (8 m/s: 2 cycles of wake pass; 1 cycle: CD +0.0053; whole wake: mean CL −7.7 %;
-// 16 m/s with 2 cycles: passes). The passing cases take minutes (free wake, direct sums):
-// run them with `--ignored`.
+// circulation. The last-cycle statistics then depend on round-off: summing each wake
+// ring's four legs separately, 8 m/s with 2 cycles of wake passed (−0.1 %, +1.3 %, +0.0012)
+// and 16 m/s with 2 cycles passed; the same sum ordered by shared edges (the current
+// kernel) gives +2.5 %, −9.9 %, −0.0012 for 8 m/s with 2 cycles. 1 cycle: CD +0.0053;
+// whole wake: mean CL −7.7 %. An open discrepancy (ill-conditioned comparison), and minutes
+// to run: `--ignored`.
 #[test]
-#[ignore = "minutes (free wake): run with --ignored"]
+#[ignore = "open discrepancy, minutes: free wake through the interpenetrating roots"]
 fn flapping_free_wake_2_cycles_matches_ptera_1mm_root_gap() {
     let (cfg, kin) = flapping_case(8.0, 1e-3, true, 2);
     compare_with_ptera(
@@ -274,7 +276,7 @@ fn flapping_free_wake_2_cycles_matches_ptera_1mm_root_gap() {
 }
 
 #[test]
-#[ignore = "minutes (free wake): run with --ignored"]
+#[ignore = "open discrepancy, minutes: free wake through the interpenetrating roots"]
 fn flapping_16ms_free_wake_matches_ptera_1mm_root_gap() {
     let (cfg, kin) = flapping_case(16.0, 1e-3, true, 2);
     compare_with_ptera(

@@ -37,8 +37,9 @@
 //! PteraSoftware's to four digits until its root vertices cross the plane of symmetry (step
 //! 47 of the first cycle) and pass within a core radius of the other wing's root filaments;
 //! from there round-off is amplified and the two histories differ at the bottom of the
-//! stroke. The last-cycle statistics agree within the tests' tolerances for 2 cycles of
-//! wake (8 and 16 m/s) but not for 1 cycle (CD +0.0053) or the whole wake (mean CL −7.7 %).
+//! stroke. The last-cycle statistics then depend on the floating-point order of the sums
+//! (8 m/s, 2 cycles of wake: mean CL −0.1 % or +2.5 % for two orders of the same sum), so
+//! the free-wake comparisons are left as ignored tests.
 //!
 //! Cost: one step evaluates the wake's filaments (each ring's four legs, as PteraSoftware; or,
 //! with `PanelConfig::ring_cores = false`, each shared edge once with its net circulation —
