@@ -8,24 +8,42 @@
 //! * [`tree`]: Barnes–Hut approximation of the far wake;
 //! * [`vtk`]: `.vtp` output of lattice and wake for ParaView (the paper's Fig. 5).
 //!
-//! The model follows PteraSoftware's unsteady ring VLM (same lattice, time step, wake
-//! shedding, Lamb–Oseen/Squire core growth) so that its histories in
-//! `shared/reference/ptera` are a direct check; see `tests/panel_method.rs`. Validation:
-//! steady wing against PteraSoftware's steady solver (0.2 %), static wing against its
-//! unsteady solver for root gaps 0.01–5 mm (≤ 1.6 %), flapping wing with a 5 mm root gap
-//! (mean CL −1.5 %, first harmonic −0.8 %, CD −0.001), mid-span section of an aspect
-//! ratio 40 wing in plunge against Theodorsen (|L| −0.8 %, phase 0.05 deg), Kelvin's
-//! theorem and mirror symmetry to round-off.
+//! The model follows PteraSoftware 5.1.0's unsteady ring VLM (same lattice, time step,
+//! wake shedding, Lamb–Oseen/Squire core growth, and its core radius r_c0 = 0.03 × chord
+//! on the bound rings as on the wake rings) so that its histories in
+//! `shared/reference/ptera` are a direct check; see `tests/panel_method.rs`. What
+//! PteraSoftware does, read from its source (`unsteady_ring_vortex_lattice_method.py`,
+//! `_aerodynamics_functions.py`, `_core.py`): type-5 symmetry builds a second, "Reflected
+//! wing" whose panel corners are the mirror images of the first wing's (nothing is merged or
+//! removed near the plane of symmetry, and its induced velocities are summed like any
+//! other wing's) — our mirror image; the flapping rotation `angles_Gs_to_Wn_ixyz` is
+//! applied intrinsically x then y about the leading-edge root point (rotationPointOffset
+//! 0), the root cross section rotating with the wing — our R = Rx(∓δ) Ry(γ) about the root
+//! leading edge; every line vortex is regularised as `c = r0² r_c²`,
+//! `r_c² = r_c0² + 4 λ (ν + a_s |Γ|) age` (age 0 for bound rings, (c + 1) Δt for wake row c
+//! counted from the newest).
 //!
-//! Known limitation: with the reference case's 1 mm root gap the two wing roots (pitched
-//! 10 deg about the leading edge, flapped about the body x axis) swing through the plane of
-//! symmetry near the trailing edge at the bottom of the stroke, so the wings interpenetrate
-//! there. This lattice then develops large root circulations and root-filament forces (mean
-//! CD 0.066 against PteraSoftware's 0.048 with the prescribed wake), which PteraSoftware's
-//! histories do not show; the cause of the difference is not identified.
+//! Validation: steady wing against PteraSoftware's steady solver (0.7 %), static wing
+//! against its unsteady solver for root gaps 0.01–5 mm (prescribed wake: four digits),
+//! flapping wing with the prescribed wake, 1 mm root gap at 8 and 16 m/s and 5 mm gap: mean
+//! CL, first harmonic and mean CD to four digits; mid-span section of an aspect ratio 40
+//! wing in plunge against Theodorsen (|L| −0.8 %, phase 0.05 deg), Kelvin's theorem and
+//! mirror symmetry to round-off. Details and the benchmark: `docs/panel-method.md`.
 //!
-//! Cost: one step evaluates the wake's filaments (each shared ring edge once, with its net
-//! circulation; mirrored in symmetric flight) at every wake vertex: O(N²) directly, or
+//! Known limitation: with the 1 mm root gap the two wing roots (pitched 10 deg about the
+//! leading edge, flapped about the root leading edge) swing through the plane of symmetry
+//! near the trailing edge at the bottom of the stroke, so the wing and its mirror image
+//! interpenetrate there — in PteraSoftware too. The force-free wake follows
+//! PteraSoftware's to four digits until its root vertices cross the plane of symmetry (step
+//! 47 of the first cycle) and pass within a core radius of the other wing's root filaments;
+//! from there round-off is amplified and the two histories differ at the bottom of the
+//! stroke. The last-cycle statistics then depend on the floating-point order of the sums
+//! (8 m/s, 2 cycles of wake: mean CL −0.1 % or +2.5 % for two orders of the same sum), so
+//! the free-wake comparisons are left as ignored tests.
+//!
+//! Cost: one step evaluates the wake's filaments (each ring's four legs, as PteraSoftware; or,
+//! with `PanelConfig::ring_cores = false`, each shared edge once with its net circulation —
+//! half as many; mirrored in symmetric flight) at every wake vertex: O(N²) directly, or
 //! O(N log N) with the Barnes–Hut tree (`PanelConfig::tree_theta`, θ = 0.2–0.3 changes the
 //! loads by < 0.1 %).
 
