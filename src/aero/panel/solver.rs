@@ -43,8 +43,29 @@ fn arr(v: &V3) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
+/// Serde adapter for the pair of wing-frame corner sets.
+mod corner_serde {
+    use super::V3;
+    use crate::aero::serde_vec3;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    struct Pair(
+        #[serde(with = "serde_vec3::vec")] Vec<V3>,
+        #[serde(with = "serde_vec3::vec")] Vec<V3>,
+    );
+
+    pub fn serialize<S: Serializer>(c: &[Vec<V3>; 2], s: S) -> Result<S::Ok, S::Error> {
+        Pair(c[0].clone(), c[1].clone()).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[Vec<V3>; 2], D::Error> {
+        Pair::deserialize(d).map(|p| [p.0, p.1])
+    }
+}
+
 /// Parameters of the vortex-lattice model.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PanelConfig {
     /// Chordwise panels per wing (uniform spacing).
     pub chordwise: usize,
@@ -63,13 +84,13 @@ pub struct PanelConfig {
     pub rho: f64,
     /// Vortex core regularisation of wake filaments.
     pub core: CoreModel,
-    /// Core radius of the bound filaments (m). Zero reproduces PteraSoftware's *steady* ring
-    /// VLM (`steady_ref.csv`, 0.2 %); 1.2 mm (1.5 % of the 80 mm chord), with the 2.4 mm
-    /// wake core, brings the static wing within 1.6 % of its *unsteady* solver
-    /// (`static_unsteady.csv`, which sits 2.5 % above its own steady solver); the flapping
-    /// history with a 5 mm root gap then agrees within 1.5 %. The value was inferred from
-    /// those data, not read from PteraSoftware's code. The trailing-edge filament takes the wake's initial core
-    /// instead (it coincides with the first wake row's front leg).
+    /// Core radius of the bound filaments (m). PteraSoftware 5.1.0 regularises its bound
+    /// rings exactly as its wake rings, with `r_c0 = 0.03 × standard mean chord` (its
+    /// `_collapse_geometry`: `_currentStackBoundRc0s = wing_r_c0`, age 0), i.e. 2.4 mm for
+    /// the 80 mm chord; zero reproduces its *steady* ring VLM (`steady_ref.csv`, 0.2 %),
+    /// which has no core. The core matters where the two wing roots interpenetrate (1 mm
+    /// root gap, bottom of the stroke): there the root filaments of the wing and its mirror
+    /// image cross, and a smaller core lets them induce large spurious root forces.
     pub bound_core: f64,
     /// Barnes–Hut opening parameter θ for the wake's induced velocities (0 = direct sums).
     pub tree_theta: f64,
@@ -83,8 +104,8 @@ impl PanelConfig {
     /// PteraSoftware's set-up of the reference case (`shared/reference/ptera`): 4 × 12
     /// panels, Clark Y mean line, 80 steps per cycle, whole free wake, ρ = 1.225,
     /// ν = 1.5e-5, Squire 1e-4; initial wake core 2.4 mm (3 % of the 80 mm chord, the value
-    /// PteraSoftware recommends after Ramasamy & Leishman), 1.2 mm bound core (see
-    /// [`PanelConfig::bound_core`]).
+    /// PteraSoftware uses after Ramasamy & Leishman), the same 2.4 mm for the bound rings
+    /// (see [`PanelConfig::bound_core`]).
     pub fn reference() -> Self {
         Self {
             chordwise: 4,
@@ -99,7 +120,7 @@ impl PanelConfig {
                 viscosity: 1.5e-5,
                 squire: 1e-4,
             },
-            bound_core: 1.2e-3,
+            bound_core: 2.4e-3,
             tree_theta: 0.0,
             threads: 1,
             mirror: true,
@@ -108,7 +129,7 @@ impl PanelConfig {
 }
 
 /// One wing's lattice, wake and loads.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 struct WingState {
     side: Side,
     /// Ring loop orientation: +1 on the right wing; −1 on the left, whose grid is the mirror
@@ -116,15 +137,23 @@ struct WingState {
     sign: f64,
     /// Ring vertices, (chordwise + 1) rows.
     rings: Grid,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     te: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     prev_te: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     colloc: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     prev_colloc: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     normal: Vec<V3>,
     area: Vec<f64>,
     /// Wing edges in `for_each_edge` order: midpoints, vectors, previous midpoints.
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     edge_mid: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     edge_vec: Vec<V3>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     prev_edge_mid: Vec<V3>,
     gamma: Vec<f64>,
     gamma_prev: Vec<f64>,
@@ -134,6 +163,7 @@ struct WingState {
     wake_gamma: Vec<f64>,
     /// Age of each wake ring row (s), oldest first.
     wake_age: Vec<f64>,
+    #[serde(with = "crate::aero::serde_vec3::vec")]
     panel_force: Vec<V3>,
     loads: Loads,
 }
@@ -197,7 +227,10 @@ fn mirror_loads(l: &Loads) -> Loads {
 }
 
 /// The unsteady vortex-lattice solver for the wing pair.
-#[derive(Clone, Debug)]
+///
+/// Serializable (serde) as a whole — lattice, wake, circulations and clock — so that a
+/// co-simulation can save and restore it (`fmi2SerializeFMUstate`).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct PanelSolver {
     cfg: PanelConfig,
     kin: WingKinematics<f64>,
@@ -207,11 +240,12 @@ pub struct PanelSolver {
     mirror: bool,
     wings: Vec<WingState>,
     /// Wing-frame panel corners (chordwise + 1) × (spanwise + 1), right/left.
+    #[serde(with = "corner_serde")]
     corners_w: [Vec<V3>; 2],
 }
 
 /// Result of one time step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepLoads {
     /// Time of the step (s).
     pub time: f64,
@@ -735,8 +769,10 @@ impl PanelSolver {
             let te_row = (nc - 1) * ns;
             w.wake_gamma
                 .extend_from_slice(&w.gamma[te_row..te_row + ns]);
+            // PteraSoftware's age of wake row c (0 = newest) when it next induces velocity:
+            // (c + 1) Δt — the newest row has lived through the step that shed it.
             w.wake_age.iter_mut().for_each(|a| *a += dt);
-            w.wake_age.push(0.0);
+            w.wake_age.push(dt);
             let rows = w.wake_rows();
             if rows > max_rows {
                 let k = rows - max_rows;
@@ -876,6 +912,29 @@ impl PanelSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A solver restored from its serialized state continues exactly as the original
+    /// (bit for bit): the state holds everything the next step needs.
+    #[test]
+    fn serialized_state_continues_identically() {
+        let cfg = PanelConfig {
+            chordwise: 2,
+            spanwise: 3,
+            steps_per_cycle: 12,
+            ..PanelConfig::reference()
+        };
+        let body = BodyMotion::wind_tunnel(8.0, 0.0);
+        let mut a = PanelSolver::new(cfg, WingKinematics::paper(), 0.0);
+        for _ in 0..5 {
+            a.step(&body);
+        }
+        let bytes = postcard::to_stdvec(&a).unwrap();
+        let mut b: PanelSolver = postcard::from_bytes(&bytes).unwrap();
+        for _ in 0..4 {
+            assert_eq!(a.step(&body), b.step(&body));
+        }
+        assert_eq!(a.wake_rows(), b.wake_rows());
+    }
 
     #[test]
     fn advance_to_takes_every_due_step_once() {
