@@ -39,6 +39,7 @@
 //! inertial loads. `CL`, `CD`, `Cm` are the wings' alone (`interface.md`). `power` is the
 //! wings' aerodynamic power plus the actuators' power against the wings' inertia and weight.
 
+use crate::aero::panel::{Camber, PanelConfig, PanelSolver, StepLoads};
 use crate::aero::polar::SectionModel;
 use crate::aero::strip::{BodyAcceleration, StripParams, StripTheory};
 use crate::aero::{BodyMotion, Coefficients, Loads};
@@ -56,8 +57,62 @@ use serde::{Deserialize, Serialize};
 pub enum AeroModel {
     /// Modified unsteady strip theory ([`crate::aero::strip`]).
     Strip,
-    /// Unsteady panel method (not yet merged into this crate).
+    /// Unsteady vortex-lattice method ([`crate::aero::panel`]); coupling: module docs.
     Panel,
+}
+
+/// Panel-method settings that are plant parameters (`panel.*`; density from the vehicle,
+/// vortex cores as PteraSoftware: 3 % of the chord).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PanelSettings {
+    /// Chordwise panels per wing (`panel.chordwise`).
+    pub chordwise: usize,
+    /// Spanwise panels per wing (`panel.spanwise`).
+    pub spanwise: usize,
+    /// Panel time steps per flapping cycle (`panel.stepsPerCycle`).
+    pub steps_per_cycle: usize,
+    /// Wake kept behind the trailing edge, in cycles; 0 keeps all (`panel.wakeCycles`).
+    pub wake_cycles: usize,
+    /// Force-free wake (true) or wake convected with the free stream (`panel.freeWake`).
+    pub free_wake: bool,
+    /// Mean line of the lattice (from `wing.section`: Clark Y or flat plate).
+    pub camber: Camber,
+    /// Cycles the wake is grown before t = 0 with the body held at its initial motion
+    /// (0: impulsive start at t = 0).
+    pub warm_cycles: usize,
+}
+
+impl Default for PanelSettings {
+    fn default() -> Self {
+        Self {
+            chordwise: 4,
+            spanwise: 12,
+            steps_per_cycle: 80,
+            wake_cycles: 0,
+            free_wake: true,
+            camber: Camber::ClarkY,
+            warm_cycles: 1,
+        }
+    }
+}
+
+impl PanelSettings {
+    /// The solver configuration for `vehicle`: PteraSoftware's cores (initial wake core and
+    /// bound core 3 % of the chord, ν = 1.5e-5, Squire 1e-4, [`PanelConfig::reference`]), the
+    /// vehicle's air density, mirror symmetry while the flight is symmetric.
+    pub fn panel_config(&self, vehicle: &VehicleParams) -> PanelConfig {
+        let mut c = PanelConfig::reference();
+        c.chordwise = self.chordwise;
+        c.spanwise = self.spanwise;
+        c.steps_per_cycle = self.steps_per_cycle;
+        c.wake_cycles = self.wake_cycles;
+        c.free_wake = self.free_wake;
+        c.camber = self.camber;
+        c.rho = vehicle.air_density;
+        c.core.initial_radius = 0.03 * vehicle.wing.chord;
+        c.bound_core = 0.03 * vehicle.wing.chord;
+        c
+    }
 }
 
 /// Strip-theory settings that are plant parameters (the rest of [`StripParams`] follows from
@@ -103,6 +158,9 @@ pub struct FlightConfig {
     pub vehicle: VehicleParams,
     /// Strip-theory settings.
     pub strip: StripSettings,
+    /// Panel-method settings.
+    #[serde(default)]
+    pub panel: PanelSettings,
     /// Wing aerodynamics.
     pub aero_model: AeroModel,
     /// true: body held fixed in the stream, only the lag states integrate.
@@ -129,6 +187,7 @@ impl FlightConfig {
         Self {
             vehicle: VehicleParams::default(),
             strip: StripSettings::default(),
+            panel: PanelSettings::default(),
             aero_model: AeroModel::Strip,
             wind_tunnel: false,
             initial: InitialCondition {
@@ -157,13 +216,40 @@ pub struct CycleMeans {
     pub last: [f64; 3],
 }
 
+/// The panel method's part of the state (`aeroModel = panel`): the solver (lattice, wake,
+/// circulations, clock) and the loads it holds over the current panel step.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PanelState {
+    /// The vortex-lattice solver; its wake vertices are in body axes (module docs).
+    pub solver: PanelSolver,
+    /// Panel steps taken since t = 0 (step k is at t = k·Δt_p).
+    pub steps: u64,
+    /// Loads of the last panel step, held over the panel step.
+    pub loads: StepLoads,
+    /// Body (v, ω) at the last panel step (m/s, rad/s, body axes).
+    pub motion: [f64; 6],
+    /// Body acceleration the last panel step saw through its dΓ/dt term: the backward
+    /// difference of (v, ω) over Δt_p (m/s², rad/s²).
+    pub seen_acceleration: [f64; 6],
+}
+
+impl PartialEq for PanelState {
+    /// Equal when the serialized states are bit-identical (the solver has no `PartialEq`).
+    fn eq(&self, other: &Self) -> bool {
+        postcard::to_allocvec(self).ok() == postcard::to_allocvec(other).ok()
+    }
+}
+
 /// The complete dynamic state: restoring it (clone or serde) continues bit-identically.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FlightState {
     /// Body state.
     pub body: RigidBodyState<f64>,
-    /// Strip-theory lag states ([`StripTheory::n_states`] layout).
+    /// Strip-theory lag states ([`StripTheory::n_states`] layout; empty with the panel method).
     pub lag: Vec<f64>,
+    /// Panel-method state (`aeroModel = panel` only).
+    #[serde(default)]
+    pub panel: Option<PanelState>,
     /// Index of the last internal grid point passed; t = step·h0 + offset.
     pub step: u64,
     /// Time past that grid point (s), in [0, h0).
@@ -294,6 +380,8 @@ pub struct FlightSim {
     config: FlightConfig,
     theory: StripTheory,
     steps_per_cycle: u64,
+    /// Internal grid steps per panel step (panel method; 1 otherwise).
+    panel_substeps: u64,
     h0: f64,
     state: FlightState,
 }
@@ -302,9 +390,6 @@ impl FlightSim {
     /// Builds the plant: checks the parameters, runs the lag states to periodicity at the
     /// initial motion and sets the cycle means.
     pub fn new(config: FlightConfig, section: SectionModel) -> Result<Self, String> {
-        if config.aero_model == AeroModel::Panel {
-            return Err("aeroModel = panel: panel not yet available in this build".into());
-        }
         let f = config.step_fraction;
         if !(f > 0.0 && f <= 0.25) {
             return Err(format!("step fraction must be in (0, 1/4], got {f}"));
@@ -328,7 +413,23 @@ impl FlightSim {
         params.viscous = config.strip.viscous;
         params.density = v.air_density;
         let theory = StripTheory::new(params)?;
-        let steps_per_cycle = (1.0 / f).ceil() as u64;
+        let panel = config.aero_model == AeroModel::Panel;
+        let mut steps_per_cycle = (1.0 / f).ceil() as u64;
+        let mut panel_substeps = 1;
+        if panel {
+            let p = &config.panel;
+            if p.chordwise < 1 || p.spanwise < 1 || p.steps_per_cycle < 4 {
+                return Err(format!(
+                    "panel method needs chordwise, spanwise >= 1 and stepsPerCycle >= 4, got \
+                     {} x {}, {}",
+                    p.chordwise, p.spanwise, p.steps_per_cycle
+                ));
+            }
+            // The RK4 grid subdivides the panel step (module docs: coupling).
+            let sp = p.steps_per_cycle as u64;
+            panel_substeps = steps_per_cycle.div_ceil(sp);
+            steps_per_cycle = panel_substeps * sp;
+        }
         let h0 = 1.0 / v.wing.frequency / steps_per_cycle as f64;
         let body = if config.wind_tunnel {
             RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.alpha)
@@ -339,11 +440,16 @@ impl FlightSim {
         };
         let kin = v.kinematics(config.controls[0]);
         let motion = motion_of(&body);
-        let lag = theory.initial_states(0.0, &kin, &motion);
+        let lag = if panel {
+            vec![]
+        } else {
+            theory.initial_states(0.0, &kin, &motion)
+        };
         let mut sim = Self {
             state: FlightState {
                 body,
                 lag,
+                panel: None,
                 step: 0,
                 offset: 0.0,
                 controls: config.controls,
@@ -352,10 +458,76 @@ impl FlightSim {
             config,
             theory,
             steps_per_cycle,
+            panel_substeps,
             h0,
         };
-        sim.warm_up();
+        if panel {
+            sim.panel_warm_up();
+        } else {
+            sim.warm_up();
+        }
         Ok(sim)
+    }
+
+    /// Panel method: grows the wake over `panel.warm_cycles` cycles before t = 0 with the body
+    /// held at its initial motion (the solver starts at t = −warm_cycles·T, so the flapping
+    /// phase is that of t = 0 at the end), takes the panel step at t = 0 and sets the cycle
+    /// means: CL_mean, CD_mean, Cm_mean from the last warm-up cycle (the sample mean over
+    /// the panel steps of a cycle), or the values at t = 0 without warm-up.
+    fn panel_warm_up(&mut self) {
+        let v = &self.config.vehicle;
+        let settings = self.config.panel;
+        let kin = v.kinematics(self.state.controls[0]);
+        let period = 1.0 / v.wing.frequency;
+        let warm = settings.warm_cycles;
+        let mut solver = PanelSolver::new(settings.panel_config(v), kin, -(warm as f64) * period);
+        let motion = motion_of(&self.state.body);
+        let mut sum = [0.0; 3];
+        let n = settings.steps_per_cycle;
+        for k in 0..warm * n {
+            let l = solver.step(&motion);
+            if k >= (warm - 1) * n {
+                let c = solver.coefficients(&l.total(), &motion);
+                sum = [sum[0] + c.cl, sum[1] + c.cd, sum[2] + c.cm];
+            }
+        }
+        let loads = solver.step(&motion);
+        self.state.panel = Some(PanelState {
+            solver,
+            steps: 1,
+            loads,
+            motion: motion6(&motion),
+            seen_acceleration: [0.0; 6],
+        });
+        self.refresh_grid_value();
+        self.state.means.last = if warm > 0 {
+            sum.map(|s| s / n as f64)
+        } else {
+            self.state.means.grid
+        };
+    }
+
+    /// Panel method: takes the panel step due at the current time, if any — at every
+    /// `panel_substeps`-th grid point, with the body's motion there (explicit coupling,
+    /// module docs) and the current controls.
+    fn panel_catch_up(&mut self) {
+        let (m, dt_body) = (self.panel_substeps, self.h0 * self.panel_substeps as f64);
+        let due = self.state.step / m + 1;
+        let motion = motion_of(&self.state.body);
+        let kin = self.config.vehicle.kinematics(self.state.controls[0]);
+        if let Some(p) = &mut self.state.panel {
+            while p.steps < due {
+                debug_assert!(self.state.offset == 0.0 && self.state.step % m == 0);
+                let now = motion6(&motion);
+                for i in 0..6 {
+                    p.seen_acceleration[i] = (now[i] - p.motion[i]) / dt_body;
+                }
+                p.motion = now;
+                *p.solver.kinematics_mut() = kin;
+                p.loads = p.solver.step(&motion);
+                p.steps += 1;
+            }
+        }
     }
 
     /// Relaxes the lag states and the cycle means: `warm_cycles` times, one flapping cycle
@@ -395,9 +567,13 @@ impl FlightSim {
         lag: Vec<f64>,
         last_means: [f64; 3],
     ) -> Result<(), String> {
+        if self.config.aero_model == AeroModel::Panel {
+            return Err("restart_from is for the strip theory's periodic shooting".into());
+        }
         self.set_state(FlightState {
             body,
             lag,
+            panel: None,
             step: 0,
             offset: 0.0,
             controls,
@@ -432,12 +608,16 @@ impl FlightSim {
     }
     /// Restores a state from [`Self::state`] of a plant with the same configuration.
     pub fn set_state(&mut self, s: FlightState) -> Result<(), String> {
-        if s.lag.len() != self.theory.n_states() {
+        let panel = self.config.aero_model == AeroModel::Panel;
+        let n_lag = if panel { 0 } else { self.theory.n_states() };
+        if s.lag.len() != n_lag {
             return Err(format!(
-                "state has {} lag states, the configuration {}",
+                "state has {} lag states, the configuration {n_lag}",
                 s.lag.len(),
-                self.theory.n_states()
             ));
+        }
+        if s.panel.is_some() != panel {
+            return Err("state and configuration differ in the aerodynamic model".into());
         }
         self.state = s;
         Ok(())
@@ -450,6 +630,22 @@ impl FlightSim {
     /// The strip theory.
     pub fn theory(&self) -> &StripTheory {
         &self.theory
+    }
+
+    /// The panel solver (lattice and wake at the last panel step, body axes), with
+    /// `aeroModel = panel`.
+    pub fn panel_solver(&self) -> Option<&PanelSolver> {
+        self.state.panel.as_ref().map(|p| &p.solver)
+    }
+
+    /// Writes lattice and wake of the last panel step (at the latest panel-step time not
+    /// after [`Self::time`]) as VTK PolyData (`.vtp`, [`crate::aero::panel::vtk`]), body
+    /// axes, ring strengths Γ as cell data. Fails without the panel method.
+    pub fn write_wake_vtp(&self, path: &std::path::Path) -> std::io::Result<()> {
+        match self.panel_solver() {
+            Some(s) => crate::aero::panel::vtk::write_vtp(s, path),
+            None => Err(std::io::Error::other("aeroModel is not panel: no wake")),
+        }
     }
 
     /// Advances by `h` > 0 (s), internal RK4 steps on the grid of the module docs. On a
@@ -495,7 +691,11 @@ impl FlightSim {
         let time = self.time();
         let finite = s.body.to_vector().iter().all(|x| x.is_finite())
             && s.lag.iter().all(|x| x.is_finite())
-            && s.means.grid.iter().all(|x| x.is_finite());
+            && s.means.grid.iter().all(|x| x.is_finite())
+            && s.panel.as_ref().is_none_or(|p| {
+                let l = p.loads.total();
+                l.force.iter().chain(l.moment.iter()).all(|x| x.is_finite())
+            });
         if !finite {
             return Err(FlightError::NonFinite { time });
         }
@@ -556,6 +756,7 @@ impl FlightSim {
         // Trapezoid of the wing coefficients over the grid intervals (values at grid points
         // only, so the means do not depend on the communication steps); close the cycle at its
         // boundary.
+        self.panel_catch_up();
         if self.state.offset == 0.0 {
             let before = self.state.means.grid;
             self.refresh_grid_value();
@@ -611,21 +812,48 @@ impl FlightSim {
         let n = self.theory.n_states();
         let mut dlag = vec![0.0; n];
         let sum = |l: [Loads; 2]| l[0] + l[1];
-        let wings0 = sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag));
+        let panel = self
+            .state
+            .panel
+            .as_ref()
+            .filter(|_| self.config.aero_model == AeroModel::Panel);
+        let wings_held = match panel {
+            // Panel loads held over the panel step; no lag states.
+            Some(ps) => {
+                dlag.clear();
+                ps.loads.total()
+            }
+            None => sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag)),
+        };
         let airframe = p.airframe_loads(body, controls[1], self.state.means.last[0]);
         if held {
             return Evaluation {
                 body: RigidBodyState::from_vector(&crate::dynamics::StateVector::zeros()),
                 lag: dlag,
-                wings: wings0,
+                wings: wings_held,
                 airframe,
                 acceleration: [0.0; 6],
                 inertial_power: 0.0,
                 cg: Vector3::zeros(),
             };
         }
-        // Added-mass matrix: the loads (and the wings' power) are affine in the accelerations
-        // (module docs); column k is minus the change of the loads for a unit acceleration k.
+        // Added-mass matrix of the strip theory: the loads (and the wings' power) are affine
+        // in the accelerations (module docs); column k is minus the change of the loads for a
+        // unit acceleration k. With the panel method it is evaluated at the quasi-steady lag
+        // states (the difference does not depend on them) and estimates the panel's own
+        // apparent mass (module docs: coupling).
+        let strip_lag;
+        let (lag_a, base) = match panel {
+            Some(_) => {
+                strip_lag = self.theory.initial_states(t, &kin, &motion);
+                let mut scratch = vec![0.0; n];
+                let base = sum(self
+                    .theory
+                    .evaluate(t, &kin, &motion, &strip_lag, &mut scratch));
+                (&strip_lag[..], base)
+            }
+            None => (lag, wings_held),
+        };
         let mut added = Matrix6::zeros();
         let mut dpower = nalgebra::Vector6::zeros();
         let mut scratch = vec![0.0; n];
@@ -639,15 +867,30 @@ impl FlightSim {
             let l =
                 sum(self
                     .theory
-                    .evaluate_accelerating(t, &kin, &motion, &acc, lag, &mut scratch));
-            let df = l.force - wings0.force;
-            let dm = l.moment - wings0.moment;
+                    .evaluate_accelerating(t, &kin, &motion, &acc, lag_a, &mut scratch));
+            let df = l.force - base.force;
+            let dm = l.moment - base.moment;
             for i in 0..3 {
                 added[(i, k)] = -df[i];
                 added[(i + 3, k)] = -dm[i];
             }
-            dpower[k] = l.power - wings0.power;
+            dpower[k] = l.power - base.power;
         }
+        // The loads without apparent mass. Panel: the held loads contain the apparent mass
+        // of the acceleration the panel step saw (its dΓ/dt term); add it back, so that only
+        // the current acceleration's enters, through the solve below.
+        let wings0 = match panel {
+            Some(ps) => {
+                let seen = nalgebra::Vector6::from_column_slice(&ps.seen_acceleration);
+                let back = added * seen;
+                Loads {
+                    force: wings_held.force + Vector3::new(back[0], back[1], back[2]),
+                    moment: wings_held.moment + Vector3::new(back[3], back[4], back[5]),
+                    power: wings_held.power - dpower.dot(&seen),
+                }
+            }
+            None => wings_held,
+        };
         let poses = kin.poses(t);
         let parts = p.mass_model().parts(&poses);
         let q = body.quaternion();
@@ -735,8 +978,11 @@ impl FlightSim {
     pub fn cycle_average(&self, body: &RigidBodyState<f64>, controls: [f64; 2]) -> CycleAverage {
         let mut sim = self.clone();
         sim.config.wind_tunnel = true;
+        // The cycle-averaged model is the strip theory's (the trim's), whatever drives the plant.
+        sim.config.aero_model = AeroModel::Strip;
         let kin = sim.config.vehicle.kinematics(controls[0]);
         sim.state = FlightState {
+            panel: None,
             body: *body,
             lag: sim.theory.initial_states(0.0, &kin, &motion_of(body)),
             step: 0,
@@ -775,6 +1021,12 @@ impl FlightSim {
     pub fn cm_mean(&self) -> f64 {
         self.state.means.last[2]
     }
+}
+
+/// (v, ω) of a motion as one array (m/s, rad/s).
+fn motion6(m: &BodyMotion) -> [f64; 6] {
+    let (v, w) = (m.velocity, m.rates);
+    [v.x, v.y, v.z, w.x, w.y, w.z]
 }
 
 /// The body's motion relative to still air.
