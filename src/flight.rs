@@ -80,6 +80,9 @@ pub struct PanelSettings {
     /// Cycles the wake is grown before t = 0 with the body held at its initial motion
     /// (0: impulsive start at t = 0).
     pub warm_cycles: usize,
+    /// Move the (strip-theory estimate of the) wings' apparent mass to the left-hand side of
+    /// the rigid-body equations (module docs: coupling). Off only to show why it is needed.
+    pub apparent_mass_correction: bool,
 }
 
 impl Default for PanelSettings {
@@ -92,6 +95,7 @@ impl Default for PanelSettings {
             free_wake: true,
             camber: Camber::ClarkY,
             warm_cycles: 1,
+            apparent_mass_correction: true,
         }
     }
 }
@@ -519,9 +523,7 @@ impl FlightSim {
             while p.steps < due {
                 debug_assert!(self.state.offset == 0.0 && self.state.step % m == 0);
                 let now = motion6(&motion);
-                for i in 0..6 {
-                    p.seen_acceleration[i] = (now[i] - p.motion[i]) / dt_body;
-                }
+                p.seen_acceleration = std::array::from_fn(|i| (now[i] - p.motion[i]) / dt_body);
                 p.motion = now;
                 *p.solver.kinematics_mut() = kin;
                 p.loads = p.solver.step(&motion);
@@ -716,7 +718,7 @@ impl FlightSim {
     /// point; updates the grid position and the cycle means.
     fn grid_step(&mut self, dt: f64) {
         let t = self.time();
-        let n = self.theory.n_states();
+        let n = self.state.lag.len();
         let pack = |b: &RigidBodyState<f64>, l: &[f64]| {
             let mut y = b.to_vector().as_slice().to_vec();
             y.extend_from_slice(l);
@@ -857,7 +859,8 @@ impl FlightSim {
         let mut added = Matrix6::zeros();
         let mut dpower = nalgebra::Vector6::zeros();
         let mut scratch = vec![0.0; n];
-        for k in 0..6 {
+        let corrected = panel.is_none() || self.config.panel.apparent_mass_correction;
+        for k in (0..6).filter(|_| corrected) {
             let mut acc = BodyAcceleration::default();
             if k < 3 {
                 acc.linear[k] = 1.0;
@@ -879,17 +882,41 @@ impl FlightSim {
         // The loads without apparent mass. Panel: the held loads contain the apparent mass
         // of the acceleration the panel step saw (its dΓ/dt term); add it back, so that only
         // the current acceleration's enters, through the solve below.
+        // Also predict, with the strip theory's quasi-steady loads, how the body's motion
+        // since the panel step changes the loads (the roll damping is faster than a coarse
+        // panel step): L_held + L_qs(t, m(t)) − L_qs(t, m_k).
         let wings0 = match panel {
-            Some(ps) => {
+            Some(ps) if corrected => {
                 let seen = nalgebra::Vector6::from_column_slice(&ps.seen_acceleration);
                 let back = added * seen;
+                let m = &ps.motion;
+                let then = BodyMotion {
+                    velocity: Vector3::new(m[0], m[1], m[2]),
+                    rates: Vector3::new(m[3], m[4], m[5]),
+                };
+                let drift = if motion6(&motion) == *m {
+                    Loads::default()
+                } else {
+                    let lag_then = self.theory.initial_states(t, &kin, &then);
+                    let mut scratch = vec![0.0; n];
+                    let l = sum(self
+                        .theory
+                        .evaluate(t, &kin, &then, &lag_then, &mut scratch));
+                    Loads {
+                        force: base.force - l.force,
+                        moment: base.moment - l.moment,
+                        power: base.power - l.power,
+                    }
+                };
                 Loads {
-                    force: wings_held.force + Vector3::new(back[0], back[1], back[2]),
-                    moment: wings_held.moment + Vector3::new(back[3], back[4], back[5]),
-                    power: wings_held.power - dpower.dot(&seen),
+                    force: wings_held.force + drift.force + Vector3::new(back[0], back[1], back[2]),
+                    moment: wings_held.moment
+                        + drift.moment
+                        + Vector3::new(back[3], back[4], back[5]),
+                    power: wings_held.power + drift.power - dpower.dot(&seen),
                 }
             }
-            None => wings_held,
+            _ => wings_held,
         };
         let poses = kin.poses(t);
         let parts = p.mass_model().parts(&poses);
