@@ -1,6 +1,6 @@
 //! The free-flying plant: rigid-body dynamics ([`crate::dynamics`]) driven by the wing
-//! aerodynamics ([`crate::aero::strip`]), the tails and the body drag, integrated on a fixed
-//! internal grid. This is the physics the `Animalopter` FMU wraps; it knows nothing of FFI.
+//! aerodynamics ([`crate::aero::strip`] or [`crate::aero::panel`]), the tails and the body
+//! drag, integrated on a fixed internal grid. This is the physics the `Animalopter` FMU wraps; it knows nothing of FFI.
 //!
 //! # Time grid
 //! The internal step is `h0 = T / N`, `N = ceil(1 / step_fraction)` with `T` the flapping period,
@@ -32,6 +32,20 @@
 //! points fall). At construction the lag states are relaxed over `warm_cycles` cycles from the
 //! initial state (see `warm_up`), so that the cycle means exist from t = 0 and the start
 //! carries no circulation transient.
+//!
+//! # Panel method (`aeroModel = panel`)
+//! The vortex-lattice solver ([`crate::aero::panel`]) works in body axes; it convects its wake
+//! vertices with −(v_O + ω × x) plus the induced velocity, which is the motion of air-fixed
+//! points seen from the moving body axes: the wake stays where the air put it. It steps with
+//! Δt_p = T/stepsPerCycle at every `panel_substeps`-th grid point (the RK4 grid subdivides the
+//! panel step), with the body's motion there; its loads are held over the panel step while RK4
+//! integrates the body (explicit, loosely coupled; first order in Δt_p). The panel loads
+//! contain the apparent mass of the acceleration the previous step saw (dΓ/dt): one step late,
+//! the unstable loop of the previous section. The strip theory therefore serves as a predictor
+//! (added-mass partitioning): `L_k + A·â_k − A·a` with A the strip's added-mass matrix and â_k
+//! the acceleration the step saw, solved as above, plus `L_qs(m(t)) − L_qs(m_k)`, the strip
+//! theory's quasi-steady change of the loads with the motion since the panel step (the roll
+//! damping is as fast as a coarse panel step). `docs/flight.md` has the analysis and numbers.
 //!
 //! # Outputs
 //! `Fx … Mz` are the total aerodynamic load about O in body axes: both wings (including their
