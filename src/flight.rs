@@ -635,6 +635,11 @@ impl FlightSim {
         if s.panel.is_some() != panel {
             return Err("state and configuration differ in the aerodynamic model".into());
         }
+        if let Some(p) = &s.panel {
+            if *p.solver.config() != self.config.panel.panel_config(&self.config.vehicle) {
+                return Err("state's panel lattice differs from the configuration's".into());
+            }
+        }
         self.state = s;
         Ok(())
     }

@@ -155,10 +155,13 @@ fn divergence_is_reported_and_the_last_good_state_kept() {
     assert!(sim.advance(1e-2).is_err(), "stays failed");
     assert_eq!(sim.state(), &last, "state not modified by the failed steps");
     assert!(matches!(sim.advance(0.0), Err(FlightError::BadStep(_))));
+    // An impossible panel lattice is refused at construction (the panel plant itself:
+    // tests/flight_panel.rs).
     let mut cfg = FlightConfig::trimmed_default();
     cfg.aero_model = AeroModel::Panel;
+    cfg.panel.steps_per_cycle = 2;
     let e = FlightSim::new(cfg, clark()).unwrap_err();
-    assert!(e.contains("panel not yet available"), "{e}");
+    assert!(e.contains("stepsPerCycle"), "{e}");
 }
 
 #[test]

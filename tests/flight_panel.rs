@@ -48,11 +48,15 @@ fn wind_tunnel_mode_reproduces_a_direct_panel_solver_run() {
     }
     let mut worst: f64 = 0.0;
     let mut cl_sum = 0.0;
+    let mut cl_ends = Vec::new();
     for k in 0..=2 * n {
         let l = direct.step(&body);
         let c = direct.coefficients(&l.total(), &body);
-        if k > n {
+        if (n..2 * n).contains(&k) {
             cl_sum += c.cl;
+        }
+        if k == n || k == 2 * n {
+            cl_ends.push(c.cl);
         }
         if k > 0 {
             sim.advance(dt).unwrap();
@@ -68,13 +72,18 @@ fn wind_tunnel_mode_reproduces_a_direct_panel_solver_run() {
     // coefficients are O(1); 1e-12 leaves room for the time being accumulated differently).
     println!("largest coefficient difference {worst:.2e}");
     assert!(worst < 1e-12, "{worst}");
-    // The cycle mean of the second cycle (the plant closes it at t = 2T): sample mean of the
-    // direct run over the panel steps 1..=n of that cycle vs the plant's trapezoid over its
-    // finer grid with the loads held: equal up to the hold's end correction (f(T)−f(0))/2n.
+    // The cycle mean of the second cycle (the plant closes it at t = 2T) is the trapezoid
+    // over the plant's grid (h0) of the held loads: with L_k held on [kΔt_p, (k+1)Δt_p) that is
+    // exactly (1/n) Σ_{k=n}^{2n−1} L_k + (h0 / 2T)(L_2n − L_n) — to round-off.
     let o = sim.outputs();
-    let direct_mean = cl_sum / n as f64;
-    println!("CL_mean {} vs direct {}", o.CL_mean, direct_mean);
-    assert!((o.CL_mean - direct_mean).abs() < 0.02 * direct_mean.abs().max(0.1));
+    let expected =
+        cl_sum / n as f64 + sim.internal_step() * (cl_ends[1] - cl_ends[0]) / (2.0 * period);
+    println!(
+        "CL_mean {} vs the direct run's {expected} (difference {:.1e})",
+        o.CL_mean,
+        (o.CL_mean - expected).abs()
+    );
+    assert!((o.CL_mean - expected).abs() < 1e-12);
     assert!(sim.panel_solver().unwrap().is_mirrored());
 }
 
@@ -163,7 +172,11 @@ fn save_and_restore_continue_bit_identically() {
         assert_eq!(a.outputs(), b.outputs());
     }
     assert!(a.state() == b.state());
-    // A strip-theory state is refused by a panel plant.
+    // A state of another lattice, or a strip-theory state, is refused by this panel plant.
+    let mut other = coarse();
+    other.panel.spanwise = 5;
+    let other = FlightSim::new(other, clark()).unwrap();
+    assert!(b.set_state(other.state().clone()).is_err());
     let strip = FlightSim::new(FlightConfig::trimmed_default(), clark()).unwrap();
     assert!(b.set_state(strip.state().clone()).is_err());
 }
