@@ -78,7 +78,9 @@ fn draw_view(
     rings: &[Ring],
     g_max: f64,
 ) -> Result<(), String> {
-    let mut quads: Vec<(Vec<(f64, f64)>, f64, &Ring)> = rings
+    // (projected corners, depth, ring)
+    type Quad<'a> = (Vec<(f64, f64)>, f64, &'a Ring);
+    let mut quads: Vec<Quad> = rings
         .iter()
         .map(|r| {
             let pts: Vec<(f64, f64, f64)> = r.corners.iter().map(view.project).collect();

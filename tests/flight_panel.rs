@@ -248,3 +248,45 @@ fn roll_disturbance_is_damped_like_the_strip_theory_and_the_coupling_is_smooth()
     // first met by the bare inertia, then kicked back (module docs); its history oscillates.
     assert!(tv_r > 2.0 * tv_p, "{tv_r} vs {tv_p}");
 }
+
+#[test]
+fn communication_steps_on_the_grid_do_not_change_the_result() {
+    // The panel steps fall on internal grid points whatever the communication step, so steps
+    // that are multiples of h0 give the same internal steps: bit-identical; a step off the
+    // grid (0.7 ms) is completed on the grid at the next call and agrees to the RK4 error.
+    let cfg = coarse();
+    let mut a = FlightSim::new(cfg.clone(), clark()).unwrap();
+    let mut b = a.clone();
+    let mut c = a.clone();
+    let h0 = a.internal_step();
+    for _ in 0..10 {
+        a.advance(0.01).unwrap();
+    }
+    for _ in 0..(0.1 / h0).round() as usize {
+        b.advance(h0).unwrap();
+    }
+    while c.time() < 0.1 - 1e-12 {
+        c.advance((0.1 - c.time()).min(7e-4)).unwrap();
+    }
+    assert_eq!(a.outputs(), b.outputs());
+    // The integrator's error scale: the same run on the twice finer grid T/400 (same panel
+    // steps, 20 instead of 10 RK4 steps per panel step).
+    let mut fine_cfg = cfg;
+    fine_cfg.step_fraction = 1.0 / 400.0;
+    let mut d = FlightSim::new(fine_cfg, clark()).unwrap();
+    d.advance(0.1).unwrap();
+    let (oa, oc, od) = (a.outputs(), c.outputs(), d.outputs());
+    println!(
+        "at 0.1 s: 0.7 ms vs 10 ms steps ΔV {:.1e}, Δq {:.1e}; T/400 vs T/200 grid ΔV {:.1e}, Δq {:.1e}",
+        oa.V - oc.V,
+        oa.q - oc.q,
+        oa.V - od.V,
+        oa.q - od.q
+    );
+    // The held panel loads alone make a smooth right-hand side (then both differences are
+    // ~1e-13); the strip-theory predictor brings the strip model's stall switching into it,
+    // where RK4 drops to first order and the step placement matters: off-grid steps then differ
+    // by several times the grid-refinement difference (0.1 s: 4e-4 vs 6e-5 m/s). Bound: 10×.
+    assert!((oa.V - oc.V).abs() <= 10.0 * (oa.V - od.V).abs());
+    assert!((oa.q - oc.q).abs() <= 10.0 * (oa.q - od.q).abs());
+}
