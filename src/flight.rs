@@ -43,9 +43,10 @@
 //! contain the apparent mass of the acceleration the previous step saw (dΓ/dt): one step late,
 //! the unstable loop of the previous section. The strip theory therefore serves as a predictor
 //! (added-mass partitioning): `L_k + A·â_k − A·a` with A the strip's added-mass matrix and â_k
-//! the acceleration the step saw, solved as above, plus `L_qs(m(t)) − L_qs(m_k)`, the strip
-//! theory's quasi-steady change of the loads with the motion since the panel step (the roll
-//! damping is as fast as a coarse panel step). `docs/flight.md` has the analysis and numbers.
+//! the acceleration the step saw, solved as above, plus `L_qs(m(t)) − L_qs(m_k)`, the
+//! quasi-steady change of the loads with the motion since the panel step (the roll damping is
+//! as fast as a coarse panel step). The predictor is the *inviscid* strip theory: no stall
+//! switching, so the right-hand side stays smooth. `docs/flight.md` has analysis and numbers.
 //!
 //! # Outputs
 //! `Fx … Mz` are the total aerodynamic load about O in body axes: both wings (including their
@@ -397,6 +398,8 @@ pub struct CycleAverage {
 pub struct FlightSim {
     config: FlightConfig,
     theory: StripTheory,
+    /// Inviscid strip theory: the panel method's predictor (module docs).
+    predictor: StripTheory,
     steps_per_cycle: u64,
     /// Internal grid steps per panel step (panel method; 1 otherwise).
     panel_substeps: u64,
@@ -430,7 +433,11 @@ impl FlightSim {
         params.count = config.strip.count;
         params.viscous = config.strip.viscous;
         params.density = v.air_density;
-        let theory = StripTheory::new(params)?;
+        let theory = StripTheory::new(params.clone())?;
+        let predictor = StripTheory::new(StripParams {
+            viscous: false,
+            ..params
+        })?;
         let panel = config.aero_model == AeroModel::Panel;
         let mut steps_per_cycle = (1.0 / f).ceil() as u64;
         let mut panel_substeps = 1;
@@ -475,6 +482,7 @@ impl FlightSim {
             },
             config,
             theory,
+            predictor,
             steps_per_cycle,
             panel_substeps,
             h0,
@@ -863,14 +871,19 @@ impl FlightSim {
         // unit acceleration k. With the panel method it is evaluated at the quasi-steady lag
         // states (the difference does not depend on them) and estimates the panel's own
         // apparent mass (module docs: coupling).
+        // The panel method's predictor is the inviscid strip theory: no stall switching, so
+        // the right-hand side stays smooth within the panel step (RK4 keeps its order).
+        let th = if panel.is_some() {
+            &self.predictor
+        } else {
+            &self.theory
+        };
         let strip_lag;
         let (lag_a, base) = match panel {
             Some(_) => {
-                strip_lag = self.theory.initial_states(t, &kin, &motion);
+                strip_lag = th.initial_states(t, &kin, &motion);
                 let mut scratch = vec![0.0; n];
-                let base = sum(self
-                    .theory
-                    .evaluate(t, &kin, &motion, &strip_lag, &mut scratch));
+                let base = sum(th.evaluate(t, &kin, &motion, &strip_lag, &mut scratch));
                 (&strip_lag[..], base)
             }
             None => (lag, wings_held),
@@ -886,10 +899,7 @@ impl FlightSim {
             } else {
                 acc.angular[k - 3] = 1.0;
             }
-            let l =
-                sum(self
-                    .theory
-                    .evaluate_accelerating(t, &kin, &motion, &acc, lag_a, &mut scratch));
+            let l = sum(th.evaluate_accelerating(t, &kin, &motion, &acc, lag_a, &mut scratch));
             let df = l.force - base.force;
             let dm = l.moment - base.moment;
             for i in 0..3 {
@@ -916,11 +926,9 @@ impl FlightSim {
                 let drift = if motion6(&motion) == *m {
                     Loads::default()
                 } else {
-                    let lag_then = self.theory.initial_states(t, &kin, &then);
+                    let lag_then = th.initial_states(t, &kin, &then);
                     let mut scratch = vec![0.0; n];
-                    let l = sum(self
-                        .theory
-                        .evaluate(t, &kin, &then, &lag_then, &mut scratch));
+                    let l = sum(th.evaluate(t, &kin, &then, &lag_then, &mut scratch));
                     Loads {
                         force: base.force - l.force,
                         moment: base.moment - l.moment,

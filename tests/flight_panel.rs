@@ -283,10 +283,8 @@ fn communication_steps_on_the_grid_do_not_change_the_result() {
         oa.V - od.V,
         oa.q - od.q
     );
-    // The held panel loads alone make a smooth right-hand side (then both differences are
-    // ~1e-13); the strip-theory predictor brings the strip model's stall switching into it,
-    // where RK4 drops to first order and the step placement matters: off-grid steps then differ
-    // by several times the grid-refinement difference (0.1 s: 4e-4 vs 6e-5 m/s). Bound: 10×.
-    assert!((oa.V - oc.V).abs() <= 10.0 * (oa.V - od.V).abs());
-    assert!((oa.q - oc.q).abs() <= 10.0 * (oa.q - od.q).abs());
+    // Held panel loads plus the inviscid strip predictor make a smooth right-hand side, so
+    // both differences are RK4 errors (~1e-10 at 0.1 s); 2× leaves room for their ratio.
+    assert!((oa.V - oc.V).abs() <= 2.0 * (oa.V - od.V).abs());
+    assert!((oa.q - oc.q).abs() <= 2.0 * (oa.q - od.q).abs());
 }
