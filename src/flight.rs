@@ -1,6 +1,6 @@
 //! The free-flying plant: rigid-body dynamics ([`crate::dynamics`]) driven by the wing
-//! aerodynamics ([`crate::aero::strip`]), the tails and the body drag, integrated on a fixed
-//! internal grid. This is the physics the `Animalopter` FMU wraps; it knows nothing of FFI.
+//! aerodynamics ([`crate::aero::strip`] or [`crate::aero::panel`]), the tails and the body
+//! drag, integrated on a fixed internal grid. This is the physics the `Animalopter` FMU wraps; it knows nothing of FFI.
 //!
 //! # Time grid
 //! The internal step is `h0 = T / N`, `N = ceil(1 / step_fraction)` with `T` the flapping period,
@@ -35,12 +35,28 @@
 //! initial state (see `warm_up`), so that the cycle means exist from t = 0 and the start
 //! carries no circulation transient.
 //!
+//! # Panel method (`aeroModel = panel`)
+//! The vortex-lattice solver ([`crate::aero::panel`]) works in body axes; it convects its wake
+//! vertices with −(v_O + ω × x) plus the induced velocity, which is the motion of air-fixed
+//! points seen from the moving body axes: the wake stays where the air put it. It steps with
+//! Δt_p = T/stepsPerCycle at every `panel_substeps`-th grid point (the RK4 grid subdivides the
+//! panel step), with the body's motion there; its loads are held over the panel step while RK4
+//! integrates the body (explicit, loosely coupled; first order in Δt_p). The panel loads
+//! contain the apparent mass of the acceleration the previous step saw (dΓ/dt): one step late,
+//! the unstable loop of the previous section. The strip theory therefore serves as a predictor
+//! (added-mass partitioning): `L_k + A·â_k − A·a` with A the strip's added-mass matrix and â_k
+//! the acceleration the step saw, solved as above, plus `L_qs(m(t)) − L_qs(m_k)`, the
+//! quasi-steady change of the loads with the motion since the panel step (the roll damping is
+//! as fast as a coarse panel step). The predictor is the *inviscid* strip theory: no stall
+//! switching, so the right-hand side stays smooth. `docs/flight.md` has analysis and numbers.
+//!
 //! # Outputs
 //! `Fx … Mz` are the total aerodynamic load about O in body axes: both wings (including their
 //! apparent mass at the current accelerations), both tails and the body drag; no gravity, no
 //! inertial loads. `CL`, `CD`, `Cm` are the wings' alone (`interface.md`). `power` is the
 //! wings' aerodynamic power plus the actuators' power against the wings' inertia and weight.
 
+use crate::aero::panel::{Camber, PanelConfig, PanelSolver, StepLoads};
 use crate::aero::polar::SectionModel;
 use crate::aero::strip::{AddedMass, StripParams, StripTheory};
 use crate::aero::{BodyMotion, Coefficients, Loads};
@@ -50,7 +66,7 @@ use crate::dynamics::eom::{
 use crate::dynamics::state::{dcm, quaternion_rate};
 use crate::dynamics::{RigidBodyState, SystemMass, VehicleParams};
 use crate::kinematics::WingKinematics;
-use nalgebra::Vector3;
+use nalgebra::{Matrix6, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Which wing aerodynamics drives the plant (`aeroModel`).
@@ -58,8 +74,66 @@ use serde::{Deserialize, Serialize};
 pub enum AeroModel {
     /// Modified unsteady strip theory ([`crate::aero::strip`]).
     Strip,
-    /// Unsteady panel method (not yet merged into this crate).
+    /// Unsteady vortex-lattice method ([`crate::aero::panel`]); coupling: module docs.
     Panel,
+}
+
+/// Panel-method settings that are plant parameters (`panel.*`; density from the vehicle,
+/// vortex cores as PteraSoftware: 3 % of the chord).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PanelSettings {
+    /// Chordwise panels per wing (`panel.chordwise`).
+    pub chordwise: usize,
+    /// Spanwise panels per wing (`panel.spanwise`).
+    pub spanwise: usize,
+    /// Panel time steps per flapping cycle (`panel.stepsPerCycle`).
+    pub steps_per_cycle: usize,
+    /// Wake kept behind the trailing edge, in cycles; 0 keeps all (`panel.wakeCycles`).
+    pub wake_cycles: usize,
+    /// Force-free wake (true) or wake convected with the free stream (`panel.freeWake`).
+    pub free_wake: bool,
+    /// Mean line of the lattice (from `wing.section`: Clark Y or flat plate).
+    pub camber: Camber,
+    /// Cycles the wake is grown before t = 0 with the body held at its initial motion
+    /// (0: impulsive start at t = 0).
+    pub warm_cycles: usize,
+    /// Move the (strip-theory estimate of the) wings' apparent mass to the left-hand side of
+    /// the rigid-body equations (module docs: coupling). Off only to show why it is needed.
+    pub apparent_mass_correction: bool,
+}
+
+impl Default for PanelSettings {
+    fn default() -> Self {
+        Self {
+            chordwise: 4,
+            spanwise: 12,
+            steps_per_cycle: 80,
+            wake_cycles: 0,
+            free_wake: true,
+            camber: Camber::ClarkY,
+            warm_cycles: 1,
+            apparent_mass_correction: true,
+        }
+    }
+}
+
+impl PanelSettings {
+    /// The solver configuration for `vehicle`: PteraSoftware's cores (initial wake core and
+    /// bound core 3 % of the chord, ν = 1.5e-5, Squire 1e-4, [`PanelConfig::reference`]), the
+    /// vehicle's air density, mirror symmetry while the flight is symmetric.
+    pub fn panel_config(&self, vehicle: &VehicleParams) -> PanelConfig {
+        let mut c = PanelConfig::reference();
+        c.chordwise = self.chordwise;
+        c.spanwise = self.spanwise;
+        c.steps_per_cycle = self.steps_per_cycle;
+        c.wake_cycles = self.wake_cycles;
+        c.free_wake = self.free_wake;
+        c.camber = self.camber;
+        c.rho = vehicle.air_density;
+        c.core.initial_radius = 0.03 * vehicle.wing.chord;
+        c.bound_core = 0.03 * vehicle.wing.chord;
+        c
+    }
 }
 
 /// Strip-theory settings that are plant parameters (the rest of [`StripParams`] follows from
@@ -105,6 +179,9 @@ pub struct FlightConfig {
     pub vehicle: VehicleParams,
     /// Strip-theory settings.
     pub strip: StripSettings,
+    /// Panel-method settings.
+    #[serde(default)]
+    pub panel: PanelSettings,
     /// Wing aerodynamics.
     pub aero_model: AeroModel,
     /// true: body held fixed in the stream, only the lag states integrate.
@@ -131,6 +208,7 @@ impl FlightConfig {
         Self {
             vehicle: VehicleParams::default(),
             strip: StripSettings::default(),
+            panel: PanelSettings::default(),
             aero_model: AeroModel::Strip,
             wind_tunnel: false,
             initial: InitialCondition {
@@ -159,13 +237,40 @@ pub struct CycleMeans {
     pub last: [f64; 3],
 }
 
+/// The panel method's part of the state (`aeroModel = panel`): the solver (lattice, wake,
+/// circulations, clock) and the loads it holds over the current panel step.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PanelState {
+    /// The vortex-lattice solver; its wake vertices are in body axes (module docs).
+    pub solver: PanelSolver,
+    /// Panel steps taken since t = 0 (step k is at t = k·Δt_p).
+    pub steps: u64,
+    /// Loads of the last panel step, held over the panel step.
+    pub loads: StepLoads,
+    /// Body (v, ω) at the last panel step (m/s, rad/s, body axes).
+    pub motion: [f64; 6],
+    /// Body acceleration the last panel step saw through its dΓ/dt term: the backward
+    /// difference of (v, ω) over Δt_p (m/s², rad/s²).
+    pub seen_acceleration: [f64; 6],
+}
+
+impl PartialEq for PanelState {
+    /// Equal when the serialized states are bit-identical (the solver has no `PartialEq`).
+    fn eq(&self, other: &Self) -> bool {
+        postcard::to_allocvec(self).ok() == postcard::to_allocvec(other).ok()
+    }
+}
+
 /// The complete dynamic state: restoring it (clone or serde) continues bit-identically.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FlightState {
     /// Body state.
     pub body: RigidBodyState<f64>,
-    /// Strip-theory lag states ([`StripTheory::n_states`] layout).
+    /// Strip-theory lag states ([`StripTheory::n_states`] layout; empty with the panel method).
     pub lag: Vec<f64>,
+    /// Panel-method state (`aeroModel = panel` only).
+    #[serde(default)]
+    pub panel: Option<PanelState>,
     /// Index of the last internal grid point passed; t = step·h0 + offset.
     pub step: u64,
     /// Time past that grid point (s), in [0, h0).
@@ -295,7 +400,11 @@ pub struct CycleAverage {
 pub struct FlightSim {
     config: FlightConfig,
     theory: StripTheory,
+    /// Inviscid strip theory: the panel method's predictor (module docs).
+    predictor: StripTheory,
     steps_per_cycle: u64,
+    /// Internal grid steps per panel step (panel method; 1 otherwise).
+    panel_substeps: u64,
     h0: f64,
     state: FlightState,
     /// Reference path: the added mass from six more strip evaluations at unit accelerations
@@ -307,9 +416,6 @@ impl FlightSim {
     /// Builds the plant: checks the parameters, runs the lag states to periodicity at the
     /// initial motion and sets the cycle means.
     pub fn new(config: FlightConfig, section: SectionModel) -> Result<Self, String> {
-        if config.aero_model == AeroModel::Panel {
-            return Err("aeroModel = panel: panel not yet available in this build".into());
-        }
         let f = config.step_fraction;
         if !(f > 0.0 && f <= 0.25) {
             return Err(format!("step fraction must be in (0, 1/4], got {f}"));
@@ -332,8 +438,28 @@ impl FlightSim {
         params.count = config.strip.count;
         params.viscous = config.strip.viscous;
         params.density = v.air_density;
-        let theory = StripTheory::new(params)?;
-        let steps_per_cycle = (1.0 / f).ceil() as u64;
+        let theory = StripTheory::new(params.clone())?;
+        let predictor = StripTheory::new(StripParams {
+            viscous: false,
+            ..params
+        })?;
+        let panel = config.aero_model == AeroModel::Panel;
+        let mut steps_per_cycle = (1.0 / f).ceil() as u64;
+        let mut panel_substeps = 1;
+        if panel {
+            let p = &config.panel;
+            if p.chordwise < 1 || p.spanwise < 1 || p.steps_per_cycle < 4 {
+                return Err(format!(
+                    "panel method needs chordwise, spanwise >= 1 and stepsPerCycle >= 4, got \
+                     {} x {}, {}",
+                    p.chordwise, p.spanwise, p.steps_per_cycle
+                ));
+            }
+            // The RK4 grid subdivides the panel step (module docs: coupling).
+            let sp = p.steps_per_cycle as u64;
+            panel_substeps = steps_per_cycle.div_ceil(sp);
+            steps_per_cycle = panel_substeps * sp;
+        }
         let h0 = 1.0 / v.wing.frequency / steps_per_cycle as f64;
         let body = if config.wind_tunnel {
             RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.alpha)
@@ -344,11 +470,16 @@ impl FlightSim {
         };
         let kin = v.kinematics(config.controls[0]);
         let motion = motion_of(&body);
-        let lag = theory.initial_states(0.0, &kin, &motion);
+        let lag = if panel {
+            vec![]
+        } else {
+            theory.initial_states(0.0, &kin, &motion)
+        };
         let mut sim = Self {
             state: FlightState {
                 body,
                 lag,
+                panel: None,
                 step: 0,
                 offset: 0.0,
                 controls: config.controls,
@@ -356,12 +487,77 @@ impl FlightSim {
             },
             config,
             theory,
+            predictor,
             steps_per_cycle,
+            panel_substeps,
             h0,
             unit_acceleration_added_mass: false,
         };
-        sim.warm_up();
+        if panel {
+            sim.panel_warm_up();
+        } else {
+            sim.warm_up();
+        }
         Ok(sim)
+    }
+
+    /// Panel method: grows the wake over `panel.warm_cycles` cycles before t = 0 with the body
+    /// held at its initial motion (the solver starts at t = −warm_cycles·T, so the flapping
+    /// phase is that of t = 0 at the end), takes the panel step at t = 0 and sets the cycle
+    /// means: CL_mean, CD_mean, Cm_mean from the last warm-up cycle (the sample mean over
+    /// the panel steps of a cycle), or the values at t = 0 without warm-up.
+    fn panel_warm_up(&mut self) {
+        let v = &self.config.vehicle;
+        let settings = self.config.panel;
+        let kin = v.kinematics(self.state.controls[0]);
+        let period = 1.0 / v.wing.frequency;
+        let warm = settings.warm_cycles;
+        let mut solver = PanelSolver::new(settings.panel_config(v), kin, -(warm as f64) * period);
+        let motion = motion_of(&self.state.body);
+        let mut sum = [0.0; 3];
+        let n = settings.steps_per_cycle;
+        for k in 0..warm * n {
+            let l = solver.step(&motion);
+            if k >= (warm - 1) * n {
+                let c = solver.coefficients(&l.total(), &motion);
+                sum = [sum[0] + c.cl, sum[1] + c.cd, sum[2] + c.cm];
+            }
+        }
+        let loads = solver.step(&motion);
+        self.state.panel = Some(PanelState {
+            solver,
+            steps: 1,
+            loads,
+            motion: motion6(&motion),
+            seen_acceleration: [0.0; 6],
+        });
+        self.refresh_grid_value();
+        self.state.means.last = if warm > 0 {
+            sum.map(|s| s / n as f64)
+        } else {
+            self.state.means.grid
+        };
+    }
+
+    /// Panel method: takes the panel step due at the current time, if any — at every
+    /// `panel_substeps`-th grid point, with the body's motion there (explicit coupling,
+    /// module docs) and the current controls.
+    fn panel_catch_up(&mut self) {
+        let (m, dt_body) = (self.panel_substeps, self.h0 * self.panel_substeps as f64);
+        let due = self.state.step / m + 1;
+        let motion = motion_of(&self.state.body);
+        let kin = self.config.vehicle.kinematics(self.state.controls[0]);
+        if let Some(p) = &mut self.state.panel {
+            while p.steps < due {
+                debug_assert!(self.state.offset == 0.0 && self.state.step % m == 0);
+                let now = motion6(&motion);
+                p.seen_acceleration = std::array::from_fn(|i| (now[i] - p.motion[i]) / dt_body);
+                p.motion = now;
+                *p.solver.kinematics_mut() = kin;
+                p.loads = p.solver.step(&motion);
+                p.steps += 1;
+            }
+        }
     }
 
     /// Relaxes the lag states and the cycle means: `warm_cycles` times, one flapping cycle
@@ -401,9 +597,13 @@ impl FlightSim {
         lag: Vec<f64>,
         last_means: [f64; 3],
     ) -> Result<(), String> {
+        if self.config.aero_model == AeroModel::Panel {
+            return Err("restart_from is for the strip theory's periodic shooting".into());
+        }
         self.set_state(FlightState {
             body,
             lag,
+            panel: None,
             step: 0,
             offset: 0.0,
             controls,
@@ -438,12 +638,21 @@ impl FlightSim {
     }
     /// Restores a state from [`Self::state`] of a plant with the same configuration.
     pub fn set_state(&mut self, s: FlightState) -> Result<(), String> {
-        if s.lag.len() != self.theory.n_states() {
+        let panel = self.config.aero_model == AeroModel::Panel;
+        let n_lag = if panel { 0 } else { self.theory.n_states() };
+        if s.lag.len() != n_lag {
             return Err(format!(
-                "state has {} lag states, the configuration {}",
+                "state has {} lag states, the configuration {n_lag}",
                 s.lag.len(),
-                self.theory.n_states()
             ));
+        }
+        if s.panel.is_some() != panel {
+            return Err("state and configuration differ in the aerodynamic model".into());
+        }
+        if let Some(p) = &s.panel {
+            if *p.solver.config() != self.config.panel.panel_config(&self.config.vehicle) {
+                return Err("state's panel lattice differs from the configuration's".into());
+            }
         }
         self.state = s;
         Ok(())
@@ -465,6 +674,22 @@ impl FlightSim {
     /// The strip theory.
     pub fn theory(&self) -> &StripTheory {
         &self.theory
+    }
+
+    /// The panel solver (lattice and wake at the last panel step, body axes), with
+    /// `aeroModel = panel`.
+    pub fn panel_solver(&self) -> Option<&PanelSolver> {
+        self.state.panel.as_ref().map(|p| &p.solver)
+    }
+
+    /// Writes lattice and wake of the last panel step (at the latest panel-step time not
+    /// after [`Self::time`]) as VTK PolyData (`.vtp`, [`crate::aero::panel::vtk`]), body
+    /// axes, ring strengths Γ as cell data. Fails without the panel method.
+    pub fn write_wake_vtp(&self, path: &std::path::Path) -> std::io::Result<()> {
+        match self.panel_solver() {
+            Some(s) => crate::aero::panel::vtk::write_vtp(s, path),
+            None => Err(std::io::Error::other("aeroModel is not panel: no wake")),
+        }
     }
 
     /// Advances by `h` > 0 (s), internal RK4 steps on the grid of the module docs. On a
@@ -510,7 +735,11 @@ impl FlightSim {
         let time = self.time();
         let finite = s.body.to_vector().iter().all(|x| x.is_finite())
             && s.lag.iter().all(|x| x.is_finite())
-            && s.means.grid.iter().all(|x| x.is_finite());
+            && s.means.grid.iter().all(|x| x.is_finite())
+            && s.panel.as_ref().is_none_or(|p| {
+                let l = p.loads.total();
+                l.force.iter().chain(l.moment.iter()).all(|x| x.is_finite())
+            });
         if !finite {
             return Err(FlightError::NonFinite { time });
         }
@@ -531,7 +760,7 @@ impl FlightSim {
     /// point; updates the grid position and the cycle means.
     fn grid_step(&mut self, dt: f64) {
         let t = self.time();
-        let n = self.theory.n_states();
+        let n = self.state.lag.len();
         let pack = |b: &RigidBodyState<f64>, l: &[f64]| {
             let mut y = b.to_vector().as_slice().to_vec();
             y.extend_from_slice(l);
@@ -571,6 +800,7 @@ impl FlightSim {
         // Trapezoid of the wing coefficients over the grid intervals (values at grid points
         // only, so the means do not depend on the communication steps); close the cycle at its
         // boundary.
+        self.panel_catch_up();
         if self.state.offset == 0.0 {
             let before = self.state.means.grid;
             self.refresh_grid_value();
@@ -610,6 +840,65 @@ impl FlightSim {
         )
     }
 
+    /// The panel method's wing loads for the rigid-body solve (module docs: coupling), with
+    /// the strip theory's added-mass matrix A as the estimate of the panel's own apparent mass:
+    /// the held loads contain the apparent mass of the acceleration the panel step saw (its
+    /// dΓ/dt term); that is added back, so that only the current acceleration's enters through
+    /// `(M + A) a = F`. The strip theory's quasi-steady loads also predict how the body's
+    /// motion since the panel step changes the loads (roll damping is faster than a coarse
+    /// panel step): `L_held + L_qs(t, m(t)) − L_qs(t, m_k)`. The predictor is the *inviscid*
+    /// strip theory: no stall switching, so the right-hand side stays smooth within the panel
+    /// step and RK4 keeps its order. Returns (A, the power's gradient, the loads at a = 0).
+    fn panel_loads(
+        &self,
+        t: f64,
+        kin: &WingKinematics<f64>,
+        motion: &BodyMotion,
+        ps: &PanelState,
+        wings_held: Loads,
+    ) -> (Matrix6<f64>, nalgebra::Vector6<f64>, Loads) {
+        if !self.config.panel.apparent_mass_correction {
+            return (Matrix6::zeros(), nalgebra::Vector6::zeros(), wings_held);
+        }
+        let th = &self.predictor;
+        let sum = |l: [Loads; 2]| l[0] + l[1];
+        // A does not depend on the lag states: evaluate at the quasi-steady ones.
+        let strip_lag = th.initial_states(t, kin, motion);
+        let mut scratch = vec![0.0; th.n_states()];
+        let (
+            l,
+            AddedMass {
+                matrix: added,
+                power: dpower,
+            },
+        ) = th.evaluate_with_added_mass(t, kin, motion, &strip_lag, &mut scratch);
+        let base = sum(l);
+        let seen = nalgebra::Vector6::from_column_slice(&ps.seen_acceleration);
+        let back = added * seen;
+        let m = &ps.motion;
+        let then = BodyMotion {
+            velocity: Vector3::new(m[0], m[1], m[2]),
+            rates: Vector3::new(m[3], m[4], m[5]),
+        };
+        let drift = if motion6(motion) == *m {
+            Loads::default()
+        } else {
+            let lag_then = th.initial_states(t, kin, &then);
+            let l = sum(th.evaluate(t, kin, &then, &lag_then, &mut scratch));
+            Loads {
+                force: base.force - l.force,
+                moment: base.moment - l.moment,
+                power: base.power - l.power,
+            }
+        };
+        let loads = Loads {
+            force: wings_held.force + drift.force + Vector3::new(back[0], back[1], back[2]),
+            moment: wings_held.moment + drift.moment + Vector3::new(back[3], back[4], back[5]),
+            power: wings_held.power + drift.power - dpower.dot(&seen),
+        };
+        (added, dpower, loads)
+    }
+
     /// Right-hand side at time `t` for the body state `body`, lag states `lag`, controls; in
     /// the wind tunnel the body derivative is zero and the accelerations too.
     fn evaluate(
@@ -626,38 +915,53 @@ impl FlightSim {
         let n = self.theory.n_states();
         let mut dlag = vec![0.0; n];
         let sum = |l: [Loads; 2]| l[0] + l[1];
-        let (wings0, added) = if held {
-            (
+        let panel = self
+            .state
+            .panel
+            .as_ref()
+            .filter(|_| self.config.aero_model == AeroModel::Panel);
+        // Strip theory: the loads at zero body acceleration and the added-mass matrix, in one
+        // pass (or by the unit-acceleration reference construction). Panel method: the loads
+        // held over the panel step, no lag states.
+        let (wings_held, strip_added) = match panel {
+            Some(ps) => {
+                dlag.clear();
+                (ps.loads.total(), None)
+            }
+            None if held => (
                 sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag)),
                 None,
-            )
-        } else if self.unit_acceleration_added_mass {
-            let w = sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag));
-            let a = self
-                .theory
-                .added_mass_by_unit_accelerations(t, &kin, &motion, lag, &w);
-            (w, Some(a))
-        } else {
-            let (l, a) = self
-                .theory
-                .evaluate_with_added_mass(t, &kin, &motion, lag, &mut dlag);
-            (sum(l), Some(a))
+            ),
+            None if self.unit_acceleration_added_mass => {
+                let w = sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag));
+                let a = self
+                    .theory
+                    .added_mass_by_unit_accelerations(t, &kin, &motion, lag, &w);
+                (w, Some(a))
+            }
+            None => {
+                let (l, a) = self
+                    .theory
+                    .evaluate_with_added_mass(t, &kin, &motion, lag, &mut dlag);
+                (sum(l), Some(a))
+            }
         };
         let airframe = p.airframe_loads(body, controls[1], self.state.means.last[0]);
-        let Some(AddedMass {
-            matrix: added,
-            power: dpower,
-        }) = added
-        else {
+        if held {
             return Evaluation {
                 body: RigidBodyState::from_vector(&crate::dynamics::StateVector::zeros()),
                 lag: dlag,
-                wings: wings0,
+                wings: wings_held,
                 airframe,
                 acceleration: [0.0; 6],
                 inertial_power: 0.0,
                 cg: Vector3::zeros(),
             };
+        }
+        let (added, dpower, wings0) = match (panel, strip_added) {
+            (None, Some(AddedMass { matrix, power })) => (matrix, power, wings_held),
+            (None, None) => unreachable!("the strip theory always gives its added mass"),
+            (Some(ps), _) => self.panel_loads(t, &kin, &motion, ps, wings_held),
         };
         let poses = kin.poses(t);
         let parts = p.mass_model().parts(&poses);
@@ -746,8 +1050,11 @@ impl FlightSim {
     pub fn cycle_average(&self, body: &RigidBodyState<f64>, controls: [f64; 2]) -> CycleAverage {
         let mut sim = self.clone();
         sim.config.wind_tunnel = true;
+        // The cycle-averaged model is the strip theory's (the trim's), whatever drives the plant.
+        sim.config.aero_model = AeroModel::Strip;
         let kin = sim.config.vehicle.kinematics(controls[0]);
         sim.state = FlightState {
+            panel: None,
             body: *body,
             lag: sim.theory.initial_states(0.0, &kin, &motion_of(body)),
             step: 0,
@@ -786,6 +1093,12 @@ impl FlightSim {
     pub fn cm_mean(&self) -> f64 {
         self.state.means.last[2]
     }
+}
+
+/// (v, ω) of a motion as one array (m/s, rad/s).
+fn motion6(m: &BodyMotion) -> [f64; 6] {
+    let (v, w) = (m.velocity, m.rates);
+    [v.x, v.y, v.z, w.x, w.y, w.z]
 }
 
 /// The body's motion relative to still air.

@@ -10,9 +10,11 @@ use super::vehicle::{
     model_variables, vehicle_param_list, Vehicle, WingSection, TRIM_FEATHER_AMPLITUDE,
     TRIM_TAIL_DEFLECTION, WING_SECTION,
 };
+use crate::aero::panel::Camber;
 use crate::aero::polar::{PolarTable, SectionModel};
 use crate::flight::{
-    AeroModel as FlightAero, FlightConfig, FlightSim, FlightState, InitialCondition, StripSettings,
+    AeroModel as FlightAero, FlightConfig, FlightSim, FlightState, InitialCondition, PanelSettings,
+    StripSettings,
 };
 use crate::fmi::{
     DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
@@ -178,6 +180,10 @@ impl<'de> Deserialize<'de> for Plant {
                 let mut sim = FlightSim::new(
                     FlightConfig {
                         warm_cycles: 0,
+                        panel: PanelSettings {
+                            warm_cycles: 0,
+                            ..config.panel
+                        },
                         ..config
                     },
                     section,
@@ -237,6 +243,18 @@ fn config_of(values: &Values) -> (FlightConfig, WingSection) {
         },
         controls: [values.real(FeatherAmplitude), values.real(TailDeflection)],
         step_fraction: values.real(IntegratorMaxStepFraction),
+        panel: PanelSettings {
+            chordwise: values.integer(PanelChordwise) as usize,
+            spanwise: values.integer(PanelSpanwise) as usize,
+            steps_per_cycle: values.integer(PanelStepsPerCycle) as usize,
+            wake_cycles: values.integer(PanelWakeCycles) as usize,
+            free_wake: values.boolean(PanelFreeWake),
+            camber: match vehicle.section {
+                super::vehicle::WingSection::ClarkY => Camber::ClarkY,
+                super::vehicle::WingSection::FlatPlate => Camber::Flat,
+            },
+            ..PanelSettings::default()
+        },
         ..FlightConfig::trimmed_default()
     };
     (config, vehicle.section)
