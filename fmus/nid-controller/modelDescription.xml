@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{8f790a80-7d44-095e-62f2-d4360e831e81}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{48eabeb0-6033-b73b-589d-3eddcf3f10fb}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -36,6 +36,9 @@
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
     </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
     </Unit>
@@ -60,6 +63,13 @@
       <Enumeration>
         <Item name="clarkY" value="1" description="Clark Y, cambered, 12 % thick by default (the paper&apos;s section)"/>
         <Item name="flatPlate" value="2" description="Flat plate: no camber, thin-airfoil polar"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="FilterKind" description="Measurement filter against the flapping ripple">
+      <Enumeration>
+        <Item name="none" value="1" description="Measurements used as they are"/>
+        <Item name="firstOrder" value="2" description="First-order low pass with time constant filter.timeConstant"/>
+        <Item name="cycleAverage" value="3" description="Moving average over one flapping period 1/flap.frequency (removes every harmonic)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -111,147 +121,215 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="theta_ref" valueReference="9" description="Pitch command of the outer altitude loop" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="theta_ref" valueReference="9" description="Pitch command of the outer altitude loop and the speed protection" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="nid.P0_V" valueReference="10" description="Airspeed error dynamics e&apos; + P0_V e = 0 (relative degree 1)" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" min="0" max="1000" start="2"/>
+    <ScalarVariable name="warning" valueReference="10" description="true: the decoupling matrix D(x) was near-singular (damped inverse) or not finite (control held); logged in logStatusWarning" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="nid.P0_theta" valueReference="11" description="Pitch error dynamics e&apos;&apos; + P1_theta e&apos; + P0_theta e = 0: stiffness" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s2" min="0" max="100000" start="16"/>
+    <ScalarVariable name="saturated.featherAmplitude" valueReference="11" description="true: featherAmplitude is at a limit" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="nid.P1_theta" valueReference="12" description="Pitch error dynamics e&apos;&apos; + P1_theta e&apos; + P0_theta e = 0: damping" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="1/s" min="0" max="1000" start="8"/>
+    <ScalarVariable name="saturated.tailDeflection" valueReference="12" description="true: tailDeflection is at a limit" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="outer.Kp" valueReference="13" description="Altitude loop: pitch command per metre of altitude error" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad/m" min="0" max="10" start="0.05"/>
+    <ScalarVariable name="saturated.theta_ref" valueReference="13" description="true: the altitude loop&apos;s pitch command is at outer.thetaMin or outer.thetaMax" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="outer.Ki" valueReference="14" description="Altitude loop: integral gain" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad/(m.s)" min="0" max="10" start="0.005"/>
+    <ScalarVariable name="nid.P0_V" valueReference="14" description="Airspeed error dynamics e&apos; + P0_V e = 0 (relative degree 1); 1/P0_V is the time constant" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.001" max="1000" start="1"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="outer.thetaMax" valueReference="15" description="Limit of the pitch command of the altitude loop" causality="parameter" variability="tunable" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.3490658503988659"/>
+    <ScalarVariable name="nid.P0_theta" valueReference="15" description="Pitch error dynamics e&apos;&apos; + P1_theta e&apos; + P0_theta e = 0: stiffness (natural frequency squared)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.001" max="100000" start="36"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="limit.featherAmplitudeMin" valueReference="16" description="Lower limit of the commanded feathering amplitude" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0"/>
+    <ScalarVariable name="nid.P1_theta" valueReference="16" description="Pitch error dynamics e&apos;&apos; + P1_theta e&apos; + P0_theta e = 0: damping (2 zeta omega)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" max="1000" start="9.6"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="limit.featherAmplitudeMax" valueReference="17" description="Upper limit of the commanded feathering amplitude" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0.4363323129985824"/>
+    <ScalarVariable name="nid.airspeedIntegralGain" valueReference="17" description="Integral gain on the airspeed error (beyond Eq. 8, against model mismatch); 0 turns it off" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0" max="1000" start="0.2"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="limit.tailDeflectionMax" valueReference="18" description="Limit of the commanded elevator deflection, +-" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="0.5235987755982988" start="0.2617993877991494"/>
+    <ScalarVariable name="nid.pitchIntegralTime" valueReference="18" description="Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by (1/T_I) times the error integral; stable above 1/P1_theta; 0 turns it off" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="100000" start="1.8"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="wing.span" valueReference="19" description="Length of one wing, root to tip" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.01" max="2" start="0.2"/>
+    <ScalarVariable name="nid.minInverseCondition" valueReference="19" description="Smallest accepted inverse condition number of the row-scaled D(x); below it a damped inverse is used and a warning logged" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.001"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="wing.chord" valueReference="20" description="Wing chord (also the reference length of Cm)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.005" max="1" start="0.08"/>
+    <ScalarVariable name="trim.V" valueReference="20" description="Airspeed of the model trim that gives the pitch feed-forward and where the relative degrees are checked; 0: V_ref at initialization" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="100" start="0"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="wing.thickness" valueReference="21" description="Relative thickness of the wing section" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="0.3" start="0.12"/>
+    <ScalarVariable name="outer.Kp" valueReference="21" description="Altitude loop: pitch command per metre of altitude error" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/m" min="0" max="10" start="0.05"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="wing.mass" valueReference="22" description="Mass of one wing" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" max="1" start="0.00025"/>
+    <ScalarVariable name="outer.Ki" valueReference="22" description="Altitude loop: integral gain" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/(m.s)" min="0" max="10" start="0.005"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="wing.rootOffset" valueReference="23" description="Distance from the plane of symmetry to each wing root; the flapping hinge is the body-x line through the root leading edge" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="0.5" start="0.001"/>
+    <ScalarVariable name="outer.Td" valueReference="23" description="Altitude loop: derivative time; the climb rate enters the pitch command with the gain outer.Kp times outer.Td" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="10" start="0"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="wing.section" valueReference="24" description="Wing section: sets the mean surface and the section polar" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="WingSection" start="1"/>
+    <ScalarVariable name="outer.thetaMin" valueReference="24" description="Lower limit of the pitch command" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="-0.20943951023931956"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="flap.frequency" valueReference="25" description="Flapping frequency f = omega/(2 pi)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0.1" max="100" start="5"/>
+    <ScalarVariable name="outer.thetaMax" valueReference="25" description="Upper limit of the pitch command" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.20943951023931956"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="flap.amplitude" valueReference="26" description="Flapping amplitude delta0: the wing flaps through +-delta0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.3490658503988659"/>
+    <ScalarVariable name="outer.antiWindup" valueReference="26" description="Stop the altitude integrator while the pitch command or the controls are limited" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="feather.mean" valueReference="27" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-0.7853981633974483" max="0.7853981633974483" start="0.17453292519943295"/>
+    <ScalarVariable name="speedProtection.speedPerRad" valueReference="27" description="Speed protection: airspeed error beyond the margin that biases the pitch command by 1 rad (trades climb for airspeed); 0 turns it off" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="10" start="5"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="feather.phase" valueReference="28" description="Phase lambda of feathering ahead of flapping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="1.5707963267948966"/>
+    <ScalarVariable name="speedProtection.margin" valueReference="28" description="Dead zone of the speed protection" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="100" start="0.3"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="feather.axis" valueReference="29" description="Chordwise position of the feathering (pitch) axis, fraction of chord behind the leading edge" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="0.25"/>
+    <ScalarVariable name="limit.featherAmplitudeMin" valueReference="29" description="Lower limit of the commanded feathering amplitude" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="air.density" valueReference="30" description="Air density rho (0 for vacuum)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" min="0" max="10" start="1.225"/>
+    <ScalarVariable name="limit.featherAmplitudeMax" valueReference="30" description="Upper limit of the commanded feathering amplitude" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="0.7853981633974483" start="0.4363323129985824"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="gravity" valueReference="31" description="Gravitational acceleration g (0 switches gravity off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0" max="100" start="9.80665"/>
+    <ScalarVariable name="limit.tailDeflectionMin" valueReference="31" description="Lower limit of the commanded elevator deflection" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="-0.2617993877991494"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="body.mass" valueReference="32" description="Mass of the body without the wings (provisional sizing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0001" max="10" start="0.02"/>
+    <ScalarVariable name="limit.tailDeflectionMax" valueReference="32" description="Upper limit of the commanded elevator deflection" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.5235987755982988" max="0.5235987755982988" start="0.2617993877991494"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="body.Ixx" valueReference="33" description="Body moment of inertia about body x through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00001"/>
+    <ScalarVariable name="filter.kind" valueReference="33" description="Measurement filter against the flapping ripple" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="FilterKind" start="3"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="body.Iyy" valueReference="34" description="Body moment of inertia about body y through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+    <ScalarVariable name="filter.timeConstant" valueReference="34" description="Time constant of the firstOrder filter" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0001" max="10" start="0.05"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="body.Izz" valueReference="35" description="Body moment of inertia about body z through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+    <ScalarVariable name="filter.predictDelay" valueReference="35" description="Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="body.Ixz" valueReference="36" description="Body product of inertia Ixz through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="-10" max="10" start="0"/>
+    <ScalarVariable name="wing.span" valueReference="36" description="Length of one wing, root to tip" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="2" start="0.2"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="body.xcg" valueReference="37" description="Body CG position along body x from O (positive forward)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="-0.015"/>
+    <ScalarVariable name="wing.chord" valueReference="37" description="Wing chord (also the reference length of Cm)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.005" max="1" start="0.08"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="body.zcg" valueReference="38" description="Body CG position along body z from O (positive down)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="0.01"/>
+    <ScalarVariable name="wing.thickness" valueReference="38" description="Relative thickness of the wing section" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="0.3" start="0.12"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="body.dragArea" valueReference="39" description="Body (fuselage) drag area CD*S" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" max="1" start="0.0003"/>
+    <ScalarVariable name="wing.mass" valueReference="39" description="Mass of one wing" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="1" start="0.00025"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="tail.area" valueReference="40" description="Horizontal tail area" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" max="1" start="0.006"/>
+    <ScalarVariable name="wing.rootOffset" valueReference="40" description="Distance from the plane of symmetry to each wing root; the flapping hinge is the body-x line through the root leading edge" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="0.5" start="0.001"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="tail.arm" valueReference="41" description="Distance from O aft to the tail&apos;s aerodynamic centre" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.18"/>
+    <ScalarVariable name="wing.section" valueReference="41" description="Wing section: sets the mean surface and the section polar" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="WingSection" start="1"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="tail.liftSlope" valueReference="42" description="Lift-curve slope of the horizontal tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    <ScalarVariable name="flap.frequency" valueReference="42" description="Flapping frequency f = omega/(2 pi)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.1" max="100" start="5"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="tail.incidence" valueReference="43" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0"/>
+    <ScalarVariable name="flap.amplitude" valueReference="43" description="Flapping amplitude delta0: the wing flaps through +-delta0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.3490658503988659"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="tail.downwashGradient" valueReference="44" description="Downwash gradient d(epsilon)/d(alpha) of the wings at the tail" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="feather.mean" valueReference="44" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.7853981633974483" max="0.7853981633974483" start="0.17453292519943295"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="feather.phase" valueReference="45" description="Phase lambda of feathering ahead of flapping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="feather.axis" valueReference="46" description="Chordwise position of the feathering (pitch) axis, fraction of chord behind the leading edge" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="air.density" valueReference="47" description="Air density rho (0 for vacuum)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="0" max="10" start="1.225"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="gravity" valueReference="48" description="Gravitational acceleration g (0 switches gravity off)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" max="100" start="9.80665"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="body.mass" valueReference="49" description="Mass of the body without the wings (provisional sizing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0001" max="10" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="body.Ixx" valueReference="50" description="Body moment of inertia about body x through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.00001"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="body.Iyy" valueReference="51" description="Body moment of inertia about body y through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="body.Izz" valueReference="52" description="Body moment of inertia about body z through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="body.Ixz" valueReference="53" description="Body product of inertia Ixz through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="-10" max="10" start="0"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="body.xcg" valueReference="54" description="Body CG position along body x from O (positive forward)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.015"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="body.zcg" valueReference="55" description="Body CG position along body z from O (positive down)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="body.dragArea" valueReference="56" description="Body (fuselage) drag area CD*S" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.0003"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="tail.area" valueReference="57" description="Horizontal tail area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.006"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="tail.arm" valueReference="58" description="Distance from O aft to the tail&apos;s aerodynamic centre" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="2" start="0.18"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="tail.liftSlope" valueReference="59" description="Lift-curve slope of the horizontal tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="tail.incidence" valueReference="60" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="tail.downwashGradient" valueReference="61" description="Downwash gradient d(epsilon)/d(alpha) of the wings at the tail" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" max="1" start="0.3"/>
     </ScalarVariable>
   </ModelVariables>
@@ -259,12 +337,20 @@
     <Outputs>
       <Unknown index="8" dependencies="1 2 3 4 5 6 7"/>
       <Unknown index="9" dependencies="1 2 3 4 5 6 7"/>
-      <Unknown index="10" dependencies="5 7"/>
+      <Unknown index="10" dependencies="1 2 3 5 6 7"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7"/>
+      <Unknown index="14" dependencies="1 2 3 5 6 7"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,17 +1,31 @@
 //! The `NidController` FMU: nonlinear inverse dynamics control of airspeed and pitch attitude
 //! (paper Section 7), with an outer loop from altitude error to commanded pitch.
 //!
-//! The variable table below is the complete interface. The NID law itself is not wired yet:
-//! the outputs are the provisional trim controls, clamped to the control limits.
-//! `// physics wired by the lead after the NID branch lands`
+//! The variable table below is the complete interface; the law is
+//! [`LongitudinalAutopilot`] (`docs/nid-controller.md`), built at the end of initialization
+//! around the internal model [`controller_model`] of the controller's own vehicle parameters.
+//!
+//! Timing: the controller is sampled at the communication points. At a point t the outputs are
+//! the control for the inputs (measurements and commands) set at t — direct feedthrough, so a
+//! master must read them after setting the inputs — and `fmi2DoStep(t, h)` commits that sample
+//! (filter, integrators, control history) as the one that holds over [t, t + h]. The outputs
+//! are computed on a copy of the committed state, so reading them any number of times, with
+//! any inputs, changes nothing until the step.
 
 use super::vehicle::{
     model_variables, vehicle_param_list, Vehicle, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION,
     WING_SECTION,
 };
+use crate::control::altitude_hold::AltitudeHoldParams;
+use crate::control::autopilot::{
+    AutopilotOutput, AutopilotParams, AutopilotState, LongitudinalAutopilot, Measurement, Reference,
+};
+use crate::control::longitudinal::LongitudinalModel;
+use crate::control::nid::{ControlLimits, Inversion, SingularityGuard};
+use crate::control::ripple_filter::RippleFilterKind;
 use crate::fmi::{
-    DefaultExperiment, FmuModel, InstantiateContext, Logger, Phase, StepResult, Values, Variable,
-    VariableTable,
+    DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
+    Value, Values, Variable, VariableTable,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
@@ -22,67 +36,363 @@ fn r(name: &'static str, description: &'static str) -> Variable {
     Variable::real(name, description)
 }
 
+/// `filter.kind` items, values 1 to 3.
+pub const FILTER_KIND: EnumerationType = EnumerationType {
+    name: "FilterKind",
+    description: "Measurement filter against the flapping ripple",
+    items: &[
+        ("none", "Measurements used as they are"),
+        (
+            "firstOrder",
+            "First-order low pass with time constant filter.timeConstant",
+        ),
+        (
+            "cycleAverage",
+            "Moving average over one flapping period 1/flap.frequency (removes every harmonic)",
+        ),
+    ],
+};
+
+/// The start value of a plant parameter: the controller's measurement inputs start at the
+/// plant's initial state and its commands at the plant's initial speed and altitude, so the
+/// two FMUs with their defaults begin consistent.
+fn plant_start(name: &str) -> f64 {
+    match crate::models::Plant::table()
+        .by_name(name)
+        .and_then(|v| v.start.clone())
+    {
+        Some(Value::Real(x)) => x,
+        other => panic!("plant parameter {name}: {other:?}"),
+    }
+}
+
+use ControllerVar as C;
+
 /// The NID law computes both controls from the whole measured state and both commands at the
 /// same instant (u = D(x)⁻¹ (ν − L_F h), Eq. 6), so every output depends on every input.
-const ALL_INPUTS: &[ControllerVar] = &[
-    ControllerVar::V,
-    ControllerVar::Alpha,
-    ControllerVar::Theta,
-    ControllerVar::Q,
-    ControllerVar::Altitude,
-    ControllerVar::VRef,
-    ControllerVar::AltitudeRef,
+const INPUTS: [ControllerVar; 7] = [
+    C::V,
+    C::Alpha,
+    C::Theta,
+    C::Q,
+    C::Altitude,
+    C::VRef,
+    C::AltitudeRef,
+];
+const ALL_INPUTS: &[ControllerVar] = &INPUTS;
+/// The pitch command: altitude loop on the filtered altitude and climb rate V sin(θ − α), plus
+/// the speed protection on V − V_ref; the pitch rate does not enter.
+const PITCH_COMMAND_INPUTS: &[ControllerVar] = &[
+    C::V,
+    C::Alpha,
+    C::Theta,
+    C::Altitude,
+    C::VRef,
+    C::AltitudeRef,
 ];
 
 vehicle_param_list!(model_variables! {
     /// The controller's variables; value reference = position.
     pub enum ControllerVar {
         // Inputs: measurements (start values: the plant's initial state) and commands.
-        V => r("V", "Measured airspeed (plant output V)").input(8.0).unit("m/s").range(0.0, 100.0),
-        Alpha => r("alpha", "Measured angle of attack (plant output alpha)").input(0.05).angle().range(-180.0 * DEG, 180.0 * DEG),
-        Theta => r("theta", "Measured pitch angle (plant output theta)").input(0.05).angle().range(-180.0 * DEG, 180.0 * DEG),
+        V => r("V", "Measured airspeed (plant output V)").input(plant_start("V0")).unit("m/s").range(0.0, 100.0),
+        Alpha => r("alpha", "Measured angle of attack (plant output alpha)").input(plant_start("alpha0")).angle().range(-180.0 * DEG, 180.0 * DEG),
+        Theta => r("theta", "Measured pitch angle (plant output theta)").input(plant_start("theta0")).angle().range(-180.0 * DEG, 180.0 * DEG),
         Q => r("q", "Measured pitch rate (plant output q)").input(0.0).rate(),
-        Altitude => r("altitude", "Measured altitude (plant output altitude)").input(10.0).unit("m"),
-        VRef => r("V_ref", "Commanded airspeed").input(8.0).unit("m/s").range(0.0, 100.0),
-        AltitudeRef => r("altitude_ref", "Commanded altitude").input(10.0).unit("m"),
+        Altitude => r("altitude", "Measured altitude (plant output altitude)").input(plant_start("altitude0")).unit("m"),
+        VRef => r("V_ref", "Commanded airspeed").input(plant_start("V0")).unit("m/s").range(0.0, 100.0),
+        AltitudeRef => r("altitude_ref", "Commanded altitude").input(plant_start("altitude0")).unit("m"),
 
-        // Outputs: the control vector.
+        // Outputs: the control vector, and what the law did.
         FeatherAmplitude => r("featherAmplitude", "gamma0, commanded feathering amplitude (to the plant input of the same name)").output(ALL_INPUTS).angle(),
         TailDeflection => r("tailDeflection", "delta_H, commanded elevator deflection, positive trailing edge down (to the plant input of the same name)").output(ALL_INPUTS).angle(),
-        ThetaRef => r("theta_ref", "Pitch command of the outer altitude loop").output(&[ControllerVar::Altitude, ControllerVar::AltitudeRef]).angle(),
+        ThetaRef => r("theta_ref", "Pitch command of the outer altitude loop and the speed protection").output(PITCH_COMMAND_INPUTS).angle(),
+        Warning => Variable::boolean("warning", "true: the decoupling matrix D(x) was near-singular (damped inverse) or not finite (control held); logged in logStatusWarning").output(ALL_INPUTS),
+        SaturatedFeather => Variable::boolean("saturated.featherAmplitude", "true: featherAmplitude is at a limit").output(ALL_INPUTS),
+        SaturatedTail => Variable::boolean("saturated.tailDeflection", "true: tailDeflection is at a limit").output(ALL_INPUTS),
+        PitchLimited => Variable::boolean("saturated.theta_ref", "true: the altitude loop's pitch command is at outer.thetaMin or outer.thetaMax").output(PITCH_COMMAND_INPUTS),
 
-        // Gains of the linear error dynamics (diagonal P_j of Eq. 8) and of the outer loop.
-        P0V => r("nid.P0_V", "Airspeed error dynamics e' + P0_V e = 0 (relative degree 1)").parameter(2.0).unit("1/s").range(0.0, 1.0e3).tunable(),
-        P0Theta => r("nid.P0_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: stiffness").parameter(16.0).unit("1/s2").range(0.0, 1.0e5).tunable(),
-        P1Theta => r("nid.P1_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: damping").parameter(8.0).unit("1/s").range(0.0, 1.0e3).tunable(),
-        OuterKp => r("outer.Kp", "Altitude loop: pitch command per metre of altitude error").parameter(0.05).unit("rad/m").range(0.0, 10.0).tunable(),
-        OuterKi => r("outer.Ki", "Altitude loop: integral gain").parameter(0.005).unit("rad/(m.s)").range(0.0, 10.0).tunable(),
-        OuterThetaMax => r("outer.thetaMax", "Limit of the pitch command of the altitude loop").parameter(20.0 * DEG).angle().range(0.0, 90.0 * DEG).tunable(),
+        // Gains of the linear error dynamics, the diagonal P_j of Eq. 8, and integral action.
+        P0V => r("nid.P0_V", "Airspeed error dynamics e' + P0_V e = 0 (relative degree 1); 1/P0_V is the time constant").parameter(1.0).unit("1/s").range(1e-3, 1.0e3),
+        P0Theta => r("nid.P0_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: stiffness (natural frequency squared)").parameter(36.0).unit("1/s2").range(1e-3, 1.0e5),
+        P1Theta => r("nid.P1_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: damping (2 zeta omega)").parameter(9.6).unit("1/s").range(0.0, 1.0e3),
+        AirspeedIntegral => r("nid.airspeedIntegralGain", "Integral gain on the airspeed error (beyond Eq. 8, against model mismatch); 0 turns it off").parameter(0.2).unit("1/s2").range(0.0, 1.0e3),
+        PitchIntegral => r("nid.pitchIntegralTime", "Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by (1/T_I) times the error integral; stable above 1/P1_theta; 0 turns it off").parameter(1.8).unit("s").range(0.0, 1.0e4).range(0.0, 1.0e5),
+        MinInverseCondition => r("nid.minInverseCondition", "Smallest accepted inverse condition number of the row-scaled D(x); below it a damped inverse is used and a warning logged").parameter(1e-3).dimensionless().range(0.0, 1.0),
+        TrimV => r("trim.V", "Airspeed of the model trim that gives the pitch feed-forward and where the relative degrees are checked; 0: V_ref at initialization").parameter(0.0).unit("m/s").range(0.0, 100.0),
+
+        // Outer altitude loop and speed protection.
+        OuterKp => r("outer.Kp", "Altitude loop: pitch command per metre of altitude error").parameter(0.05).unit("rad/m").range(0.0, 10.0),
+        OuterKi => r("outer.Ki", "Altitude loop: integral gain").parameter(0.005).unit("rad/(m.s)").range(0.0, 10.0),
+        OuterTd => r("outer.Td", "Altitude loop: derivative time; the climb rate enters the pitch command with the gain outer.Kp times outer.Td").parameter(0.0).unit("s").range(0.0, 1.0e3).range(0.0, 10.0),
+        OuterThetaMin => r("outer.thetaMin", "Lower limit of the pitch command").parameter(-12.0 * DEG).angle().range(-90.0 * DEG, 90.0 * DEG),
+        OuterThetaMax => r("outer.thetaMax", "Upper limit of the pitch command").parameter(12.0 * DEG).angle().range(-90.0 * DEG, 90.0 * DEG),
+        OuterAntiWindup => Variable::boolean("outer.antiWindup", "Stop the altitude integrator while the pitch command or the controls are limited").parameter(true),
+        SpeedGain => r("speedProtection.speedPerRad", "Speed protection: airspeed error beyond the margin that biases the pitch command by 1 rad (trades climb for airspeed); 0 turns it off").parameter(5.0).unit("m/s").range(0.0, 1.0e3).range(0.0, 10.0),
+        SpeedMargin => r("speedProtection.margin", "Dead zone of the speed protection").parameter(0.3).unit("m/s").range(0.0, 100.0),
 
         // Control limits.
         FeatherAmplitudeMin => r("limit.featherAmplitudeMin", "Lower limit of the commanded feathering amplitude").parameter(0.0).angle().range(0.0, 45.0 * DEG),
         FeatherAmplitudeMax => r("limit.featherAmplitudeMax", "Upper limit of the commanded feathering amplitude").parameter(25.0 * DEG).angle().range(0.0, 45.0 * DEG),
-        TailDeflectionMax => r("limit.tailDeflectionMax", "Limit of the commanded elevator deflection, +-").parameter(15.0 * DEG).angle().range(0.0, 30.0 * DEG),
+        TailDeflectionMin => r("limit.tailDeflectionMin", "Lower limit of the commanded elevator deflection").parameter(-15.0 * DEG).angle().range(-30.0 * DEG, 30.0 * DEG),
+        TailDeflectionMax => r("limit.tailDeflectionMax", "Upper limit of the commanded elevator deflection").parameter(15.0 * DEG).angle().range(-30.0 * DEG, 30.0 * DEG),
+
+        // Measurement filter.
+        FilterKind => Variable::enumeration("filter.kind", "FilterKind", "Measurement filter against the flapping ripple").parameter(3),
+        FilterTimeConstant => r("filter.timeConstant", "Time constant of the firstOrder filter").parameter(0.05).unit("s").range(1e-4, 10.0),
+        FilterPredict => Variable::boolean("filter.predictDelay", "Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)").parameter(true),
 
         // ...followed by the shared vehicle parameters (wing.*, flap.*, feather.*, air.density,
         // gravity, body.*, tail.*), appended by `model_variables!`.
     }
 });
 
-/// The controller: its internal vehicle model and the outer loop's integrator.
+/// The controller's internal model of the vehicle from its own copy of the vehicle
+/// parameters: the one place to swap when the coefficient tables from cycle-averaged strip
+/// theory land.
+///
+/// For now: mass (body and both wings), pitch inertia, reference area and length, air density
+/// and gravity from `vehicle`; the aerodynamic coefficients are those of
+/// [`LongitudinalModel::placeholder`] (not from strip theory).
+pub fn controller_model(vehicle: &Vehicle) -> LongitudinalModel {
+    LongitudinalModel {
+        mass: vehicle.body_mass + 2.0 * vehicle.wing_mass,
+        iyy: vehicle.body_inertia[1],
+        s_ref: vehicle.reference_area(),
+        chord: vehicle.wing_chord,
+        rho: vehicle.air_density,
+        gravity: vehicle.gravity,
+        ..LongitudinalModel::placeholder()
+    }
+}
+
+/// Everything the autopilot is built from, read from the parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Design {
+    pub model: LongitudinalModel,
+    pub params: AutopilotParams,
+    /// Trim speed of the feed-forward and the relative-degree check (m/s).
+    pub trim_airspeed: f64,
+}
+
+impl Design {
+    /// From the current parameter values (and V_ref, when trim.V is 0).
+    pub fn from_values(values: &Values) -> Result<Self, String> {
+        use ControllerVar::*;
+        let vehicle = Vehicle::from_values(Controller::table(), values);
+        let (feather, tail) = (
+            [
+                values.real(FeatherAmplitudeMin),
+                values.real(FeatherAmplitudeMax),
+            ],
+            [
+                values.real(TailDeflectionMin),
+                values.real(TailDeflectionMax),
+            ],
+        );
+        for (lo, hi, what) in [
+            (feather[0], feather[1], "limit.featherAmplitude"),
+            (tail[0], tail[1], "limit.tailDeflection"),
+            (
+                values.real(OuterThetaMin),
+                values.real(OuterThetaMax),
+                "outer.theta",
+            ),
+        ] {
+            if lo > hi {
+                return Err(format!("{what}Min {lo} exceeds {what}Max {hi}"));
+            }
+        }
+        let omega = values.real(P0Theta).sqrt();
+        let mut params = AutopilotParams::defaults(vehicle.flap_frequency);
+        params.airspeed_time_constant = 1.0 / values.real(P0V);
+        params.airspeed_integral_gain = values.real(AirspeedIntegral);
+        params.pitch_frequency = omega;
+        params.pitch_damping = values.real(P1Theta) / (2.0 * omega);
+        // θ_d = θ_ref + (k_Iθ/ω²) ∫e_θ (autopilot), so 1/T_I = k_Iθ/ω².
+        params.pitch_integral_gain = match values.real(PitchIntegral) {
+            t_i if t_i > 0.0 => omega * omega / t_i,
+            _ => 0.0,
+        };
+        params.guard = SingularityGuard {
+            min_inverse_condition: values.real(MinInverseCondition),
+        };
+        params.altitude = AltitudeHoldParams {
+            kp: values.real(OuterKp),
+            ki: values.real(OuterKi),
+            kd: values.real(OuterKp) * values.real(OuterTd),
+            theta_min: values.real(OuterThetaMin),
+            theta_max: values.real(OuterThetaMax),
+            anti_windup: values.boolean(OuterAntiWindup),
+        };
+        params.speed_protection_gain = match values.real(SpeedGain) {
+            v if v > 0.0 => 1.0 / v,
+            _ => 0.0,
+        };
+        params.speed_margin = values.real(SpeedMargin);
+        params.limits = ControlLimits {
+            min: [feather[0], tail[0]],
+            max: [feather[1], tail[1]],
+            ..params.limits
+        };
+        params.filter = match values.integer(FilterKind) {
+            1 => RippleFilterKind::None,
+            2 => RippleFilterKind::FirstOrder {
+                time_constant: values.real(FilterTimeConstant),
+            },
+            _ => RippleFilterKind::CycleAverage {
+                period: 1.0 / vehicle.flap_frequency,
+            },
+        };
+        params.predict_filter_delay = values.boolean(FilterPredict);
+        let trim_airspeed = match values.real(TrimV) {
+            v if v > 0.0 => v,
+            _ => values.real(VRef),
+        };
+        Ok(Design {
+            model: controller_model(&vehicle),
+            params,
+            trim_airspeed,
+        })
+    }
+
+    /// The autopilot with an empty state.
+    pub fn build(&self) -> Result<LongitudinalAutopilot, String> {
+        LongitudinalAutopilot::new(self.model.clone(), self.params, self.trim_airspeed)
+            .map_err(|e| format!("NID controller: {e}"))
+    }
+}
+
+/// The sample the outputs were computed for: committed by the next step if its inputs are
+/// still the same.
+#[derive(Clone, Debug)]
+struct Pending {
+    t: f64,
+    inputs: [f64; 7],
+    state: AutopilotState,
+    out: AutopilotOutput,
+}
+
+/// The controller: its autopilot, and the time of the last committed sample.
+///
+/// Serialized as a [`Snapshot`] (design and autopilot state); the autopilot is rebuilt from
+/// the design on deserialization, which is deterministic.
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(into = "Snapshot", try_from = "Snapshot")]
 pub struct Controller {
-    pub vehicle: Vehicle,
-    /// ∫ (altitude_ref − altitude) dt of the outer loop (m·s).
-    pub altitude_error_integral: f64,
+    design: Option<Design>,
+    autopilot: Option<LongitudinalAutopilot>,
+    /// Time of the last committed sample (s); `None` before the first step.
+    last_sample: Option<f64>,
+    /// Whether the last committed sample was a D(x) warning (warnings are logged on change).
+    warned: bool,
+    /// Committed samples with a D(x) warning.
+    warnings: u64,
+    pending: Option<Pending>,
+}
+
+/// The serialized form of [`Controller`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Snapshot {
+    design: Option<Design>,
+    state: Option<AutopilotState>,
+    last_sample: Option<f64>,
+    warned: bool,
+    warnings: u64,
+}
+
+impl From<Controller> for Snapshot {
+    fn from(c: Controller) -> Self {
+        Snapshot {
+            design: c.design,
+            state: c.autopilot.map(|a| a.state().clone()),
+            last_sample: c.last_sample,
+            warned: c.warned,
+            warnings: c.warnings,
+        }
+    }
+}
+
+impl TryFrom<Snapshot> for Controller {
+    type Error = String;
+    fn try_from(s: Snapshot) -> Result<Self, String> {
+        let autopilot = match (&s.design, s.state) {
+            (Some(d), Some(state)) => {
+                let mut a = d.build()?;
+                a.set_state(state);
+                Some(a)
+            }
+            _ => None,
+        };
+        Ok(Controller {
+            design: s.design,
+            autopilot,
+            last_sample: s.last_sample,
+            warned: s.warned,
+            warnings: s.warnings,
+            pending: None,
+        })
+    }
+}
+
+/// The measurement and commands in `values`, in the order of [`ALL_INPUTS`].
+fn inputs(values: &Values) -> [f64; 7] {
+    INPUTS.map(|v| values.real(v))
 }
 
 impl Controller {
     /// The variable table.
     pub fn table() -> &'static VariableTable {
         static TABLE: OnceLock<VariableTable> = OnceLock::new();
-        TABLE.get_or_init(|| VariableTable::new::<ControllerVar>(vec![WING_SECTION]))
+        TABLE.get_or_init(|| VariableTable::new::<ControllerVar>(vec![WING_SECTION, FILTER_KIND]))
     }
+
+    /// The design the autopilot was built from (after initialization).
+    pub fn design(&self) -> Option<&Design> {
+        self.design.as_ref()
+    }
+
+    /// The control for the sample `x` = [`inputs`] at time `t`, and the autopilot state after
+    /// committing it, computed on a copy of the committed state.
+    fn sample(&mut self, t: f64, x: [f64; 7]) -> Option<Pending> {
+        let autopilot = self.autopilot.as_mut()?;
+        let dt = self.last_sample.map_or(0.0, |t0| (t - t0).max(0.0));
+        let committed = autopilot.state().clone();
+        let out = autopilot.step(
+            &Measurement {
+                v: x[0],
+                alpha: x[1],
+                theta: x[2],
+                q: x[3],
+                altitude: x[4],
+            },
+            &Reference {
+                airspeed: x[5],
+                altitude: x[6],
+            },
+            dt,
+        );
+        let state = autopilot.state().clone();
+        autopilot.set_state(committed);
+        Some(Pending {
+            t,
+            inputs: x,
+            state,
+            out,
+        })
+    }
+}
+
+/// Writes an autopilot output into the values.
+fn write_outputs(values: &mut Values, out: &AutopilotOutput) {
+    use ControllerVar::*;
+    values.set_real(FeatherAmplitude, out.feather_amplitude);
+    values.set_real(TailDeflection, out.tail_deflection);
+    values.set_real(ThetaRef, out.theta_ref);
+    values.set_boolean(Warning, out.inversion.is_warning());
+    values.set_boolean(SaturatedFeather, out.saturated[0]);
+    values.set_boolean(SaturatedTail, out.saturated[1]);
+    values.set_boolean(PitchLimited, out.pitch_limited);
 }
 
 impl FmuModel for Controller {
@@ -93,12 +403,17 @@ impl FmuModel for Controller {
     const DOCUMENTATION: &'static str = "<p>The controller of the animalopter study (paper Section 7). It owns a \
 control-affine model x' = F(x) + G(x) u of the vehicle's cycle-averaged longitudinal motion, computes the Lie derivatives and \
 relative degrees of the tracked outputs (Eqs. 7, 9), inverts the decoupling matrix D(x) (Eq. 6) and imposes linear error \
-dynamics with the diagonal gains P<sub>j</sub> (Eq. 8). Tracked: airspeed through the feathering amplitude, pitch attitude through \
-the elevator; an outer loop turns altitude error into the pitch command <code>theta_ref</code>.</p>\n<p>It implements M. Lasek, \
-J. Pietrucha, K. Sibilski, M. Z&#322;ocka, <em>A study of flight dynamics and automatic control of an animalopter</em>. Its vehicle \
-parameters carry the plant's names and defaults, so a controller whose model differs from the plant can be studied. Connect \
-<code>V</code>, <code>alpha</code>, <code>theta</code>, <code>q</code>, <code>altitude</code> to the <code>Animalopter</code> outputs \
-of the same names, and <code>featherAmplitude</code>, <code>tailDeflection</code> to its inputs.</p>";
+dynamics with the diagonal gains P<sub>j</sub> (Eq. 8), with integral action against model mismatch. Tracked: airspeed through \
+the feathering amplitude, pitch attitude through the elevator; an outer loop turns altitude error into the pitch command \
+<code>theta_ref</code>. The measurements are averaged over one flapping cycle and the half-period delay of the average is \
+predicted with the model.</p>\n<p>It implements M. Lasek, J. Pietrucha, K. Sibilski, M. Z&#322;ocka, <em>A study of flight \
+dynamics and automatic control of an animalopter</em>. Its vehicle parameters carry the plant's names and defaults, so a \
+controller whose model differs from the plant can be studied. Connect <code>V</code>, <code>alpha</code>, <code>theta</code>, \
+<code>q</code>, <code>altitude</code> to the <code>Animalopter</code> outputs of the same names, and \
+<code>featherAmplitude</code>, <code>tailDeflection</code> to its inputs.</p>\n<p>Timing: the outputs at a communication point \
+are the control for the inputs set at that point (direct feedthrough: set the inputs, then read the outputs); \
+<code>fmi2DoStep</code> commits that sample, which holds over the step. D(x) warnings are logged in \
+<code>logStatusWarning</code> when they begin and end.</p>";
 
     fn variables() -> &'static VariableTable {
         Self::table()
@@ -110,10 +425,13 @@ of the same names, and <code>featherAmplitude</code>, <code>tailDeflection</code
     }
 
     fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
-        let table = Self::table();
         Ok(Controller {
-            vehicle: Vehicle::from_values(table, &table.start_values()),
-            altitude_error_integral: 0.0,
+            design: None,
+            autopilot: None,
+            last_sample: None,
+            warned: false,
+            warnings: 0,
+            pending: None,
         })
     }
 
@@ -121,44 +439,84 @@ of the same names, and <code>featherAmplitude</code>, <code>tailDeflection</code
         &mut self,
         _t: f64,
         values: &Values,
-        _log: &Logger,
+        log: &Logger,
     ) -> Result<(), String> {
-        use ControllerVar::*;
-        if values.real(FeatherAmplitudeMin) > values.real(FeatherAmplitudeMax) {
-            return Err(format!(
-                "limit.featherAmplitudeMin {} exceeds limit.featherAmplitudeMax {}",
-                values.real(FeatherAmplitudeMin),
-                values.real(FeatherAmplitudeMax)
-            ));
-        }
-        self.vehicle = Vehicle::from_values(Self::table(), values);
-        self.altitude_error_integral = 0.0;
+        let design = Design::from_values(values)?;
+        self.autopilot = Some(design.build()?);
+        log.event(&format!(
+            "NID controller built around the model trim at {} m/s",
+            design.trim_airspeed
+        ));
+        self.design = Some(design);
+        self.last_sample = None;
+        self.warned = false;
+        self.warnings = 0;
+        self.pending = None;
         Ok(())
     }
 
-    fn calculate_outputs(&mut self, _phase: Phase, _t: f64, values: &mut Values) {
-        use ControllerVar::*;
-        // physics wired by the lead after the NID branch lands: until then the controls are
-        // the provisional trim, clamped to the limits, and the pitch command is the trim pitch.
-        let (lo, hi) = (
-            values.real(FeatherAmplitudeMin),
-            values.real(FeatherAmplitudeMax),
-        );
-        let tail_max = values.real(TailDeflectionMax);
-        values.set_real(
-            FeatherAmplitude,
-            TRIM_FEATHER_AMPLITUDE.clamp(lo, hi.max(lo)),
-        );
-        values.set_real(
-            TailDeflection,
-            TRIM_TAIL_DEFLECTION.clamp(-tail_max, tail_max),
-        );
-        values.set_real(ThetaRef, values.real(Theta));
+    fn calculate_outputs(&mut self, phase: Phase, t: f64, values: &mut Values) {
+        if phase == Phase::Initialization {
+            // From the parameters as they are now: the autopilot they would build, sampled at
+            // the current inputs. Parameters that build none give the provisional trim (the
+            // end of initialization then fails with the reason).
+            match Design::from_values(values).and_then(|d| d.build()) {
+                Ok(autopilot) => {
+                    self.autopilot = Some(autopilot);
+                    self.last_sample = None;
+                }
+                Err(_) => {
+                    self.autopilot = None;
+                    values.set_real(ControllerVar::FeatherAmplitude, TRIM_FEATHER_AMPLITUDE);
+                    values.set_real(ControllerVar::TailDeflection, TRIM_TAIL_DEFLECTION);
+                    values.set_real(ControllerVar::ThetaRef, values.real(ControllerVar::Theta));
+                    return;
+                }
+            }
+        }
+        if let Some(p) = self.sample(t, inputs(values)) {
+            write_outputs(values, &p.out);
+            self.pending = Some(p);
+        }
     }
 
-    fn do_step(&mut self, _t: f64, h: f64, values: &Values, _log: &Logger) -> StepResult {
-        use ControllerVar::*;
-        self.altitude_error_integral += h * (values.real(AltitudeRef) - values.real(Altitude));
+    fn do_step(&mut self, t: f64, _h: f64, values: &Values, log: &Logger) -> StepResult {
+        let x = inputs(values);
+        let sample = match self.pending.take() {
+            Some(p) if p.t == t && p.inputs == x => Some(p),
+            _ => self.sample(t, x),
+        };
+        let Some(Pending { state, out, .. }) = sample else {
+            return StepResult::Error("the controller was not initialized".into());
+        };
+        if let Some(a) = self.autopilot.as_mut() {
+            a.set_state(state);
+        }
+        self.last_sample = Some(t);
+        let warning = out.inversion.is_warning();
+        if warning {
+            self.warnings += 1;
+        }
+        if warning != self.warned {
+            log.warning(&match out.inversion {
+                Inversion::Damped {
+                    sigma_min,
+                    sigma_max,
+                    damping,
+                } => format!(
+                    "t = {t}: D(x) near-singular (sigma_min/sigma_max = {:.3e}), damped inverse with lambda = {damping:.3e}",
+                    sigma_min / sigma_max
+                ),
+                Inversion::NonFinite => {
+                    format!("t = {t}: D(x) or the measurements not finite, control held")
+                }
+                Inversion::Exact { .. } => format!(
+                    "t = {t}: D(x) regular again after {} samples with warnings",
+                    self.warnings
+                ),
+            });
+            self.warned = warning;
+        }
         StepResult::Ok
     }
 }
@@ -185,6 +543,182 @@ mod tests {
         values.set(ControllerVar::FeatherAmplitudeMin.vr(), (max + 0.01).into());
         let err = c.exit_initialization(0.0, &values, &log).unwrap_err();
         assert!(err.contains("limit.featherAmplitudeMin"), "{err}");
+    }
+
+    /// A controller after initialization with the start values changed by `edit`.
+    fn initialized(edit: impl FnOnce(&mut Values)) -> (Controller, Values, Logger) {
+        let log = Logger::memory("c", true);
+        let ctx = InstantiateContext {
+            instance_name: "c",
+            resources: None,
+            logger: &log,
+        };
+        let mut c = Controller::instantiate(&ctx).unwrap();
+        let mut values = Controller::table().start_values();
+        edit(&mut values);
+        c.exit_initialization(0.0, &values, &log).unwrap();
+        (c, values, log)
+    }
+
+    /// A measurement sequence off the model trim: airspeed 0.5 m/s low, nose 2 deg up, some
+    /// pitch rate, 1 m below the commanded altitude, with a flapping-like ripple.
+    fn measurement(k: usize, h: f64) -> [f64; 5] {
+        let t = k as f64 * h;
+        let ripple = (2.0 * std::f64::consts::PI * 10.0 * t).sin();
+        [
+            9.5 + 0.1 * t + 0.2 * ripple,
+            0.02 + 0.01 * ripple,
+            0.05 - 0.01 * t,
+            0.1 * ripple,
+            9.0 + 0.2 * t,
+        ]
+    }
+
+    fn set_measurement(values: &mut Values, m: [f64; 5]) {
+        for (var, x) in INPUTS.iter().zip(m) {
+            values.set(var.vr(), x.into());
+        }
+    }
+
+    /// Driven through the FMU calls (set inputs, read outputs, step), the controller is the
+    /// autopilot of `docs/nid-controller.md` sampled at the communication points: the same
+    /// outputs, bit for bit, as `LongitudinalAutopilot::step` called directly with the same
+    /// measurements and dt = time since the previous sample (0 at the first). Reading the
+    /// outputs twice, or with other inputs first, changes nothing.
+    #[test]
+    fn outputs_are_the_sampled_autopilot() {
+        let h = 1e-3;
+        let (mut c, mut values, log) = initialized(|v| {
+            v.set(ControllerVar::VRef.vr(), 10.0.into());
+            v.set(ControllerVar::AltitudeRef.vr(), 10.0.into());
+        });
+        let design = c.design().unwrap().clone();
+        assert_eq!(design.trim_airspeed, 10.0, "trim.V = 0 takes V_ref");
+        let mut reference = design.build().unwrap();
+        for k in 0..400 {
+            let t = k as f64 * h;
+            // A stale read with other inputs first, as a Jacobi master would make.
+            set_measurement(&mut values, [7.0, 0.3, -0.2, 1.0, 3.0]);
+            c.calculate_outputs(Phase::Simulation, t, &mut values);
+            let m = measurement(k, h);
+            set_measurement(&mut values, m);
+            c.calculate_outputs(Phase::Simulation, t, &mut values);
+            c.calculate_outputs(Phase::Simulation, t, &mut values);
+            let expected = reference.step(
+                &Measurement {
+                    v: m[0],
+                    alpha: m[1],
+                    theta: m[2],
+                    q: m[3],
+                    altitude: m[4],
+                },
+                &Reference {
+                    airspeed: 10.0,
+                    altitude: 10.0,
+                },
+                // The FMU's dt: the difference of the communication points.
+                if k == 0 { 0.0 } else { t - (k - 1) as f64 * h },
+            );
+            assert_eq!(
+                values.real(ControllerVar::FeatherAmplitude),
+                expected.feather_amplitude,
+                "k = {k}"
+            );
+            assert_eq!(
+                values.real(ControllerVar::TailDeflection),
+                expected.tail_deflection,
+                "k = {k}"
+            );
+            assert_eq!(
+                values.real(ControllerVar::ThetaRef),
+                expected.theta_ref,
+                "k = {k}"
+            );
+            assert_eq!(c.do_step(t, h, &values, &log), StepResult::Ok);
+        }
+        // The loop acted: the controls moved away from the model trim.
+        let (_, u_trim) = design.model.trim(10.0, 0.0).unwrap();
+        assert!((values.real(ControllerVar::FeatherAmplitude) - u_trim[0]).abs() > 1e-3);
+    }
+
+    /// The FMU state survives a postcard round trip (what fmi2SerializeFMUstate does): the
+    /// restored controller continues bit-identically.
+    #[test]
+    fn serialized_state_continues_identically() {
+        let h = 1e-3;
+        let (mut a, mut values, log) = initialized(|_| {});
+        for k in 0..150 {
+            set_measurement(&mut values, measurement(k, h));
+            a.do_step(k as f64 * h, h, &values, &log);
+        }
+        let bytes = postcard::to_allocvec(&a).unwrap();
+        let mut b: Controller = postcard::from_bytes(&bytes).unwrap();
+        for k in 150..300 {
+            set_measurement(&mut values, measurement(k, h));
+            let t = k as f64 * h;
+            let mut vb = values.clone();
+            a.calculate_outputs(Phase::Simulation, t, &mut values);
+            b.calculate_outputs(Phase::Simulation, t, &mut vb);
+            for var in [
+                ControllerVar::FeatherAmplitude,
+                ControllerVar::TailDeflection,
+            ] {
+                assert_eq!(values.real(var), vb.real(var), "k = {k}");
+            }
+            a.do_step(t, h, &values, &log);
+            b.do_step(t, h, &vb, &log);
+        }
+    }
+
+    /// A near-singular D(x) (here: every D counts as near-singular, threshold 1) is logged once
+    /// in logStatusWarning when it begins, and flagged on the `warning` output.
+    #[test]
+    fn inversion_warnings_are_logged_once() {
+        let h = 1e-3;
+        let (mut c, mut values, log) = initialized(|v| {
+            v.set(ControllerVar::MinInverseCondition.vr(), 1.0.into());
+        });
+        for k in 0..50 {
+            set_measurement(&mut values, measurement(k, h));
+            c.calculate_outputs(Phase::Simulation, k as f64 * h, &mut values);
+            assert!(values.boolean(ControllerVar::Warning));
+            c.do_step(k as f64 * h, h, &values, &log);
+        }
+        let warnings: Vec<_> = log
+            .records()
+            .into_iter()
+            .filter(|r| r.category == "logStatusWarning")
+            .collect();
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(
+            warnings[0].message.contains("near-singular"),
+            "{}",
+            warnings[0].message
+        );
+    }
+
+    /// The default gains are the autopilot's defaults (P0 = 1/tau, omega^2, 2 zeta omega).
+    #[test]
+    fn default_parameters_are_the_autopilot_defaults() {
+        let values = Controller::table().start_values();
+        let d = Design::from_values(&values).unwrap();
+        let f = values.real(ControllerVar::FlapFrequency);
+        let mut expected = AutopilotParams::defaults(f);
+        // Computed through sqrt and divisions: equal to rounding.
+        let p = &d.params;
+        for (a, b) in [
+            (p.pitch_frequency, expected.pitch_frequency),
+            (p.pitch_damping, expected.pitch_damping),
+            (p.pitch_integral_gain, expected.pitch_integral_gain),
+            (p.speed_protection_gain, expected.speed_protection_gain),
+        ] {
+            assert!((a - b).abs() < 1e-12 * b.abs(), "{a} vs {b}");
+        }
+        expected.pitch_frequency = p.pitch_frequency;
+        expected.pitch_damping = p.pitch_damping;
+        expected.pitch_integral_gain = p.pitch_integral_gain;
+        expected.speed_protection_gain = p.speed_protection_gain;
+        assert_eq!(d.params, expected);
     }
 
     #[test]
