@@ -1,0 +1,378 @@
+//! A fixed-step co-simulation master for the animalopter closed loop on rust-fmi (`fmi` 0.8):
+//! the `Animalopter` plant and the `NidController`, both loaded from their `.fmu` files and
+//! wired as `shared/design/interface.md` says:
+//!
+//! plant.{V, alpha, theta, q, altitude} → controller inputs of the same names,
+//! controller.{featherAmplitude, tailDeflection} → plant inputs of the same names.
+//!
+//! Coupling ([`Coupling`]):
+//! - `Ordered` (default): at each communication point t the outputs are exchanged in the order
+//!   of their direct feedthrough — plant outputs (none depend on its inputs) → controller
+//!   inputs → controller outputs (they do depend on them) → plant inputs — then both FMUs step
+//!   over [t, t + h] with their inputs held. The loop is the sampled-data loop of a digital
+//!   controller with zero-order hold: no extrapolation, no added delay; the only coupling error
+//!   is the hold over h.
+//! - `Jacobi`: what generic masters do (fmpy's SSP simulator, FMU containers): each FMU is given
+//!   the other's outputs from the previous communication point, steps, and its outputs are read
+//!   after its step. In this loop that adds one step of delay, an O(h) difference to `Ordered`.
+//!
+//! Include with `#[path = "support/master.rs"] mod master;` (examples) or
+//! `#[path = "../examples/support/master.rs"] mod master;` (tests).
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::schema::{Causality, ScalarVariableElement};
+use fmi::traits::FmiImport;
+
+/// The FMU directory: `$ANIMALOPTER_FMU_DIR`, else `<workspace>/target/fmu` (fmu-build's
+/// default output).
+pub fn fmu_dir() -> PathBuf {
+    match std::env::var_os("ANIMALOPTER_FMU_DIR") {
+        Some(dir) => PathBuf::from(dir),
+        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../target/fmu")),
+    }
+}
+
+/// One imported FMU with its variables by name.
+pub struct Fmu {
+    pub import: Fmi2Import,
+    vrs: HashMap<String, u32>,
+    starts: HashMap<String, f64>,
+    /// Names of the Real outputs, in model-description order.
+    pub real_outputs: Vec<String>,
+}
+
+impl Fmu {
+    /// Imports `<dir>/<id>.fmu`.
+    pub fn load(dir: &Path, id: &str) -> Result<Self, String> {
+        let path = dir.join(format!("{id}.fmu"));
+        if !path.is_file() {
+            return Err(format!(
+                "{} not found: build the FMUs with `cargo run --release -p fmu-build`",
+                path.display()
+            ));
+        }
+        let import: Fmi2Import = fmi::import::from_path(&path)
+            .map_err(|e| format!("importing {}: {e:?}", path.display()))?;
+        let md = import.model_description();
+        let mut vrs = HashMap::new();
+        let mut starts = HashMap::new();
+        let mut real_outputs = Vec::new();
+        for v in &md.model_variables.variables {
+            vrs.insert(v.name.clone(), v.value_reference);
+            if let ScalarVariableElement::Real(r) = &v.elem {
+                if let Some(s) = r.start {
+                    starts.insert(v.name.clone(), s);
+                }
+                if v.causality == Causality::Output {
+                    real_outputs.push(v.name.clone());
+                }
+            }
+        }
+        Ok(Fmu {
+            import,
+            vrs,
+            starts,
+            real_outputs,
+        })
+    }
+
+    /// Value reference of `name`.
+    pub fn vr(&self, name: &str) -> u32 {
+        *self
+            .vrs
+            .get(name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+    }
+
+    /// Start value of the Real `name` in the model description.
+    pub fn start(&self, name: &str) -> f64 {
+        *self
+            .starts
+            .get(name)
+            .unwrap_or_else(|| panic!("no Real start value for {name}"))
+    }
+
+    fn vrs(&self, names: &[&str]) -> Vec<u32> {
+        names.iter().map(|n| self.vr(n)).collect()
+    }
+}
+
+/// How the two FMUs exchange values (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coupling {
+    Ordered,
+    Jacobi,
+}
+
+/// The paper's closed-loop scenario (Section 7, Figs. 11-16): level flight from a perturbed
+/// start, an airspeed step and an altitude step.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Simulated time (s).
+    pub t_end: f64,
+    /// Communication step (s).
+    pub h: f64,
+    /// Initial airspeed minus the plant's default `V0` (m/s).
+    pub dv0: f64,
+    /// Initial angle of attack (and pitch) minus the plant's defaults (rad).
+    pub dalpha0: f64,
+    /// Time (s) and size (m/s) of the step in V_ref, from the plant's default V0.
+    pub v_step: (f64, f64),
+    /// Time (s) and size (m) of the step in altitude_ref, from the plant's default altitude0.
+    pub altitude_step: (f64, f64),
+    pub coupling: Coupling,
+    /// Parameters set on the plant before initialization (name, value).
+    pub plant_params: Vec<(String, f64)>,
+    /// Parameters set on the controller before initialization (name, value).
+    pub controller_params: Vec<(String, f64)>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            t_end: 25.0,
+            h: 1e-3,
+            dv0: -0.5,
+            dalpha0: 2f64.to_radians(),
+            v_step: (5.0, 0.5),
+            altitude_step: (12.0, 2.0),
+            coupling: Coupling::Ordered,
+            plant_params: Vec::new(),
+            controller_params: Vec::new(),
+        }
+    }
+}
+
+/// The plant outputs the controller measures.
+pub const MEASURED: [&str; 5] = ["V", "alpha", "theta", "q", "altitude"];
+/// The controls.
+pub const CONTROLS: [&str; 2] = ["featherAmplitude", "tailDeflection"];
+
+/// A recorded run: one row per communication point.
+pub struct Trajectory {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Trajectory {
+    /// Column `name`.
+    pub fn col(&self, name: &str) -> Vec<f64> {
+        let j = self
+            .columns
+            .iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("no column {name}"));
+        self.rows.iter().map(|r| r[j]).collect()
+    }
+
+    /// CSV with a header line, every number round-trip exact (shortest representation).
+    pub fn write_csv(&self, path: &Path) -> Result<(), String> {
+        let mut s = self.columns.join(",");
+        s.push('\n');
+        for r in &self.rows {
+            let line: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+            s.push_str(&line.join(","));
+            s.push('\n');
+        }
+        std::fs::write(path, s).map_err(|e| format!("{}: {e}", path.display()))
+    }
+}
+
+fn ok<T, E: std::fmt::Debug>(r: Result<T, E>, what: &str) -> Result<T, String> {
+    r.map_err(|e| format!("{what}: {e:?}"))
+}
+
+/// Sets the Reals `params` (by name) on `inst`.
+fn set_params(inst: &mut InstanceCS, fmu: &Fmu, params: &[(String, f64)]) -> Result<(), String> {
+    for (name, value) in params {
+        ok(inst.set_real(&[fmu.vr(name)], &[*value]), name)?;
+    }
+    Ok(())
+}
+
+/// The commands at time `t`.
+pub fn references(sc: &Scenario, plant: &Fmu, t: f64) -> [f64; 2] {
+    let v = plant.start("V0") + if t >= sc.v_step.0 { sc.v_step.1 } else { 0.0 };
+    let h = plant.start("altitude0")
+        + if t >= sc.altitude_step.0 {
+            sc.altitude_step.1
+        } else {
+            0.0
+        };
+    [v, h]
+}
+
+/// Flies the scenario; `progress(t)` is called every 100 communication steps.
+///
+/// Columns: `time`, every Real output of the plant, the controls, `theta_ref`, `V_ref`,
+/// `altitude_ref`. Row k holds the plant outputs at t_k and the controls the plant receives
+/// over [t_k, t_k + h].
+pub fn fly(
+    plant: &Fmu,
+    ctrl: &Fmu,
+    sc: &Scenario,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trajectory, String> {
+    let mut p = ok(plant.import.instantiate_cs("plant", false, true), "plant")?;
+    let mut c = ok(
+        ctrl.import.instantiate_cs("controller", false, true),
+        "controller",
+    )?;
+    let mut plant_params = vec![
+        ("V0".to_owned(), plant.start("V0") + sc.dv0),
+        ("alpha0".to_owned(), plant.start("alpha0") + sc.dalpha0),
+        ("theta0".to_owned(), plant.start("theta0") + sc.dalpha0),
+    ];
+    plant_params.extend(sc.plant_params.iter().cloned());
+    let t0 = 0.0;
+    ok(p.setup_experiment(None, t0, Some(sc.t_end)), "plant setup")?;
+    ok(
+        c.setup_experiment(None, t0, Some(sc.t_end)),
+        "controller setup",
+    )?;
+    set_params(&mut p, plant, &plant_params)?;
+    set_params(&mut c, ctrl, &sc.controller_params)?;
+    let refs0 = references(sc, plant, t0);
+    ok(
+        c.set_real(&ctrl.vrs(&["V_ref", "altitude_ref"]), &refs0),
+        "refs",
+    )?;
+
+    let y_vrs = plant.vrs(&MEASURED);
+    let u_in = plant.vrs(&CONTROLS);
+    let cy_in = ctrl.vrs(&MEASURED);
+    let cu_out = ctrl.vrs(&["featherAmplitude", "tailDeflection", "theta_ref"]);
+    let ref_vrs = ctrl.vrs(&["V_ref", "altitude_ref"]);
+    let out_names: Vec<&str> = plant.real_outputs.iter().map(String::as_str).collect();
+    let all_y = plant.vrs(&out_names);
+
+    // Initialization: the controller's measurements are the plant's initial outputs, and the
+    // plant starts with the controller's first control.
+    ok(p.enter_initialization_mode(), "plant init")?;
+    ok(c.enter_initialization_mode(), "controller init")?;
+    let mut y = [0.0; 5];
+    ok(p.get_real(&y_vrs, &mut y), "plant y0")?;
+    ok(c.set_real(&cy_in, &y), "controller y0")?;
+    let mut u = [0.0; 3];
+    ok(c.get_real(&cu_out, &mut u), "controller u0")?;
+    ok(p.set_real(&u_in, &u[..2]), "plant u0")?;
+    ok(p.exit_initialization_mode(), "plant exit init")?;
+    ok(c.exit_initialization_mode(), "controller exit init")?;
+
+    let n = (sc.t_end / sc.h).round() as usize;
+    let mut columns = vec!["time".to_owned()];
+    columns.extend(plant.real_outputs.iter().cloned());
+    columns.extend(
+        [
+            "featherAmplitude",
+            "tailDeflection",
+            "theta_ref",
+            "V_ref",
+            "altitude_ref",
+        ]
+        .map(String::from),
+    );
+    let mut rows = Vec::with_capacity(n + 1);
+    let mut all = vec![0.0; all_y.len()];
+    let mut t = t0;
+    // Jacobi: the values on the connections, from the previous communication point.
+    ok(p.get_real(&y_vrs, &mut y), "plant y")?;
+    ok(c.get_real(&cu_out, &mut u), "controller u")?;
+    for k in 0..=n {
+        let refs = references(sc, plant, t);
+        ok(c.set_real(&ref_vrs, &refs), "refs")?;
+        match sc.coupling {
+            Coupling::Ordered => {
+                ok(p.get_real(&y_vrs, &mut y), "plant y")?;
+                ok(c.set_real(&cy_in, &y), "controller y")?;
+                ok(c.get_real(&cu_out, &mut u), "controller u")?;
+                ok(p.set_real(&u_in, &u[..2]), "plant u")?;
+            }
+            Coupling::Jacobi => {
+                ok(p.set_real(&u_in, &u[..2]), "plant u")?;
+                ok(c.set_real(&cy_in, &y), "controller y")?;
+            }
+        }
+        ok(p.get_real(&all_y, &mut all), "plant outputs")?;
+        let mut row = Vec::with_capacity(columns.len());
+        row.push(t);
+        row.extend_from_slice(&all);
+        if sc.coupling == Coupling::Ordered {
+            row.extend_from_slice(&u);
+        } else {
+            // The controls the plant holds over this step.
+            let mut held = [0.0; 2];
+            ok(p.get_real(&u_in, &mut held), "plant u")?;
+            row.extend_from_slice(&held);
+            row.push(u[2]);
+        }
+        row.extend_from_slice(&refs);
+        rows.push(row);
+        if k == n {
+            break;
+        }
+        ok(p.do_step(t, sc.h, true), &format!("plant step at t = {t}"))?;
+        ok(
+            c.do_step(t, sc.h, true),
+            &format!("controller step at t = {t}"),
+        )?;
+        if sc.coupling == Coupling::Jacobi {
+            ok(p.get_real(&y_vrs, &mut y), "plant y")?;
+            ok(c.get_real(&cu_out, &mut u), "controller u")?;
+        }
+        // The time of step k + 1 as a product, not a running sum, so it does not drift.
+        t = t0 + (k + 1) as f64 * sc.h;
+        if (k + 1) % 100 == 0 {
+            progress(t);
+        }
+    }
+    ok(p.terminate(), "plant terminate")?;
+    ok(c.terminate(), "controller terminate")?;
+    Ok(Trajectory { columns, rows })
+}
+
+/// Runs the plant alone for `t_end` at step `h` with its start inputs (the benchmark's
+/// baseline).
+pub fn plant_alone(plant: &Fmu, t_end: f64, h: f64) -> Result<(), String> {
+    let mut p = ok(plant.import.instantiate_cs("plant", false, true), "plant")?;
+    ok(p.setup_experiment(None, 0.0, Some(t_end)), "setup")?;
+    ok(p.enter_initialization_mode(), "init")?;
+    ok(p.exit_initialization_mode(), "exit init")?;
+    let y_vrs = plant.vrs(&MEASURED);
+    let mut y = [0.0; 5];
+    let n = (t_end / h).round() as usize;
+    for k in 0..n {
+        ok(p.do_step(k as f64 * h, h, true), "step")?;
+        ok(p.get_real(&y_vrs, &mut y), "get")?;
+    }
+    ok(p.terminate(), "terminate")?;
+    Ok(())
+}
+
+/// Whether the plant FMU still is the placeholder without flight physics: stepped alone for a
+/// tenth of a second from its defaults (free flight, gravity on), a real plant moves and
+/// reports loads; the placeholder holds its state and reports zero loads.
+pub fn plant_is_placeholder(plant: &Fmu) -> Result<bool, String> {
+    let mut p = ok(plant.import.instantiate_cs("probe", false, true), "probe")?;
+    ok(p.setup_experiment(None, 0.0, None), "setup")?;
+    ok(p.enter_initialization_mode(), "init")?;
+    ok(p.exit_initialization_mode(), "exit init")?;
+    let names = ["V", "alpha", "theta", "altitude", "Fx", "Fz", "My"];
+    let vrs = plant.vrs(&names);
+    let mut before = [0.0; 7];
+    ok(p.get_real(&vrs, &mut before), "get")?;
+    let h = 1e-3;
+    for k in 0..100 {
+        ok(p.do_step(k as f64 * h, h, true), "step")?;
+    }
+    let mut after = [0.0; 7];
+    ok(p.get_real(&vrs, &mut after), "get")?;
+    let state_held = before[..4] == after[..4];
+    let no_loads = after[4..].iter().all(|&x| x == 0.0);
+    Ok(state_held && no_loads)
+}
