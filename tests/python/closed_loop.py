@@ -1,0 +1,247 @@
+"""The animalopter closed loop in Python masters: fmpy's FMU2Slave (same coupling as the Rust master
+fmu-build/examples/support/master.rs), fmpy's SSP simulator on examples/ssp/SystemStructure.ssd, and a
+container FMU made by fmu_manipulation_toolbox's fmucontainer. Shared by test_closed_loop.py.
+
+As a script: `python tests/python/closed_loop.py ssp|container` writes target/fmu/ClosedLoop.ssp or
+target/fmu/ClosedLoop.fmu from the FMUs in target/fmu.
+
+The scenario is the Rust example's: start off trim (V0 + dv0, alpha0 and theta0 + dalpha0), a step in V_ref
+from the plant's default V0, a step in altitude_ref from the default altitude0.
+"""
+
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+FMU_DIR = Path(os.environ.get("ANIMALOPTER_FMU_DIR", REPO / "target" / "fmu"))
+SSD = REPO / "examples" / "ssp" / "SystemStructure.ssd"
+MEASURED = ["V", "alpha", "theta", "q", "altitude"]
+CONTROLS = ["featherAmplitude", "tailDeflection"]
+
+
+@dataclass
+class Scenario:
+    t_end: float = 8.0
+    h: float = 1e-3
+    dv0: float = -0.5
+    dalpha0: float = math.radians(2.0)
+    v_step: tuple = (3.0, 0.5)
+    altitude_step: tuple = (5.0, 2.0)
+    plant_params: dict = field(default_factory=dict)
+
+    def cli(self):
+        """The same scenario as options of the Rust example."""
+        args = ["--t-end", repr(self.t_end), "--step", repr(self.h), "--dv0", repr(self.dv0),
+                "--dalpha0", repr(math.degrees(self.dalpha0)),
+                "--v-step", f"{self.v_step[0]!r},{self.v_step[1]!r}",
+                "--altitude-step", f"{self.altitude_step[0]!r},{self.altitude_step[1]!r}"]
+        for name, value in self.plant_params.items():
+            args += ["--plant", f"{name}={value!r}"]
+        return args
+
+
+def fmu_path(model_identifier):
+    path = FMU_DIR / f"{model_identifier}.fmu"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} not found: build the FMUs with `cargo run --release -p fmu-build`")
+    return path
+
+
+def real_starts(model_description):
+    return {v.name: float(v.start) for v in model_description.modelVariables
+            if v.type == "Real" and v.start is not None}
+
+
+def plant_defaults():
+    from fmpy import read_model_description
+    return real_starts(read_model_description(str(fmu_path("Animalopter"))))
+
+
+def initial_parameters(sc, defaults):
+    """The plant parameters of the perturbed start."""
+    params = {"V0": defaults["V0"] + sc.dv0, "alpha0": defaults["alpha0"] + sc.dalpha0,
+              "theta0": defaults["theta0"] + sc.dalpha0}
+    params.update(sc.plant_params)
+    return params
+
+
+def references(sc, defaults, t):
+    v = defaults["V0"] + (sc.v_step[1] if t >= sc.v_step[0] else 0.0)
+    h = defaults["altitude0"] + (sc.altitude_step[1] if t >= sc.altitude_step[0] else 0.0)
+    return v, h
+
+
+class Slave:
+    """An FMU2Slave with its variables by name."""
+
+    def __init__(self, model_identifier, instance_name):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+        path = fmu_path(model_identifier)
+        self.md = read_model_description(str(path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.unzipdir = extract(str(path))
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance_name)
+        self.fmu.instantiate()
+
+    def vrs(self, names):
+        return [self.vr[n] for n in names]
+
+    def free(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+def fly_fmpy(sc):
+    """The Rust master's `Ordered` coupling on fmpy: at each communication point plant outputs → controller
+    inputs → controller outputs → plant inputs, then both step over h. Returns rows like the Rust CSV."""
+    plant, ctrl = Slave("Animalopter", "plant"), Slave("NidController", "controller")
+    defaults = real_starts(plant.md)
+    p, c = plant.fmu, ctrl.fmu
+    try:
+        p.setupExperiment(startTime=0.0, stopTime=sc.t_end)
+        c.setupExperiment(startTime=0.0, stopTime=sc.t_end)
+        params = initial_parameters(sc, defaults)
+        p.setReal(plant.vrs(params), list(params.values()))
+        ref_vrs = ctrl.vrs(["V_ref", "altitude_ref"])
+        c.setReal(ref_vrs, list(references(sc, defaults, 0.0)))
+        y_vrs, u_in = plant.vrs(MEASURED), plant.vrs(CONTROLS)
+        cy_in, cu_out = ctrl.vrs(MEASURED), ctrl.vrs(CONTROLS + ["theta_ref"])
+        outputs = [v.name for v in plant.md.modelVariables if v.causality == "output" and v.type == "Real"]
+        all_y = plant.vrs(outputs)
+        p.enterInitializationMode()
+        c.enterInitializationMode()
+        c.setReal(cy_in, p.getReal(y_vrs))
+        p.setReal(u_in, c.getReal(cu_out)[:2])
+        p.exitInitializationMode()
+        c.exitInitializationMode()
+        columns = ["time"] + outputs + CONTROLS + ["theta_ref", "V_ref", "altitude_ref"]
+        rows = []
+        n = round(sc.t_end / sc.h)
+        for k in range(n + 1):
+            t = k * sc.h
+            refs = references(sc, defaults, t)
+            c.setReal(ref_vrs, list(refs))
+            c.setReal(cy_in, p.getReal(y_vrs))
+            u = c.getReal(cu_out)
+            p.setReal(u_in, u[:2])
+            rows.append([t] + list(p.getReal(all_y)) + list(u) + list(refs))
+            if k == n:
+                break
+            p.doStep(t, sc.h)
+            c.doStep(t, sc.h)
+        return columns, rows
+    finally:
+        plant.free()
+        ctrl.free()
+
+
+def build_ssp(out=None):
+    """ClosedLoop.ssp: SystemStructure.ssd and both FMUs under resources/."""
+    out = Path(out or FMU_DIR / "ClosedLoop.ssp")
+    with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
+        z.write(SSD, "SystemStructure.ssd")
+        for mid in ["Animalopter", "NidController"]:
+            z.write(fmu_path(mid), f"resources/{mid}.fmu")
+    return out
+
+
+def fly_ssp(sc, ssp):
+    """fmpy.ssp.simulate_ssp (Jacobi: every component steps with the connector values of the previous
+    communication point; connectors start at 0). Returns its structured array."""
+    from types import SimpleNamespace
+    from fmpy.ssp.simulation import simulate_ssp
+    defaults = plant_defaults()
+    params = [SimpleNamespace(name=f"plant.{k}", value=v) for k, v in initial_parameters(sc, defaults).items()]
+    return simulate_ssp(str(ssp), stop_time=sc.t_end, step_size=sc.h,
+                        parameter_set=SimpleNamespace(parameters=params),
+                        input={"V_ref": lambda t: references(sc, defaults, t)[0],
+                               "altitude_ref": lambda t: references(sc, defaults, t)[1]})
+
+
+CONTAINER_OUTPUTS = [("Animalopter.fmu", n) for n in MEASURED + ["x"]] + \
+                    [("NidController.fmu", n) for n in CONTROLS + ["theta_ref"]]
+
+
+def container_description(sc, defaults):
+    """The fmucontainer CSV: both FMUs, the loop's links, the commands as container inputs, the measured
+    plant outputs and the controls as container outputs (prefixed plant./controller.), the perturbed start
+    as START values of the plant."""
+    lines = ["rule;from_fmu;from_port;to_fmu;to_port", "FMU;Animalopter.fmu;;;", "FMU;NidController.fmu;;;"]
+    lines += [f"LINK;Animalopter.fmu;{m};NidController.fmu;{m}" for m in MEASURED]
+    lines += [f"LINK;NidController.fmu;{u};Animalopter.fmu;{u}" for u in CONTROLS]
+    lines += [f"INPUT;;{r};NidController.fmu;{r}" for r in ["V_ref", "altitude_ref"]]
+    for fmu, port in CONTAINER_OUTPUTS:
+        prefix = "plant" if fmu.startswith("Animalopter") else "controller"
+        lines.append(f"OUTPUT;{fmu};{port};;{prefix}.{port}")
+    lines += [f"START;Animalopter.fmu;{k};{v!r};" for k, v in initial_parameters(sc, defaults).items()]
+    return "\n".join(lines) + "\n"
+
+
+def build_container(sc, workdir):
+    """ClosedLoop.fmu in `workdir`, made by `fmucontainer` with step sc.h (explicit ports and links only)."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    for mid in ["Animalopter", "NidController"]:
+        shutil.copy(fmu_path(mid), workdir / f"{mid}.fmu")
+    (workdir / "ClosedLoop.csv").write_text(container_description(sc, plant_defaults()))
+    tool = Path(sys.executable).with_name("fmucontainer")
+    run = subprocess.run([str(tool), "-fmu-directory", str(workdir), "-container", f"ClosedLoop.csv:{sc.h!r}",
+                          "-no-auto-input", "-no-auto-output", "-no-auto-link"],
+                         capture_output=True, text=True, timeout=600)
+    log = run.stdout + run.stderr
+    if run.returncode != 0 or not (workdir / "ClosedLoop.fmu").is_file():
+        raise RuntimeError(f"fmucontainer failed ({run.returncode}):\n{log}")
+    return workdir / "ClosedLoop.fmu", log
+
+
+def fly_container(sc, container):
+    """The container FMU simulated by fmpy at step sc.h, with the commands as input signals."""
+    import numpy as np
+    import fmpy
+    defaults = plant_defaults()
+    times = sorted({0.0, sc.v_step[0], sc.altitude_step[0], sc.t_end})
+    rows = []
+    for i, t in enumerate(times):
+        if i > 0:
+            rows.append((t,) + references(sc, defaults, times[i - 1]))  # hold up to the step
+        rows.append((t,) + references(sc, defaults, t))
+    signals = np.array(rows, dtype=[("time", np.float64), ("V_ref", np.float64), ("altitude_ref", np.float64)])
+    return fmpy.simulate_fmu(str(container), fmi_type="CoSimulation", stop_time=sc.t_end, step_size=sc.h,
+                             output_interval=sc.h, input=signals)
+
+
+def run_rust(sc, out, coupling="ordered"):
+    """The Rust master (fmu-build/examples/closed_loop.rs) on the same scenario; returns (columns, rows)."""
+    cmd = ["cargo", "run", "--quiet", "--release", "-p", "fmu-build", "--example", "closed_loop", "--",
+           "--no-plots", "--out", str(out), "--fmu-dir", str(FMU_DIR), "--coupling", coupling] + sc.cli()
+    run = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=1800)
+    if run.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n{run.stderr}")
+    return read_csv(Path(out) / "closed_loop.csv")
+
+
+def read_csv(path):
+    with open(path) as f:
+        reader = csv.reader(f)
+        columns = next(reader)
+        return columns, [[float(x) for x in r] for r in reader]
+
+
+if __name__ == "__main__":
+    what = sys.argv[1] if len(sys.argv) > 1 else "ssp"
+    if what == "ssp":
+        print(build_ssp())
+    elif what == "container":
+        print(build_container(Scenario(), FMU_DIR / "container")[0])
+    else:
+        sys.exit(f"usage: {sys.argv[0]} ssp|container")

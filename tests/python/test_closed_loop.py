@@ -1,0 +1,233 @@
+"""The closed loop (plant + NID controller) in four masters, and the closed-loop requirements of issue 6.
+
+Masters: the Rust master (fmu-build/examples/closed_loop.rs, rust-fmi), fmpy's FMU2Slave with the same
+coupling, fmpy's SSP simulator on examples/ssp/SystemStructure.ssd, and a container FMU made by
+fmu_manipulation_toolbox's fmucontainer, simulated by fmpy.
+
+Tolerances:
+- fmpy FMU2Slave vs Rust: the same calls in the same order on the same binaries; the FMUs are deterministic,
+  so the trajectories must be bitwise equal (tolerance 0).
+- SSP and container vs Rust: those masters couple by Jacobi steps (each FMU gets the other's outputs of the
+  previous communication point; fmpy's SSP connectors also start at 0 and pass the commands one step late),
+  the Rust master exchanges in feedthrough order. All are first-order consistent in the communication step h,
+  so they differ by the coupling's O(h) error, in the plant states pointwise and in the controls' running
+  integral (pointwise, a one-step shift of a control's jump at a command step is O(1)). The tests check that
+  error for what it is: halving h about halves it (ratio <= 0.6; first order gives 0.5), and for the
+  controls' integrals it is at most 5 one-step shifts of a full-size control. Differences at rounding level
+  (1e-9 of scale) pass as equal. The Rust master's own ordered-vs-Jacobi difference is printed for scale.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import closed_loop as cl
+
+SCENARIO = cl.Scenario()  # 8 s, 1 ms, V_ref step at 3 s, altitude step at 5 s
+CHANNELS = ["V", "alpha", "theta", "q", "altitude", "featherAmplitude", "tailDeflection"]
+
+
+HALF = cl.Scenario(h=SCENARIO.h / 2)
+
+
+def as_columns(columns, rows):
+    data = np.array(rows)
+    return {c: data[:, j] for j, c in enumerate(columns)}
+
+
+@pytest.fixture(scope="module")
+def rust(tmp_path_factory):
+    """The Rust master on SCENARIO (couplings ordered and Jacobi) and on HALF (ordered, step h/2)."""
+    return {
+        "ordered": as_columns(*cl.run_rust(SCENARIO, tmp_path_factory.mktemp("ordered"), "ordered")),
+        "jacobi": as_columns(*cl.run_rust(SCENARIO, tmp_path_factory.mktemp("jacobi"), "jacobi")),
+        "half": as_columns(*cl.run_rust(HALF, tmp_path_factory.mktemp("half"), "ordered")),
+    }
+
+
+def measure(run, channel, h, index=None):
+    """What is compared: the plant's states pointwise; the controls by their running integral (rad s),
+    because a control is discontinuous at the command steps, where a one-step shift of a jump is O(1)
+    pointwise, while what the plant integrates, the integral, differs by O(h)."""
+    x = run[channel] if index is None else run[channel][index]
+    return np.cumsum(x) * h if channel in cl.CONTROLS else x
+
+
+def differences(reference, other, other_time, h):
+    """max |other − reference| per channel, `reference` (a Rust run at step h) sampled at `other_time`."""
+    index = np.rint(other_time / h).astype(int)
+    assert np.all(np.abs(reference["time"][index] - other_time) < 1e-9 * (1 + other_time)), "time grids differ"
+    return {ch: np.max(np.abs(measure(other, ch, h) - measure(reference, ch, h, index))) for ch in CHANNELS}
+
+
+def assert_first_order(label, rust, coarse, fine):
+    """`coarse`, `fine`: differences to the Rust master at h and h/2. Both masters are first-order consistent
+    in h, so their difference is the coupling error c·h + O(h²): halving h must (about) halve it. A channel
+    whose difference is at rounding level (1e-9 of its scale, e.g. a plant that does not move) passes as
+    equal. For a control's integral, the coarse difference must also be what a few one-step shifts of a
+    full-size control make: at most 5·h·(max |u| + range of u) (the other master's start-up and the two
+    commands arrive a step apart from the Rust master's)."""
+    lines, failed = [], []
+    for ch in CHANNELS:
+        scale = 1.0 + np.max(np.abs(measure(rust["ordered"], ch, SCENARIO.h)))
+        floor = 1e-9 * scale
+        own = np.max(np.abs(measure(rust["ordered"], ch, SCENARIO.h) - measure(rust["jacobi"], ch, SCENARIO.h)))
+        u = rust["ordered"][ch]
+        bound = 5 * SCENARIO.h * (np.max(np.abs(u)) + np.ptp(u)) if ch in cl.CONTROLS else np.inf
+        ok = coarse[ch] <= floor or (fine[ch] <= 0.6 * coarse[ch] + floor and coarse[ch] <= bound)
+        what = f"integral of {ch}" if ch in cl.CONTROLS else ch
+        lines.append(f"{what}: diff {coarse[ch]:.3e} at h, {fine[ch]:.3e} at h/2 "
+                     f"(ratio {fine[ch] / coarse[ch] if coarse[ch] > 0 else float('nan'):.3f}); "
+                     f"Rust ordered vs Jacobi {own:.3e}")
+        if not ok:
+            failed.append(what)
+    print(f"{label} vs Rust master:\n  " + "\n  ".join(lines))
+    assert not failed, f"{label}: {failed}\n" + "\n".join(lines)
+
+
+def test_fmpy_master_reproduces_the_rust_master_bitwise(rust):
+    columns, rows = cl.fly_fmpy(SCENARIO)
+    mine = np.array(rows)
+    for j, c in enumerate(columns):
+        theirs = rust["ordered"][c]
+        assert mine.shape[0] == theirs.shape[0]
+        mismatch = np.flatnonzero(mine[:, j] != theirs)
+        assert mismatch.size == 0, f"{c}: first difference at t = {mine[mismatch[0], 0]}"
+
+
+def ssp_run(sc, ssp):
+    result = cl.fly_ssp(sc, ssp)
+    # fmpy records after each step: the row labelled t holds the values at t + h.
+    t = result["time"] + sc.h
+    keep = t <= sc.t_end + 1e-9
+    other = {ch: result[("plant." if ch in cl.MEASURED else "controller.") + ch][keep] for ch in CHANNELS}
+    return other, t[keep]
+
+
+def test_ssp_runs_in_fmpy_and_matches_the_rust_master(rust, tmp_path):
+    ssp = cl.build_ssp(tmp_path / "ClosedLoop.ssp")
+    coarse = differences(rust["ordered"], *ssp_run(SCENARIO, ssp), SCENARIO.h)
+    fine = differences(rust["half"], *ssp_run(HALF, ssp), HALF.h)
+    assert_first_order("SSP (fmpy.ssp.simulate_ssp)", rust, coarse, fine)
+
+
+def container_run(sc, workdir):
+    container, _ = cl.build_container(sc, workdir)
+    result = cl.fly_container(sc, container)
+    other = {ch: result[("plant." if ch in cl.MEASURED else "controller.") + ch] for ch in CHANNELS}
+    return other, result["time"]
+
+
+def test_container_fmu_runs_in_fmpy_and_matches_the_rust_master(rust, tmp_path):
+    coarse = differences(rust["ordered"], *container_run(SCENARIO, tmp_path / "h"), SCENARIO.h)
+    fine = differences(rust["half"], *container_run(HALF, tmp_path / "h2"), HALF.h)
+    assert_first_order("container FMU (fmucontainer)", rust, coarse, fine)
+
+
+# --- issue 6: closed-loop requirements on the real plant ---------------------------------------------------
+
+def flight_physics_or_skip(run):
+    """Skips (visibly) while the Animalopter FMU is the placeholder that holds its state: the requirements
+    below are about flight, and a plant that does not move would make them meaningless."""
+    v, h = run["V"], run["altitude"]
+    if np.all(v == v[0]) and np.all(h == h[0]):
+        pytest.skip("the Animalopter FMU is still the placeholder without flight physics (state held)")
+
+
+def cycle_mean(run, channel, frequency):
+    """Moving mean of `channel` over one flapping period (the cycle mean the requirements speak of)."""
+    n = max(1, round(1.0 / (frequency * (run["time"][1] - run["time"][0]))))
+    x = run[channel]
+    c = np.cumsum(np.insert(x, 0, 0.0))
+    mean = np.full_like(x, np.nan)
+    mean[n - 1:] = (c[n:] - c[:-n]) / n
+    return mean
+
+
+def flap_frequency():
+    from fmpy import read_model_description
+    md = read_model_description(str(cl.fmu_path("Animalopter")))
+    return float(next(v.start for v in md.modelVariables if v.name == "flap.frequency"))
+
+
+def controller_limits():
+    from fmpy import read_model_description
+    md = read_model_description(str(cl.fmu_path("NidController")))
+    s = {v.name: float(v.start) for v in md.modelVariables if v.type == "Real" and v.start is not None}
+    return (s["limit.featherAmplitudeMin"], s["limit.featherAmplitudeMax"],
+            s["limit.tailDeflectionMin"], s["limit.tailDeflectionMax"])
+
+
+PAPER = cl.Scenario(t_end=25.0, v_step=(5.0, 0.5), altitude_step=(12.0, 2.0))
+
+
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory):
+    columns, rows = cl.run_rust(PAPER, tmp_path_factory.mktemp("paper"))
+    data = np.array(rows)
+    return {c: data[:, j] for j, c in enumerate(columns)}
+
+
+def test_controls_stay_within_the_limits(paper_run):
+    lo_f, hi_f, lo_t, hi_t = controller_limits()
+    f, d = paper_run["featherAmplitude"], paper_run["tailDeflection"]
+    assert np.all(np.isfinite(f)) and np.all(np.isfinite(d))
+    assert f.min() >= lo_f and f.max() <= hi_f, (f.min(), f.max())
+    assert d.min() >= lo_t and d.max() <= hi_t, (d.min(), d.max())
+
+
+def test_settles_to_level_flight_from_the_perturbed_start(paper_run):
+    flight_physics_or_skip(paper_run)
+    f = flap_frequency()
+    t, v = paper_run["time"], cycle_mean(paper_run, "V", f)
+    before_step = (t > PAPER.v_step[0] - 1.0) & (t < PAPER.v_step[0])
+    err = np.max(np.abs(v[before_step] - paper_run["V_ref"][before_step]))
+    print(f"cycle-mean airspeed error in the second before the V_ref step: {err:.4f} m/s")
+    assert err < 0.05
+
+
+def test_airspeed_step_is_tracked_within_3_s(paper_run):
+    flight_physics_or_skip(paper_run)
+    f = flap_frequency()
+    t, v = paper_run["time"], cycle_mean(paper_run, "V", f)
+    after = (t >= PAPER.v_step[0] + 3.0) & (t < PAPER.altitude_step[0])
+    err = np.max(np.abs(v[after] - paper_run["V_ref"][after]))
+    print(f"cycle-mean airspeed error from 3 s after the +0.5 m/s step: {err:.4f} m/s")
+    assert err <= 0.05
+
+
+def test_altitude_is_held_within_0_1_m_over_20_s():
+    sc = cl.Scenario(t_end=24.0, dv0=0.0, dalpha0=0.0, v_step=(1e9, 0.0), altitude_step=(1e9, 0.0))
+    import tempfile
+    with tempfile.TemporaryDirectory() as d:
+        columns, rows = cl.run_rust(sc, d)
+    data = np.array(rows)
+    run = {c: data[:, j] for j, c in enumerate(columns)}
+    flight_physics_or_skip(run)
+    f = flap_frequency()
+    t, h = run["time"], cycle_mean(run, "altitude", f)
+    window = t >= 4.0  # 20 s after a 4 s start-up from the trim
+    err = np.max(np.abs(h[window] - run["altitude_ref"][window]))
+    print(f"cycle-mean altitude error over the last 20 s: {err:.4f} m")
+    assert err <= 0.1
+
+
+def test_converges_with_a_plant_20_percent_heavier_than_the_controller_model(tmp_path):
+    from fmpy import read_model_description
+    md = read_model_description(str(cl.fmu_path("Animalopter")))
+    mass = float(next(v.start for v in md.modelVariables if v.name == "body.mass"))
+    sc = cl.Scenario(t_end=25.0, v_step=(5.0, 0.5), altitude_step=(12.0, 2.0),
+                     plant_params={"body.mass": 1.2 * mass})
+    columns, rows = cl.run_rust(sc, tmp_path)
+    data = np.array(rows)
+    run = {c: data[:, j] for j, c in enumerate(columns)}
+    flight_physics_or_skip(run)
+    f = flap_frequency()
+    t = run["time"]
+    v, h = cycle_mean(run, "V", f), cycle_mean(run, "altitude", f)
+    end = t >= sc.t_end - 3.0
+    ev = np.max(np.abs(v[end] - run["V_ref"][end]))
+    eh = np.max(np.abs(h[end] - run["altitude_ref"][end]))
+    print(f"plant body.mass +20 %: cycle-mean errors over the last 3 s: V {ev:.4f} m/s, altitude {eh:.4f} m")
+    assert ev <= 0.05 and eh <= 0.1
