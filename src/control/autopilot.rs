@@ -266,6 +266,12 @@ impl LongitudinalAutopilot {
         self.state = state;
     }
 
+    /// Put `state` in and return the one it replaces, without copying (for a master-side
+    /// trial step: step, then swap the committed state back).
+    pub fn replace_state(&mut self, state: AutopilotState) -> AutopilotState {
+        std::mem::replace(&mut self.state, state)
+    }
+
     /// One control update with the measurement `m` that holds for the `dt` seconds since the
     /// previous one (0 at the first call). A non-finite measurement leaves the state untouched
     /// and holds the previous control (reported as [`Inversion::NonFinite`]).

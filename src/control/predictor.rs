@@ -8,20 +8,21 @@
 //! its model over the last T/2 from x̄ with that control history (a Smith-type predictor).
 
 use super::affine::{rk4_step, ControlAffine};
+use super::ripple_filter::{inline_sample, MAX_CHANNELS};
 use nalgebra::SVector;
 use std::collections::VecDeque;
 
 /// The controls applied over the recent past, newest first, as (duration, control).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ControlHistory {
-    samples: VecDeque<(f64, Vec<f64>)>,
+    samples: VecDeque<(f64, [f64; MAX_CHANNELS])>,
 }
 
 impl ControlHistory {
     /// Record that `u` was applied for the last `duration` seconds, keeping `horizon` seconds.
     pub fn push(&mut self, duration: f64, u: &[f64], horizon: f64) {
         if duration > 0.0 {
-            self.samples.push_front((duration, u.to_vec()));
+            self.samples.push_front(inline_sample(duration, u));
         }
         let mut total: f64 = self.samples.iter().map(|s| s.0).sum();
         while let Some(oldest) = self.samples.back() {

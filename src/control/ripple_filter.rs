@@ -29,6 +29,19 @@ pub enum RippleFilterKind {
     },
 }
 
+/// Most channels a [`RippleFilter`] or a [`super::predictor::ControlHistory`] carries. Samples
+/// are stored inline in fixed arrays of this length, not in a `Vec` each: the FMU copies the
+/// controller's state at every communication step (FMU-state semantics of `fmi2DoStep`), and a
+/// heap allocation per stored sample made that copy the controller's dominant cost.
+pub const MAX_CHANNELS: usize = 8;
+
+/// One stored sample: its duration (s) and its values (first `channels` entries used).
+pub(crate) fn inline_sample(duration: f64, x: &[f64]) -> (f64, [f64; MAX_CHANNELS]) {
+    let mut s = [0.0; MAX_CHANNELS];
+    s[..x.len()].copy_from_slice(x);
+    (duration, s)
+}
+
 /// A filter over a fixed number of channels; its state is serializable (FMU state).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RippleFilter {
@@ -36,13 +49,17 @@ pub struct RippleFilter {
     /// First order: the output. Cycle average: unused.
     output: Vec<f64>,
     /// Cycle average: (duration, values) of the samples in the window, newest first.
-    window: VecDeque<(f64, Vec<f64>)>,
+    window: VecDeque<(f64, [f64; MAX_CHANNELS])>,
     initialized: bool,
 }
 
 impl RippleFilter {
-    /// A filter of `kind` over `channels` signals.
+    /// A filter of `kind` over `channels` (at most [`MAX_CHANNELS`]) signals.
     pub fn new(kind: RippleFilterKind, channels: usize) -> Self {
+        assert!(
+            channels <= MAX_CHANNELS,
+            "ripple filter: more than {MAX_CHANNELS} channels"
+        );
         Self {
             kind,
             output: vec![0.0; channels],
@@ -100,7 +117,7 @@ impl RippleFilter {
                     self.initialized = true;
                     self.window.clear();
                 }
-                self.window.push_front((dt.max(0.0), x.to_vec()));
+                self.window.push_front(inline_sample(dt.max(0.0), x));
                 let mut total: f64 = self.window.iter().map(|s| s.0).sum();
                 while let Some(oldest) = self.window.back() {
                     if self.window.len() > 1 && total - oldest.0 >= period {

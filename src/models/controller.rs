@@ -372,8 +372,7 @@ impl Controller {
             },
             dt,
         );
-        let state = autopilot.state().clone();
-        autopilot.set_state(committed);
+        let state = autopilot.replace_state(committed);
         Some(Pending {
             t,
             inputs: x,
