@@ -1,0 +1,156 @@
+//! The closed loop through the C ABI: both FMUs loaded from their `.fmu` files by rust-fmi and
+//! coupled by the example's master (`examples/support/master.rs`).
+//!
+//! The FMUs come from `fmu-build` (`$ANIMALOPTER_FMU_DIR`, default `<workspace>/target/fmu`).
+//! The flight requirements of issue 6 (settling, tracking, mismatch) are in
+//! `tests/python/test_closed_loop.py`, where they skip visibly while the plant is the
+//! placeholder; here: what holds whatever the plant does.
+
+#[path = "../examples/support/master.rs"]
+mod master;
+
+use animalopter::control::autopilot::{Measurement, Reference};
+use animalopter::models::controller::{ControllerVar, Design};
+use animalopter::models::Controller;
+use master::{Coupling, Fmu, Scenario};
+
+fn fmus() -> (Fmu, Fmu) {
+    let dir = master::fmu_dir();
+    (
+        Fmu::load(&dir, "Animalopter").unwrap(),
+        Fmu::load(&dir, "NidController").unwrap(),
+    )
+}
+
+/// The controller FMU in the loop is the NID autopilot of `src/control` sampled at the
+/// communication points: fed the measurements the master recorded and dt = t_k − t_(k−1), the
+/// library's autopilot (built here from the same defaults) gives the same controls. Same code,
+/// but the FMU is built with the release profile and this test with the test profile, and LLVM
+/// may evaluate intrinsics such as `powi` differently per optimization level: rounding-level
+/// differences (seen: 3e-16 rad) are allowed, 1e-12 rad; a timing error (a sample early or late)
+/// would show as the control's change over one step, ~5e-5 rad here.
+#[test]
+fn controller_fmu_is_the_sampled_autopilot() {
+    let (plant, ctrl) = fmus();
+    let sc = Scenario {
+        t_end: 2.0,
+        v_step: (0.5, 0.5),
+        altitude_step: (1.0, 2.0),
+        ..Scenario::default()
+    };
+    let tr = master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap();
+    let mut values = Controller::table().start_values();
+    let [v_ref0, h_ref0] = master::references(&sc, &plant, 0.0);
+    values.set_real(ControllerVar::VRef, v_ref0);
+    values.set_real(ControllerVar::AltitudeRef, h_ref0);
+    let mut ap = Design::from_values(&values).unwrap().build().unwrap();
+    let cols = |names: &[&str]| names.iter().map(|n| tr.col(n)).collect::<Vec<_>>();
+    let y = cols(&master::MEASURED);
+    let r = cols(&["V_ref", "altitude_ref"]);
+    let u = cols(&master::CONTROLS);
+    let t = tr.col("time");
+    let mut worst = 0.0f64;
+    for k in 0..t.len() {
+        let out = ap.step(
+            &Measurement {
+                v: y[0][k],
+                alpha: y[1][k],
+                theta: y[2][k],
+                q: y[3][k],
+                altitude: y[4][k],
+            },
+            &Reference {
+                airspeed: r[0][k],
+                altitude: r[1][k],
+            },
+            if k == 0 { 0.0 } else { t[k] - t[k - 1] },
+        );
+        for (mine, fmu) in [
+            (out.feather_amplitude, u[0][k]),
+            (out.tail_deflection, u[1][k]),
+        ] {
+            worst = worst.max((mine - fmu).abs());
+        }
+        assert!(worst <= 1e-12, "t = {}: {worst:e}", t[k]);
+    }
+    println!("largest control difference FMU vs library autopilot: {worst:e} rad");
+}
+
+/// Over the paper's scenario both couplings keep the controls finite and inside the
+/// controller's limits (its parameter start values), and the plant outputs finite.
+#[test]
+fn controls_stay_finite_and_within_the_limits() {
+    let (plant, ctrl) = fmus();
+    let (lo_f, hi_f) = (
+        ctrl.start("limit.featherAmplitudeMin"),
+        ctrl.start("limit.featherAmplitudeMax"),
+    );
+    let (lo_t, hi_t) = (
+        ctrl.start("limit.tailDeflectionMin"),
+        ctrl.start("limit.tailDeflectionMax"),
+    );
+    for coupling in [Coupling::Ordered, Coupling::Jacobi] {
+        let sc = Scenario {
+            coupling,
+            ..Scenario::default()
+        };
+        let tr = master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap();
+        assert_eq!(tr.rows.len(), (sc.t_end / sc.h).round() as usize + 1);
+        assert!(
+            tr.rows.iter().flatten().all(|x| x.is_finite()),
+            "{coupling:?}"
+        );
+        for (name, lo, hi) in [
+            ("featherAmplitude", lo_f, hi_f),
+            ("tailDeflection", lo_t, hi_t),
+        ] {
+            let u = tr.col(name);
+            let (min, max) = u
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            println!("{coupling:?}: {name} in [{min:.4}, {max:.4}] rad, limits [{lo:.4}, {hi:.4}]");
+            assert!(min >= lo && max <= hi, "{coupling:?} {name}");
+        }
+    }
+}
+
+/// The two couplings differ by the coupling's O(h) error: the difference of the controls'
+/// running integrals (what the plant integrates) halves, to within 20 %, when h halves.
+#[test]
+fn the_couplings_agree_to_first_order_in_the_step() {
+    let (plant, ctrl) = fmus();
+    let diff = |h: f64| {
+        let run = |coupling| {
+            let sc = Scenario {
+                t_end: 6.0,
+                h,
+                v_step: (2.0, 0.5),
+                altitude_step: (4.0, 2.0),
+                coupling,
+                ..Scenario::default()
+            };
+            master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap()
+        };
+        let (a, b) = (run(Coupling::Ordered), run(Coupling::Jacobi));
+        master::CONTROLS.map(|c| {
+            let (mut ia, mut ib, mut d) = (0.0, 0.0, 0.0f64);
+            for (x, y) in a.col(c).iter().zip(b.col(c)) {
+                ia += x * h;
+                ib += y * h;
+                d = d.max((ia - ib).abs());
+            }
+            d
+        })
+    };
+    let (coarse, fine) = (diff(2e-3), diff(1e-3));
+    for (j, c) in master::CONTROLS.iter().enumerate() {
+        let ratio = fine[j] / coarse[j];
+        println!(
+            "integral of {c}: ordered vs Jacobi {:.3e} at 2 ms, {:.3e} at 1 ms, ratio {ratio:.3}",
+            coarse[j], fine[j]
+        );
+        assert!(coarse[j] > 0.0 && (0.4..=0.6).contains(&ratio), "{c}");
+    }
+}
