@@ -4,6 +4,7 @@
 //! seconds per wall-clock second) of
 //!   1. the plant FMU alone (same step, its start inputs) — the baseline,
 //!   2. the closed loop (plant + NID controller),
+//!
 //! so the controller's and the coupling's share is the difference. Each is timed `--repeat`
 //! times (default 3) and the best run reported, as the machine is shared.
 //!

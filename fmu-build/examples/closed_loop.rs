@@ -208,8 +208,11 @@ fn run() -> Result<(), String> {
     }
     let sc = &o.scenario;
     let wall = Instant::now();
+    // Called every 100 steps; a line every second of flight time.
+    let mut next_report = 1.0;
     let mut progress = |t: f64| {
-        if ((t / sc.h).round() as usize) % 1000 == 0 {
+        if t >= next_report - 1e-9 {
+            next_report += 1.0;
             let rtf = t / wall.elapsed().as_secs_f64();
             eprint!(
                 "\rclosed loop: t = {t:6.2} / {:.2} s  ({rtf:.2}x real time)   ",
