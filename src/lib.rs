@@ -13,10 +13,13 @@
 
 pub mod aero;
 pub mod control;
+pub mod controller_model;
 pub mod dynamics;
+pub mod flight;
 pub mod fmi;
 pub mod kinematics;
 pub mod models;
+pub mod trim;
 
 /// Re-exported for [`export_fmi2!`]: the cdylib shells need the C types without depending on
 /// libc themselves.

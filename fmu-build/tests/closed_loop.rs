@@ -10,7 +10,7 @@
 mod master;
 
 use animalopter::control::autopilot::{Measurement, Reference};
-use animalopter::models::controller::{ControllerVar, Design};
+use animalopter::models::controller::{load_clark_y, ControllerVar, Design, ModelCache};
 use animalopter::models::Controller;
 use master::{Coupling, Fmu, Scenario};
 
@@ -43,7 +43,14 @@ fn controller_fmu_is_the_sampled_autopilot() {
     let [v_ref0, h_ref0] = master::references(&sc, &plant, 0.0);
     values.set_real(ControllerVar::VRef, v_ref0);
     values.set_real(ControllerVar::AltitudeRef, h_ref0);
-    let mut ap = Design::from_values(&values).unwrap().build().unwrap();
+    let resources =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fmus/nid-controller/resources");
+    let clark_y = load_clark_y(&resources).unwrap();
+    let mut models = ModelCache::default();
+    let mut ap = Design::from_values(&values, |v| models.get(v, Some(&clark_y)))
+        .unwrap()
+        .build()
+        .unwrap();
     let cols = |names: &[&str]| names.iter().map(|n| tr.col(n)).collect::<Vec<_>>();
     let y = cols(&master::MEASURED);
     let r = cols(&["V_ref", "altitude_ref"]);
@@ -76,7 +83,7 @@ fn controller_fmu_is_the_sampled_autopilot() {
     println!("largest control difference FMU vs library autopilot: {worst:e} rad");
 }
 
-/// Over the paper's scenario both couplings keep the controls finite and inside the
+/// Over the paper's scenario (to 14 s) both couplings keep the controls finite and inside the
 /// controller's limits (its parameter start values), and the plant outputs finite.
 #[test]
 fn controls_stay_finite_and_within_the_limits() {
@@ -90,7 +97,9 @@ fn controls_stay_finite_and_within_the_limits() {
         ctrl.start("limit.tailDeflectionMax"),
     );
     for coupling in [Coupling::Ordered, Coupling::Jacobi] {
+        // Through both command steps (5 s and 12 s) and 2 s beyond.
         let sc = Scenario {
+            t_end: 14.0,
             coupling,
             ..Scenario::default()
         };

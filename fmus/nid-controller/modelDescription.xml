@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{48eabeb0-6033-b73b-589d-3eddcf3f10fb}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{935a74f8-a7c2-3e88-a4e0-c8fa531a0c87}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -86,15 +86,15 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="V" valueReference="0" description="Measured airspeed (plant output V)" causality="input" variability="continuous">
-      <Real unit="m/s" min="0" max="100" start="8"/>
+      <Real unit="m/s" min="0" max="100" start="9.9770079"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="alpha" valueReference="1" description="Measured angle of attack (plant output alpha)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0.05"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1593345"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="theta" valueReference="2" description="Measured pitch angle (plant output theta)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0.05"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1493166"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="q" valueReference="3" description="Measured pitch rate (plant output q)" causality="input" variability="continuous">
@@ -106,7 +106,7 @@
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="V_ref" valueReference="5" description="Commanded airspeed" causality="input" variability="continuous">
-      <Real unit="m/s" min="0" max="100" start="8"/>
+      <Real unit="m/s" min="0" max="100" start="9.9770079"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="altitude_ref" valueReference="6" description="Commanded altitude" causality="input" variability="continuous">
@@ -237,11 +237,11 @@
       <Real unit="m" min="0.005" max="1" start="0.08"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="wing.thickness" valueReference="38" description="Relative thickness of the wing section" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="0.3" start="0.12"/>
+    <ScalarVariable name="wing.thickness" valueReference="38" description="Relative thickness of the wing section; the shipped Clark Y polar is for 12 % only" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.12" max="0.12" start="0.12"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="wing.mass" valueReference="39" description="Mass of one wing" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="wing.mass" valueReference="39" description="Mass of one wing (a uniform thin plate over the planform)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" max="1" start="0.00025"/>
     </ScalarVariable>
     <!-- index 41 -->
@@ -253,12 +253,12 @@
       <Enumeration declaredType="WingSection" start="1"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="flap.frequency" valueReference="42" description="Flapping frequency f = omega/(2 pi)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0.1" max="100" start="5"/>
+    <ScalarVariable name="flap.frequency" valueReference="42" description="Flapping frequency f = omega/(2 pi); the paper&apos;s wind-tunnel value is 5 Hz, the free-flight default 10 Hz" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.1" max="100" start="10"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="flap.amplitude" valueReference="43" description="Flapping amplitude delta0: the wing flaps through +-delta0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.3490658503988659"/>
+    <ScalarVariable name="flap.amplitude" valueReference="43" description="Flapping amplitude delta0: the wing flaps through +-delta0 (paper: 20 deg; free-flight default 30 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.5235987755982988"/>
     </ScalarVariable>
     <!-- index 45 -->
     <ScalarVariable name="feather.mean" valueReference="44" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
@@ -281,20 +281,20 @@
       <Real unit="m/s2" min="0" max="100" start="9.80665"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="body.mass" valueReference="49" description="Mass of the body without the wings (provisional sizing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0001" max="10" start="0.02"/>
+    <ScalarVariable name="body.mass" valueReference="49" description="Mass of the body without the wings" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0001" max="10" start="0.055"/>
     </ScalarVariable>
     <!-- index 51 -->
     <ScalarVariable name="body.Ixx" valueReference="50" description="Body moment of inertia about body x through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00001"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.00002"/>
     </ScalarVariable>
     <!-- index 52 -->
     <ScalarVariable name="body.Iyy" valueReference="51" description="Body moment of inertia about body y through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.0004"/>
     </ScalarVariable>
     <!-- index 53 -->
     <ScalarVariable name="body.Izz" valueReference="52" description="Body moment of inertia about body z through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00015"/>
+      <Real unit="kg.m2" min="0" max="10" start="0.00041"/>
     </ScalarVariable>
     <!-- index 54 -->
     <ScalarVariable name="body.Ixz" valueReference="53" description="Body product of inertia Ixz through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
@@ -302,14 +302,14 @@
     </ScalarVariable>
     <!-- index 55 -->
     <ScalarVariable name="body.xcg" valueReference="54" description="Body CG position along body x from O (positive forward)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="-0.015"/>
+      <Real unit="m" min="-1" max="1" start="-0.025"/>
     </ScalarVariable>
     <!-- index 56 -->
     <ScalarVariable name="body.zcg" valueReference="55" description="Body CG position along body z from O (positive down)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1" max="1" start="0.01"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="body.dragArea" valueReference="56" description="Body (fuselage) drag area CD*S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="body.dragArea" valueReference="56" description="Body (fuselage) drag area CD*S, acting at the body CG" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0" max="1" start="0.0003"/>
     </ScalarVariable>
     <!-- index 58 -->
@@ -317,20 +317,76 @@
       <Real unit="m2" min="0" max="1" start="0.006"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="tail.arm" valueReference="58" description="Distance from O aft to the tail&apos;s aerodynamic centre" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="2" start="0.18"/>
+    <ScalarVariable name="tail.aspectRatio" valueReference="58" description="Horizontal tail aspect ratio (induced drag)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="50" start="3"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="tail.liftSlope" valueReference="59" description="Lift-curve slope of the horizontal tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    <ScalarVariable name="tail.x" valueReference="59" description="Horizontal tail aerodynamic centre along body x from O (negative: behind O; the tail arm is -tail.x)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="-0.27"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="tail.incidence" valueReference="60" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0"/>
+    <ScalarVariable name="tail.z" valueReference="60" description="Horizontal tail aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.01"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="tail.downwashGradient" valueReference="61" description="Downwash gradient d(epsilon)/d(alpha) of the wings at the tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="0.3"/>
+    <ScalarVariable name="tail.liftSlope" valueReference="61" description="Lift-curve slope of the horizontal tail (finite span)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="tail.incidence" valueReference="62" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0.10471975511965978"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="tail.elevatorEffectiveness" valueReference="63" description="Elevator effectiveness d(alpha_t)/d(delta_H); 1 for an all-moving tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="tail.downwashPerCL" valueReference="64" description="Downwash angle at the tail per unit cycle-mean wing CL" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1" start="0.12732395447351627"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="tail.CLmax" valueReference="65" description="Largest tail lift coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="3" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="tail.CD0" valueReference="66" description="Horizontal tail profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="tail.oswald" valueReference="67" description="Horizontal tail Oswald factor (induced drag)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="1" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="tail.efficiency" valueReference="68" description="Dynamic-pressure ratio at the horizontal tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="2" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="fin.area" valueReference="69" description="Vertical tail (fin) area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.003"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="fin.x" valueReference="70" description="Fin aerodynamic centre along body x from O (negative: behind O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="-0.27"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="fin.z" valueReference="71" description="Fin aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.03"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="fin.liftSlope" valueReference="72" description="Side-force slope of the fin with respect to its sideslip" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="2.5"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="fin.CYmax" valueReference="73" description="Largest fin side-force coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="3" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="fin.CD0" valueReference="74" description="Fin profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="fin.efficiency" valueReference="75" description="Dynamic-pressure ratio at the fin" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="2" start="0.9"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -12,10 +12,12 @@
 //! are computed on a copy of the committed state, so reading them any number of times, with
 //! any inputs, changes nothing until the step.
 
+use super::vehicle::WingSection;
 use super::vehicle::{
     model_variables, vehicle_param_list, Vehicle, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION,
     WING_SECTION,
 };
+use crate::aero::polar::{PolarTable, SectionModel};
 use crate::control::altitude_hold::AltitudeHoldParams;
 use crate::control::autopilot::{
     AutopilotOutput, AutopilotParams, AutopilotState, LongitudinalAutopilot, Measurement, Reference,
@@ -23,6 +25,7 @@ use crate::control::autopilot::{
 use crate::control::longitudinal::LongitudinalModel;
 use crate::control::nid::{ControlLimits, Inversion, SingularityGuard};
 use crate::control::ripple_filter::RippleFilterKind;
+use crate::flight::{FlightConfig, FlightSim};
 use crate::fmi::{
     DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
     Value, Values, Variable, VariableTable,
@@ -147,22 +150,62 @@ vehicle_param_list!(model_variables! {
     }
 });
 
-/// The controller's internal model of the vehicle from its own copy of the vehicle
-/// parameters: the one place to swap when the coefficient tables from cycle-averaged strip
-/// theory land.
-///
-/// For now: mass (body and both wings), pitch inertia, reference area and length, air density
-/// and gravity from `vehicle`; the aerodynamic coefficients are those of
-/// [`LongitudinalModel::placeholder`] (not from strip theory).
-pub fn controller_model(vehicle: &Vehicle) -> LongitudinalModel {
-    LongitudinalModel {
-        mass: vehicle.body_mass + 2.0 * vehicle.wing_mass,
-        iyy: vehicle.body_inertia[1],
-        s_ref: vehicle.reference_area(),
-        chord: vehicle.wing_chord,
-        rho: vehicle.air_density,
-        gravity: vehicle.gravity,
-        ..LongitudinalModel::placeholder()
+/// Airspeeds (m/s) at which [`controller_model`] fits the coefficients: the trimmable range of
+/// the default vehicle and a margin (`examples/trim_table.rs`).
+pub const MODEL_SPEEDS: [f64; 5] = [8.0, 9.5, 11.0, 12.5, 14.0];
+
+/// The controller's internal model of the vehicle from its own copy of the vehicle parameters:
+/// the cycle-averaged strip-theory coefficients of that vehicle
+/// ([`crate::controller_model::controller_model`]) on [`MODEL_SPEEDS`]. `clark_y` is the Clark Y
+/// section (from the FMU's resources), needed unless `wing.section` is `flatPlate`.
+pub fn controller_model(
+    vehicle: &Vehicle,
+    clark_y: Option<&SectionModel>,
+) -> Result<LongitudinalModel, String> {
+    let section = match vehicle.section {
+        WingSection::FlatPlate => SectionModel::flat_plate(),
+        WingSection::ClarkY => clark_y.cloned().ok_or(
+            "the controller's model with wing.section = clarkY needs the Clark Y polar from the \
+             FMU's resources/ (pass fmuResourceLocation) or wing.section = flatPlate",
+        )?,
+    };
+    let sim = FlightSim::new(
+        FlightConfig {
+            vehicle: vehicle.params,
+            ..FlightConfig::trimmed_default()
+        },
+        section,
+    )?;
+    crate::controller_model::controller_model(&sim, &MODEL_SPEEDS)
+}
+
+/// The Clark Y section from a resources directory (`clarky_polar.csv`).
+pub fn load_clark_y(resources: &std::path::Path) -> Result<SectionModel, String> {
+    let table = PolarTable::load(&resources.join("clarky_polar.csv"))?;
+    SectionModel::from_table(&table)
+        .map_err(|e| format!("resources/clarky_polar.csv is not a usable polar: {e}"))
+}
+
+/// The last model built, for the vehicle it was built for (building takes a few tenths of a
+/// second and masters read outputs after every set in initialization mode).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct ModelCache(Option<(Vehicle, LongitudinalModel)>);
+
+impl ModelCache {
+    /// The model of `vehicle`, built unless cached.
+    pub fn get(
+        &mut self,
+        vehicle: &Vehicle,
+        clark_y: Option<&SectionModel>,
+    ) -> Result<LongitudinalModel, String> {
+        match &self.0 {
+            Some((v, m)) if v == vehicle => Ok(m.clone()),
+            _ => {
+                let m = controller_model(vehicle, clark_y)?;
+                self.0 = Some((vehicle.clone(), m.clone()));
+                Ok(m)
+            }
+        }
     }
 }
 
@@ -176,8 +219,12 @@ pub struct Design {
 }
 
 impl Design {
-    /// From the current parameter values (and V_ref, when trim.V is 0).
-    pub fn from_values(values: &Values) -> Result<Self, String> {
+    /// From the current parameter values (and V_ref, when trim.V is 0), with the internal
+    /// model from `model` (normally a [`ModelCache`]).
+    pub fn from_values(
+        values: &Values,
+        model: impl FnOnce(&Vehicle) -> Result<LongitudinalModel, String>,
+    ) -> Result<Self, String> {
         use ControllerVar::*;
         let vehicle = Vehicle::from_values(Controller::table(), values);
         let (feather, tail) = (
@@ -204,7 +251,7 @@ impl Design {
             }
         }
         let omega = values.real(P0Theta).sqrt();
-        let mut params = AutopilotParams::defaults(vehicle.flap_frequency);
+        let mut params = AutopilotParams::defaults(vehicle.flap_frequency());
         params.airspeed_time_constant = 1.0 / values.real(P0V);
         params.airspeed_integral_gain = values.real(AirspeedIntegral);
         params.pitch_frequency = omega;
@@ -241,7 +288,7 @@ impl Design {
                 time_constant: values.real(FilterTimeConstant),
             },
             _ => RippleFilterKind::CycleAverage {
-                period: 1.0 / vehicle.flap_frequency,
+                period: 1.0 / vehicle.flap_frequency(),
             },
         };
         params.predict_filter_delay = values.boolean(FilterPredict);
@@ -250,7 +297,7 @@ impl Design {
             _ => values.real(VRef),
         };
         Ok(Design {
-            model: controller_model(&vehicle),
+            model: model(&vehicle)?,
             params,
             trim_airspeed,
         })
@@ -280,6 +327,9 @@ struct Pending {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(into = "Snapshot", try_from = "Snapshot")]
 pub struct Controller {
+    /// The Clark Y section from the resources (`None` without a resource location).
+    clark_y: Option<SectionModel>,
+    models: ModelCache,
     design: Option<Design>,
     autopilot: Option<LongitudinalAutopilot>,
     /// Time of the last committed sample (s); `None` before the first step.
@@ -294,6 +344,8 @@ pub struct Controller {
 /// The serialized form of [`Controller`].
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Snapshot {
+    clark_y: Option<SectionModel>,
+    models: ModelCache,
     design: Option<Design>,
     state: Option<AutopilotState>,
     last_sample: Option<f64>,
@@ -304,6 +356,8 @@ pub struct Snapshot {
 impl From<Controller> for Snapshot {
     fn from(c: Controller) -> Self {
         Snapshot {
+            clark_y: c.clark_y,
+            models: c.models,
             design: c.design,
             state: c.autopilot.map(|a| a.state().clone()),
             last_sample: c.last_sample,
@@ -325,6 +379,8 @@ impl TryFrom<Snapshot> for Controller {
             _ => None,
         };
         Ok(Controller {
+            clark_y: s.clark_y,
+            models: s.models,
             design: s.design,
             autopilot,
             last_sample: s.last_sample,
@@ -423,8 +479,20 @@ are the control for the inputs set at that point (direct feedthrough: set the in
         crate::models::Plant::default_experiment()
     }
 
-    fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
+    fn instantiate(ctx: &InstantiateContext) -> Result<Self, String> {
+        let clark_y = match &ctx.resources {
+            Some(dir) => Some(load_clark_y(dir)?),
+            None => {
+                ctx.logger.warning(
+                    "no fmuResourceLocation: the Clark Y polar cannot be loaded, the controller's \
+                     model needs wing.section = flatPlate",
+                );
+                None
+            }
+        };
         Ok(Controller {
+            clark_y,
+            models: ModelCache::default(),
             design: None,
             autopilot: None,
             last_sample: None,
@@ -440,7 +508,8 @@ are the control for the inputs set at that point (direct feedthrough: set the in
         values: &Values,
         log: &Logger,
     ) -> Result<(), String> {
-        let design = Design::from_values(values)?;
+        let (models, clark_y) = (&mut self.models, self.clark_y.as_ref());
+        let design = Design::from_values(values, |v| models.get(v, clark_y))?;
         self.autopilot = Some(design.build()?);
         log.event(&format!(
             "NID controller built around the model trim at {} m/s",
@@ -459,7 +528,8 @@ are the control for the inputs set at that point (direct feedthrough: set the in
             // From the parameters as they are now: the autopilot they would build, sampled at
             // the current inputs. Parameters that build none give the provisional trim (the
             // end of initialization then fails with the reason).
-            match Design::from_values(values).and_then(|d| d.build()) {
+            let (models, clark_y) = (&mut self.models, self.clark_y.as_ref());
+            match Design::from_values(values, |v| models.get(v, clark_y)).and_then(|d| d.build()) {
                 Ok(autopilot) => {
                     self.autopilot = Some(autopilot);
                     self.last_sample = None;
@@ -527,12 +597,17 @@ mod tests {
     use crate::models::vehicle::VehicleParam;
 
     /// Inconsistent limits are refused at the end of initialization, with the reason.
+    /// The Clark Y polar of the FMUs' resources.
+    fn test_resources() -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/nid-controller/resources")
+    }
+
     #[test]
     fn crossed_limits_are_refused() {
         let log = Logger::memory("c", false);
         let ctx = InstantiateContext {
             instance_name: "c",
-            resources: None,
+            resources: Some(test_resources()),
             logger: &log,
         };
         let mut c = Controller::instantiate(&ctx).unwrap();
@@ -549,7 +624,7 @@ mod tests {
         let log = Logger::memory("c", true);
         let ctx = InstantiateContext {
             instance_name: "c",
-            resources: None,
+            resources: Some(test_resources()),
             logger: &log,
         };
         let mut c = Controller::instantiate(&ctx).unwrap();
@@ -700,7 +775,7 @@ mod tests {
     #[test]
     fn default_parameters_are_the_autopilot_defaults() {
         let values = Controller::table().start_values();
-        let d = Design::from_values(&values).unwrap();
+        let d = Design::from_values(&values, |_| Ok(LongitudinalModel::placeholder())).unwrap();
         let f = values.real(ControllerVar::FlapFrequency);
         let mut expected = AutopilotParams::defaults(f);
         // Computed through sqrt and divisions: equal to rounding.
