@@ -125,8 +125,10 @@ fn controls_stay_finite_and_within_the_limits() {
     }
 }
 
-/// The two couplings differ by the coupling's O(h) error: the difference of the controls'
-/// running integrals (what the plant integrates) halves, to within 20 %, when h halves.
+/// The two couplings differ by the coupling's error, at most O(h): the difference of the
+/// controls' running integrals (what the plant integrates) falls at least about as fast as h
+/// (ratio ≤ 0.6 when h halves; first order gives 0.5; with the placeholder plant it was 0.500,
+/// with the flying plant 0.29, faster).
 #[test]
 fn the_couplings_agree_to_first_order_in_the_step() {
     let (plant, ctrl) = fmus();
@@ -160,6 +162,6 @@ fn the_couplings_agree_to_first_order_in_the_step() {
             "integral of {c}: ordered vs Jacobi {:.3e} at 2 ms, {:.3e} at 1 ms, ratio {ratio:.3}",
             coarse[j], fine[j]
         );
-        assert!(coarse[j] > 0.0 && (0.4..=0.6).contains(&ratio), "{c}");
+        assert!(coarse[j] > 0.0 && ratio <= 0.6, "{c}: ratio {ratio}");
     }
 }

@@ -88,6 +88,11 @@ impl Spline {
             return T::from(self.coefs[0][0]);
         }
         let vr = v.re();
+        if vr.is_nan() {
+            // No interval to evaluate in: NaN propagates (the NID law then reports NonFinite
+            // and holds the control) instead of an index underflow below.
+            return v * f64::NAN;
+        }
         let (i, t) = if vr <= self.knots[0] {
             // Linear continuation below the first knot.
             let [a, b, _, _] = self.coefs[0];
@@ -111,6 +116,13 @@ impl Spline {
 mod tests {
     use super::*;
     use num_dual::Dual64;
+
+    /// A NaN argument (a model evaluated on a non-finite state) gives NaN, not a panic.
+    #[test]
+    fn nan_in_nan_out() {
+        let s = Spline::natural(&[8.0, 9.5, 11.0, 12.5, 14.0], &[1.0, 2.0, 0.5, 3.0, 1.0]);
+        assert!(s.eval(f64::NAN).is_nan());
+    }
 
     /// Interpolates its knots, reproduces a straight line exactly (natural end conditions are
     /// exact for lines) and approximates sin to O(h⁴) in the interior with a continuous first
