@@ -31,7 +31,7 @@ use crate::fmi::{
     Value, Values, Variable, VariableTable,
 };
 use serde::{Deserialize, Serialize};
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -327,10 +327,12 @@ struct Pending {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(into = "Snapshot", try_from = "Snapshot")]
 pub struct Controller {
+    // Shared (`Arc`): the layer clones the model before every step (FMU-state semantics of
+    // fmi2DoStep), and the polar and the models are large and fixed after initialization.
     /// The Clark Y section from the resources (`None` without a resource location).
-    clark_y: Option<SectionModel>,
-    models: ModelCache,
-    design: Option<Design>,
+    clark_y: Option<Arc<SectionModel>>,
+    models: Arc<ModelCache>,
+    design: Option<Arc<Design>>,
     autopilot: Option<LongitudinalAutopilot>,
     /// Time of the last committed sample (s); `None` before the first step.
     last_sample: Option<f64>,
@@ -356,9 +358,9 @@ pub struct Snapshot {
 impl From<Controller> for Snapshot {
     fn from(c: Controller) -> Self {
         Snapshot {
-            clark_y: c.clark_y,
-            models: c.models,
-            design: c.design,
+            clark_y: c.clark_y.map(|a| (*a).clone()),
+            models: (*c.models).clone(),
+            design: c.design.map(|d| (*d).clone()),
             state: c.autopilot.map(|a| a.state().clone()),
             last_sample: c.last_sample,
             warned: c.warned,
@@ -379,9 +381,9 @@ impl TryFrom<Snapshot> for Controller {
             _ => None,
         };
         Ok(Controller {
-            clark_y: s.clark_y,
-            models: s.models,
-            design: s.design,
+            clark_y: s.clark_y.map(Arc::new),
+            models: Arc::new(s.models),
+            design: s.design.map(Arc::new),
             autopilot,
             last_sample: s.last_sample,
             warned: s.warned,
@@ -405,7 +407,7 @@ impl Controller {
 
     /// The design the autopilot was built from (after initialization).
     pub fn design(&self) -> Option<&Design> {
-        self.design.as_ref()
+        self.design.as_deref()
     }
 
     /// The control for the sample `x` = [`inputs`] at time `t`, and the autopilot state after
@@ -491,8 +493,8 @@ are the control for the inputs set at that point (direct feedthrough: set the in
             }
         };
         Ok(Controller {
-            clark_y,
-            models: ModelCache::default(),
+            clark_y: clark_y.map(Arc::new),
+            models: Arc::default(),
             design: None,
             autopilot: None,
             last_sample: None,
@@ -508,14 +510,14 @@ are the control for the inputs set at that point (direct feedthrough: set the in
         values: &Values,
         log: &Logger,
     ) -> Result<(), String> {
-        let (models, clark_y) = (&mut self.models, self.clark_y.as_ref());
+        let (models, clark_y) = (Arc::make_mut(&mut self.models), self.clark_y.as_deref());
         let design = Design::from_values(values, |v| models.get(v, clark_y))?;
         self.autopilot = Some(design.build()?);
         log.event(&format!(
             "NID controller built around the model trim at {} m/s",
             design.trim_airspeed
         ));
-        self.design = Some(design);
+        self.design = Some(Arc::new(design));
         self.last_sample = None;
         self.warned = false;
         self.warnings = 0;
@@ -528,7 +530,7 @@ are the control for the inputs set at that point (direct feedthrough: set the in
             // From the parameters as they are now: the autopilot they would build, sampled at
             // the current inputs. Parameters that build none give the provisional trim (the
             // end of initialization then fails with the reason).
-            let (models, clark_y) = (&mut self.models, self.clark_y.as_ref());
+            let (models, clark_y) = (Arc::make_mut(&mut self.models), self.clark_y.as_deref());
             match Design::from_values(values, |v| models.get(v, clark_y)).and_then(|d| d.build()) {
                 Ok(autopilot) => {
                     self.autopilot = Some(autopilot);
