@@ -15,9 +15,11 @@
 //!   after any outcome (fmi2Reset then a complete short run; an instance in the Error state may only
 //!   be reset, freed, restored from an FMU state, or read for debugging).
 //!
-//! States: StepFailed is reached only if something makes DoStep return fmi2Discard (tried: each Real
-//! input at NaN and ±1e30 after a first step, each Real parameter at NaN and ±1e30 set in
-//! Instantiated); otherwise it is skipped, and said so. StepInProgress and
+//! States: StepFailed is reached only if something makes DoStep return fmi2Discard (tried first: a
+//! dive into the ground, `altitude0` = 0.02 m and `theta0` = -0.5 rad set in Instantiated, then
+//! default steps until one is discarded; then each Real input at NaN and ±1e30 after a first
+//! step, each Real parameter at NaN and ±1e30 set in Instantiated); otherwise it is skipped, and
+//! said so (the controller cannot discard). StepInProgress and
 //! StepCanceled need an asynchronous DoStep (canRunAsynchronuously="true", which neither FMU declares):
 //! DoStep never returns fmi2Pending, so no master can reach them; the suite checks the flag is absent.
 //!
@@ -248,15 +250,30 @@ struct Fmu {
     violations: RefCell<Vec<String>>,
 }
 
-/// A Real variable and a value that make the next DoStep return fmi2Discard.
+/// Real variables and values that make a DoStep return fmi2Discard.
 #[derive(Debug, Clone)]
 struct Trigger {
     name: String,
     vr: Vr,
     value: f64,
+    /// More (name, vr, value) set together with the first (the dive sets two parameters).
+    also: Vec<(String, Vr, f64)>,
     /// Set in Instantiated (a parameter), else after the first step (an input).
     before_init: bool,
+    /// Default steps that succeed before the discard (for parameters set before init).
+    steps_before: usize,
 }
+
+impl Trigger {
+    fn settings(&self) -> Vec<(Vr, f64)> {
+        std::iter::once((self.vr, self.value))
+            .chain(self.also.iter().map(|(_, vr, v)| (*vr, *v)))
+            .collect()
+    }
+}
+
+/// The dive of the module docs: from 2 cm above the ground, nose 0.5 rad down.
+const DIVE: [(&str, f64); 2] = [("altitude0", 0.02), ("theta0", -0.5)];
 
 /// A live instance in a known state, with what a master would know about it.
 struct Inst {
@@ -364,7 +381,9 @@ impl Fmu {
             _ => None,
         };
         if let Some(t) = early {
-            assert_eq!(unsafe { (self.api.set_real)(c, &t.vr, 1, &t.value) }, OK);
+            for (vr, value) in t.settings() {
+                assert_eq!(unsafe { (self.api.set_real)(c, &vr, 1, &value) }, OK);
+            }
         }
         let mut inst = Inst {
             c,
@@ -386,7 +405,11 @@ impl Fmu {
                 return Some(inst);
             }
             assert_eq!((api.exit_initialization_mode)(c), OK);
-            if early.is_some() {
+            if let Some(t) = early {
+                for _ in 0..t.steps_before {
+                    assert_eq!((api.do_step)(c, inst.time, self.step, 1), OK);
+                    inst.time += self.step;
+                }
                 assert_eq!((api.get_fmu_state)(c, &mut inst.saved), OK);
                 assert_eq!((api.do_step)(c, inst.time, self.step, 1), DISCARD);
                 self.take_log();
@@ -422,6 +445,9 @@ impl Fmu {
     /// Looks for a way into StepFailed: each Real input at NaN and ±1e30 after a first step, then
     /// each Real parameter at NaN and ±1e30, set in Instantiated. Returns the first that makes DoStep discard.
     fn find_discard_trigger(&self) -> Option<Trigger> {
+        if let Some(t) = self.find_dive_trigger() {
+            return Some(t);
+        }
         let reals = |causality: &str| -> Vec<(String, Vr)> {
             self.md
                 .vars
@@ -449,7 +475,9 @@ impl Fmu {
                         name,
                         vr,
                         value,
+                        also: vec![],
                         before_init,
+                        steps_before: 0,
                     });
                 }
             }
@@ -476,11 +504,68 @@ impl Fmu {
                     name,
                     vr,
                     value,
+                    also: vec![],
                     before_init,
+                    steps_before: 0,
                 });
             }
         }
         None
+    }
+
+    /// The dive ([`DIVE`]), if the FMU has those parameters: counts the default steps that
+    /// succeed before the first discard (at most 2 s of flight).
+    fn find_dive_trigger(&self) -> Option<Trigger> {
+        let vars: Vec<(String, Vr, f64)> = DIVE
+            .iter()
+            .map(|(name, value)| {
+                let v = self
+                    .md
+                    .vars
+                    .iter()
+                    .find(|v| v.name == *name && v.kind == "Real")?;
+                Some((v.name.clone(), v.vr, *value))
+            })
+            .collect::<Option<_>>()?;
+        let c = self.instantiate_with(self.guid.as_ptr(), CO_SIMULATION);
+        let t0 = self.md.start_time;
+        let mut steps = 0;
+        let discarded = unsafe {
+            let ready = vars
+                .iter()
+                .all(|(_, vr, value)| (self.api.set_real)(c, vr, 1, value) == OK)
+                && (self.api.setup_experiment)(c, 0, 0.0, t0, 0, 0.0) == OK
+                && (self.api.enter_initialization_mode)(c) == OK
+                && (self.api.exit_initialization_mode)(c) == OK;
+            let mut last = if ready { OK } else { ERROR };
+            while last == OK && (steps as f64) * self.step < 2.0 {
+                last = (self.api.do_step)(c, t0 + steps as f64 * self.step, self.step, 1);
+                if last == OK {
+                    steps += 1;
+                }
+            }
+            (self.api.free_instance)(c);
+            last == DISCARD
+        };
+        let log = self.take_log();
+        if discarded {
+            assert!(
+                log.iter()
+                    .any(|r| r.status == DISCARD && r.message.contains("ground")),
+                "{}: the dive's discard must say why (log: {log:?})",
+                self.id
+            );
+        }
+        let mut vars = vars.into_iter();
+        let (name, vr, value) = vars.next()?;
+        discarded.then(|| Trigger {
+            name,
+            vr,
+            value,
+            also: vars.collect(),
+            before_init: true,
+            steps_before: steps,
+        })
     }
 
     fn free(&self, inst: Inst) {
@@ -1448,17 +1533,22 @@ fn run_suite(id: &'static str, logger: *const c_void) -> Vec<String> {
     );
     match &fmu.discard_trigger {
         Some(t) => println!(
-            "{id}: StepFailed reached by setting {} = {} {} and stepping",
+            "{id}: StepFailed reached by setting {} = {}{} {} and stepping {} times",
             t.name,
             t.value,
+            t.also
+                .iter()
+                .map(|(n, _, v)| format!(", {n} = {v}"))
+                .collect::<String>(),
             if t.before_init {
                 "in Instantiated"
             } else {
                 "after a first step"
-            }
+            },
+            t.steps_before + 1
         ),
         None => println!(
-            "{id}: StepFailed skipped: no Real input (NaN, ±1e30) or Real parameter (NaN, ±1e30) makes \
+            "{id}: StepFailed skipped: no dive, Real input (NaN, ±1e30) or Real parameter (NaN, ±1e30) makes \
              DoStep return fmi2Discard"
         ),
     }

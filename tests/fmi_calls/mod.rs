@@ -72,12 +72,25 @@ pub struct LogEnv {
     pub messages: Cell<usize>,
     /// The last error message (for reports).
     pub last_error: std::cell::RefCell<String>,
+    /// Whether to keep every message in `kept` (tests that read the reasons; the fuzzer
+    /// does not, to stay fast).
+    pub keep: Cell<bool>,
+    /// (status, message) of every message while `keep` is on.
+    pub kept: std::cell::RefCell<Vec<(c_int, String)>>,
 }
 
 extern "C" fn sink(env: *mut c_void, status: c_int, message: *const c_char) {
     // SAFETY: env is the LogEnv given as componentEnvironment; message is the C logger's buffer.
     let env = unsafe { &*(env as *const LogEnv) };
     env.messages.set(env.messages.get() + 1);
+    if env.keep.get() {
+        if let Ok(mut kept) = env.kept.try_borrow_mut() {
+            let text = unsafe { CStr::from_ptr(message) }
+                .to_string_lossy()
+                .into_owned();
+            kept.push((status, text));
+        }
+    }
     if status >= fmi2Error as c_int {
         env.errors.set(env.errors.get() + 1);
         if let Ok(mut last) = env.last_error.try_borrow_mut() {
@@ -95,6 +108,8 @@ impl LogEnv {
             errors: Cell::new(0),
             messages: Cell::new(0),
             last_error: Default::default(),
+            keep: Cell::new(false),
+            kept: Default::default(),
         })
     }
     pub fn take_errors(&self) -> usize {
@@ -1544,5 +1559,216 @@ impl<M: FmuModel> Run<'_, M> {
                 run.set_shadow(slot, |s| s.state = Error)
             }
         })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// A minimal well-behaved master for the reliability tests (tests/fmi_*.rs): one instance of
+// model `M` through the same `ffi` entry points, its logger keeping every message.
+
+pub struct Master<M: FmuModel> {
+    pub c: fmi2Component,
+    pub log: Box<LogEnv>,
+    _functions: Box<fmi2CallbackFunctions>,
+    /// The current communication point (s).
+    pub t: f64,
+    _m: std::marker::PhantomData<M>,
+}
+
+/// A `file://` URI of a directory.
+pub fn file_uri(dir: &std::path::Path) -> CString {
+    CString::new(format!("file://{}", dir.display())).unwrap()
+}
+
+impl<M: FmuModel> Master<M> {
+    /// `fmi2Instantiate` with debug logging on and every category enabled; `Err` carries what
+    /// the FMU logged when it returned NULL.
+    pub fn new(resources: Option<&CStr>) -> Result<Self, String> {
+        let log = LogEnv::new();
+        log.keep.set(true);
+        let functions = Box::new(fmi2CallbackFunctions {
+            logger: c_logger(),
+            allocateMemory: Some(libc::calloc),
+            freeMemory: Some(libc::free),
+            stepFinished: None,
+            componentEnvironment: &*log as *const LogEnv as *mut c_void,
+        });
+        let guid = CString::new(animalopter::fmi::guid::<M>()).unwrap();
+        // SAFETY: valid arguments, live for the call.
+        let c = unsafe {
+            ffi::instantiate::<M>(
+                c"master".as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                resources.map_or(null(), |r| r.as_ptr()),
+                &*functions,
+                FMI2_FALSE,
+                FMI2_TRUE,
+            )
+        };
+        if c.is_null() {
+            return Err(log
+                .kept
+                .borrow()
+                .iter()
+                .map(|(_, m)| m.clone())
+                .collect::<Vec<_>>()
+                .join("\n"));
+        }
+        // SAFETY: a live component, no categories.
+        assert_eq!(
+            unsafe { ffi::set_debug_logging::<M>(c, FMI2_TRUE, 0, null()) },
+            fmi2OK
+        );
+        Ok(Master {
+            c,
+            log,
+            _functions: functions,
+            t: M::default_experiment().start_time,
+            _m: std::marker::PhantomData,
+        })
+    }
+
+    fn vr(name: &str) -> u32 {
+        M::variables()
+            .by_name(name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+            .vr
+    }
+
+    pub fn set_real(&self, name: &str, x: f64) -> fmi2Status {
+        let vr = Self::vr(name);
+        // SAFETY: one vr, one value.
+        unsafe { ffi::set_real::<M>(self.c, &vr, 1, &x) }
+    }
+
+    pub fn set_integer(&self, name: &str, x: i32) -> fmi2Status {
+        let vr = Self::vr(name);
+        // SAFETY: one vr, one value.
+        unsafe { ffi::set_integer::<M>(self.c, &vr, 1, &x) }
+    }
+
+    pub fn set_boolean(&self, name: &str, x: bool) -> fmi2Status {
+        let (vr, x) = (Self::vr(name), x as fmi2Boolean);
+        // SAFETY: one vr, one value.
+        unsafe { ffi::set_boolean::<M>(self.c, &vr, 1, &x) }
+    }
+
+    /// SetupExperiment (no stop time), Enter and Exit initialization; the first status that is
+    /// not fmi2OK, or fmi2OK.
+    pub fn init(&mut self) -> fmi2Status {
+        // SAFETY: a live component.
+        unsafe {
+            for st in [
+                ffi::setup_experiment::<M>(self.c, FMI2_FALSE, 0.0, self.t, FMI2_FALSE, 0.0),
+                ffi::enter_initialization_mode::<M>(self.c),
+                ffi::exit_initialization_mode::<M>(self.c),
+            ] {
+                if st != fmi2OK {
+                    return st;
+                }
+            }
+        }
+        fmi2OK
+    }
+
+    /// One `fmi2DoStep` from the current time; the time advances if it succeeded.
+    pub fn step(&mut self, h: f64) -> fmi2Status {
+        // SAFETY: a live component.
+        let st = unsafe { ffi::do_step::<M>(self.c, self.t, h, FMI2_TRUE) };
+        if matches!(st, fmi2OK | fmi2Warning) {
+            self.t += h;
+        }
+        st
+    }
+
+    pub fn real(&self, name: &str) -> f64 {
+        let (vr, mut x) = (Self::vr(name), f64::NAN);
+        // SAFETY: one vr, one value.
+        assert_eq!(
+            unsafe { ffi::get_real::<M>(self.c, &vr, 1, &mut x) },
+            fmi2OK,
+            "get {name}"
+        );
+        x
+    }
+
+    /// Every Real output, by name.
+    pub fn outputs(&self) -> Vec<(&'static str, f64)> {
+        let vars: Vec<_> = M::variables()
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+            .collect();
+        let vrs: Vec<u32> = vars.iter().map(|v| v.vr).collect();
+        let mut x = vec![f64::NAN; vrs.len()];
+        // SAFETY: arrays of the same length.
+        let st = unsafe { ffi::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) };
+        assert_eq!(st, fmi2OK, "get outputs: {}", self.log.last_error.borrow());
+        vars.iter().map(|v| v.name).zip(x).collect()
+    }
+
+    pub fn get_state(&self, s: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: a live pointer holding NULL or one of our states.
+        unsafe { ffi::get_fmu_state::<M>(self.c, s) }
+    }
+
+    pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: one of our states.
+        unsafe { ffi::set_fmu_state::<M>(self.c, s) }
+    }
+
+    pub fn free_state(&self, s: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: as above.
+        unsafe { ffi::free_fmu_state::<M>(self.c, s) }
+    }
+
+    /// The serialized bytes of a state.
+    pub fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
+        let mut n = 0usize;
+        // SAFETY: a live state and buffers of the size asked.
+        unsafe {
+            assert_eq!(
+                ffi::serialized_fmu_state_size::<M>(self.c, s, &mut n),
+                fmi2OK
+            );
+            let mut buf = vec![0u8; n];
+            assert_eq!(
+                ffi::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr() as _, n),
+                fmi2OK
+            );
+            buf
+        }
+    }
+
+    pub fn deserialize(&self, bytes: &[u8], s: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: bytes.len() readable bytes, a live pointer.
+        unsafe { ffi::de_serialize_fmu_state::<M>(self.c, bytes.as_ptr() as _, bytes.len(), s) }
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        let mut t = f64::NAN;
+        // SAFETY: a live double.
+        let st = unsafe { ffi::get_real_status::<M>(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+        assert_eq!(st, fmi2OK);
+        t
+    }
+
+    /// Messages with this status so far.
+    pub fn messages(&self, status: fmi2Status) -> Vec<String> {
+        self.log
+            .kept
+            .borrow()
+            .iter()
+            .filter(|(s, _)| *s == status as c_int)
+            .map(|(_, m)| m.clone())
+            .collect()
+    }
+}
+
+impl<M: FmuModel> Drop for Master<M> {
+    fn drop(&mut self) {
+        // SAFETY: a live component, never used again.
+        unsafe { ffi::free_instance::<M>(self.c) }
     }
 }

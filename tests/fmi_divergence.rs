@@ -1,0 +1,182 @@
+//! Divergence through the C entry points of the plant (`animalopter::fmi::ffi`, what the
+//! exported `fmi2*` symbols forward to): inputs and parameters that make the physics blow up
+//! must end the step with fmi2Discard (or fmi2Error) and a logged reason, never with NaN or
+//! infinity in an output; after the discard the master can read `fmi2LastSuccessfulTime`,
+//! restore the last good state with `fmi2SetFMUstate` and retry with a smaller step.
+
+#[path = "fmi_calls/mod.rs"]
+mod fmi_calls;
+
+use animalopter::fmi::types::fmi2FMUstate;
+use animalopter::fmi::types::fmi2Status::*;
+use animalopter::models::Plant;
+use fmi_calls::{file_uri, Master};
+use std::path::Path;
+use std::ptr::null_mut;
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+fn plant() -> Master<Plant> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/animalopter/resources");
+    let m = Master::<Plant>::new(Some(&file_uri(&dir))).expect("instantiate");
+    // A coarser strip model than the default (5 strips, 50 internal steps per cycle): the
+    // divergences below are gross (tumbling, stall, ground), not a matter of resolution.
+    assert_eq!(m.set_integer("strip.count", 5), fmi2OK);
+    assert_eq!(m.set_real("integrator.maxStepFraction", 0.02), fmi2OK);
+    m
+}
+
+fn assert_finite(m: &Master<Plant>, when: &str) {
+    for (name, x) in m.outputs() {
+        assert!(x.is_finite(), "{when}: output {name} = {x}");
+    }
+}
+
+/// Flies with the default step until a step fails (at most `t_max`); returns the failing
+/// status and the discard/error messages. Every output is finite after every good step.
+fn fly_until_failure(m: &mut Master<Plant>, h: f64, t_max: f64) -> (Option<i32>, Vec<String>) {
+    while m.t < t_max {
+        match m.step(h) {
+            fmi2OK | fmi2Warning => assert_finite(m, &format!("t = {}", m.t)),
+            st => {
+                let mut why = m.messages(fmi2Discard);
+                why.extend(m.messages(fmi2Error));
+                // The state is the last good one: still finite, and the time is right.
+                assert_finite(m, "after the failed step");
+                if st == fmi2Discard {
+                    assert_eq!(m.last_successful_time(), m.t);
+                }
+                return (Some(st as i32), why);
+            }
+        }
+    }
+    (None, vec![])
+}
+
+/// The elevator held at either limit (±30°) in free flight: the vehicle pitches over and
+/// departs (stall, loop into the ground): the step that diverges is discarded with a reason.
+#[test]
+fn tail_deflection_at_its_limit_is_discarded_not_nan() {
+    for limit in [30.0 * DEG, -30.0 * DEG] {
+        let mut m = plant();
+        assert_eq!(m.init(), fmi2OK);
+        let mut s: fmi2FMUstate = null_mut();
+        assert_eq!(m.get_state(&mut s), fmi2OK);
+        // Beyond the limit is refused (not clamped) and leads to the Error state; the master
+        // recovers by restoring the state saved before.
+        assert_eq!(m.set_real("tailDeflection", limit * 1.01), fmi2Error);
+        assert!(m
+            .messages(fmi2Error)
+            .iter()
+            .any(|e| e.contains("tailDeflection")));
+        assert_eq!(m.set_state(s), fmi2OK);
+        assert_eq!(m.set_real("tailDeflection", limit), fmi2OK);
+        let (st, why) = fly_until_failure(&mut m, 0.01, 20.0);
+        println!(
+            "tailDeflection = {:+.0} deg: step failed at t = {:.2} s: {why:?}",
+            limit / DEG,
+            m.t
+        );
+        assert_eq!(
+            st,
+            Some(fmi2Discard as i32),
+            "no divergence within 20 s at δ_H = {limit}"
+        );
+        assert!(
+            why.iter().any(|w| w.contains("airspeed")
+                || w.contains("ground")
+                || w.contains("non-finite")),
+            "{why:?}"
+        );
+        assert_eq!(m.free_state(&mut s), fmi2OK);
+    }
+}
+
+/// Released at 1.2 m/s (just above the 1 m/s minimum), the vehicle cannot fly: the step where
+/// the airspeed drops below the minimum, or the vehicle reaches the ground, is discarded.
+#[test]
+fn low_airspeed_is_discarded_not_nan() {
+    let mut m = plant();
+    assert_eq!(m.set_real("V0", 1.2), fmi2OK);
+    assert_eq!(m.init(), fmi2OK);
+    let (st, why) = fly_until_failure(&mut m, 0.01, 20.0);
+    println!("V0 = 1.2 m/s: step failed at t = {:.2} s: {why:?}", m.t);
+    assert_eq!(st, Some(fmi2Discard as i32));
+    assert!(
+        why.iter()
+            .any(|w| w.contains("airspeed") || w.contains("ground")),
+        "{why:?}"
+    );
+    // A V0 below the minimum is refused at initialization, with the reason.
+    let mut m = plant();
+    assert_eq!(m.set_real("V0", 0.5), fmi2OK);
+    assert_eq!(m.init(), fmi2Error);
+    let errors = m.messages(fmi2Error);
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.contains("V0") && e.contains("minimum")),
+        "{errors:?}"
+    );
+}
+
+/// A dive into the ground from 2 cm, nose 0.5 rad down: the master's retry protocol. Before
+/// each step it saves the state; on fmi2Discard it checks fmi2LastSuccessfulTime, restores the
+/// state and halves the step. The bisection must converge onto the ground: when even a 1e-5 s
+/// step is discarded, the last good altitude is within what 1e-5 s of descent covers.
+#[test]
+fn dive_into_the_ground_master_retries_with_smaller_steps() {
+    let mut m = plant();
+    assert_eq!(m.set_real("altitude0", 0.02), fmi2OK);
+    assert_eq!(m.set_real("theta0", -0.5), fmi2OK);
+    assert_eq!(m.init(), fmi2OK);
+    let mut saved: fmi2FMUstate = null_mut();
+    let (mut h, h_min) = (0.01, 1e-5);
+    let (mut discards, mut retries_ok) = (0, 0);
+    let mut first_discard_at = None;
+    loop {
+        assert_eq!(m.get_state(&mut saved), fmi2OK);
+        let before = m.outputs();
+        match m.step(h) {
+            fmi2OK => {
+                assert_finite(&m, "after a good step");
+                if discards > 0 {
+                    retries_ok += 1;
+                }
+            }
+            fmi2Discard => {
+                discards += 1;
+                first_discard_at.get_or_insert(m.t);
+                assert_eq!(m.last_successful_time(), m.t, "fmi2LastSuccessfulTime");
+                // The FMU is in StepFailed at the start of the step: same outputs as before.
+                assert_eq!(m.outputs(), before, "outputs after a discard");
+                let why = m.messages(fmi2Discard);
+                assert!(why.last().is_some_and(|w| w.contains("ground")), "{why:?}");
+                assert_eq!(m.set_state(saved), fmi2OK, "restoring the last good state");
+                assert_eq!(m.outputs(), before, "outputs after fmi2SetFMUstate");
+                if h < h_min {
+                    break;
+                }
+                h /= 2.0;
+            }
+            st => panic!("DoStep returned {st:?}: {:?}", m.messages(fmi2Error)),
+        }
+        assert!(m.t < 1.0, "never reached the ground");
+    }
+    let altitude = m.real("altitude");
+    let descent = m.real("V") * 1.0; // bound on |dz/dt|
+    println!(
+        "dive: first discard at t = {:.4} s, {discards} discards, {retries_ok} good retries, \
+         last good t = {:.7} s at altitude {altitude:.2e} m (h = {h:.1e} s)",
+        first_discard_at.unwrap(),
+        m.t
+    );
+    assert!(retries_ok > 0, "no retry with a smaller step succeeded");
+    assert!(m.t > first_discard_at.unwrap());
+    assert!(
+        (0.0..=descent * 2.0 * h_min).contains(&altitude),
+        "altitude {altitude}"
+    );
+    // The retry continues after restoring: stepping on from the restored state works.
+    assert_eq!(m.free_state(&mut saved), fmi2OK);
+}
