@@ -2,6 +2,7 @@
 # Runs the libFuzzer targets of fuzz/ (docs/reliability.md) with AddressSanitizer on the stable
 # toolchain (RUSTC_BOOTSTRAP=1 unlocks the -Z flags cargo-fuzz passes).
 #   fuzz/run.sh [RUNS] [TARGET...]      default: 1000000 runs of each of plant, controller
+#   FUZZ_SECONDS=N fuzz/run.sh ...      also stop each target after N seconds
 # Needs `cargo install cargo-fuzz`. New corpus entries go to fuzz/corpus/<target>/ (not
 # committed); the committed seeds are fuzz/seeds/<target>/ (regenerate: fuzz/make_seeds.py).
 # A finding stops the run and leaves fuzz/artifacts/<target>/crash-*; replay it with
@@ -17,6 +18,6 @@ for t in "${targets[@]}"; do
     mkdir -p "fuzz/corpus/$t"
     # -detect_leaks=1: LeakSanitizer checks each input frees what it allocates.
     ASAN_OPTIONS=detect_leaks=1 cargo fuzz run --sanitizer address "$t" "fuzz/corpus/$t" "fuzz/seeds/$t" -- \
-        -runs="$runs" -max_len=2048 -timeout=10 -print_final_stats=1 2>&1 | tee "fuzz/last-$t.log" | grep -E "^(#[0-9]+ +(DONE|pulse|INITED)|Done|stat::|==[0-9]+==ERROR|SUMMARY)" || true
-    grep -q "^Done [0-9]* runs" "fuzz/last-$t.log" || { echo "fuzz target $t did not finish cleanly (see fuzz/last-$t.log)"; exit 1; }
+        -runs="$runs" ${FUZZ_SECONDS:+-max_total_time=$FUZZ_SECONDS} -max_len=2048 -timeout=10 -print_final_stats=1 2>&1 | tee "fuzz/last-$t.log" | grep -E "^(#[0-9]+ +(DONE|pulse|INITED)|Done|stat::|==[0-9]+==ERROR|SUMMARY)" || true
+    grep -qE "^Done [0-9]+ runs" "fuzz/last-$t.log" || { echo "fuzz target $t did not finish cleanly (see fuzz/last-$t.log)"; exit 1; }
 done

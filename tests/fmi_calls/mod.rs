@@ -352,7 +352,7 @@ pub fn run<M: FmuModel>(target: &Target, data: &[u8]) -> Stats {
     let table = M::variables();
     let mut run = Run::<M> {
         target,
-        guid: CString::new(animalopter::fmi::guid::<M>()).unwrap(),
+        guid: cached_guid::<M>(),
         start: M::default_experiment().start_time,
         step: M::default_experiment().step_size,
         log,
@@ -1562,6 +1562,19 @@ impl<M: FmuModel> Run<'_, M> {
     }
 }
 
+/// The GUID of `M` (computing it renders the whole model description: done once per model).
+pub fn cached_guid<M: FmuModel>() -> CString {
+    static GUIDS: std::sync::Mutex<Vec<(&'static str, CString)>> =
+        std::sync::Mutex::new(Vec::new());
+    let mut g = GUIDS.lock().unwrap();
+    if let Some((_, guid)) = g.iter().find(|(id, _)| *id == M::MODEL_IDENTIFIER) {
+        return guid.clone();
+    }
+    let guid = CString::new(animalopter::fmi::guid::<M>()).unwrap();
+    g.push((M::MODEL_IDENTIFIER, guid.clone()));
+    guid
+}
+
 // ---------------------------------------------------------------------------------------------
 // A minimal well-behaved master for the reliability tests (tests/fmi_*.rs): one instance of
 // model `M` through the same `ffi` entry points, its logger keeping every message.
@@ -1593,7 +1606,7 @@ impl<M: FmuModel> Master<M> {
             stepFinished: None,
             componentEnvironment: &*log as *const LogEnv as *mut c_void,
         });
-        let guid = CString::new(animalopter::fmi::guid::<M>()).unwrap();
+        let guid = cached_guid::<M>();
         // SAFETY: valid arguments, live for the call.
         let c = unsafe {
             ffi::instantiate::<M>(

@@ -1,0 +1,104 @@
+//! Resident memory over many instance lifecycles through the C entry points: 10^4 cycles of
+//! instantiate / initialize / step / get / FMU state / free (5000 of each FMU, alternating) (the plant loads its polar
+//! from resources/ in every tenth cycle and runs the flat plate without resources in the
+//! others, for time), and the resident set
+//! (`/proc/self/statm`) must not grow. One test in its own binary, so that no other test's
+//! allocations run in parallel with the measurement.
+//!
+//! Threshold: growth below 2 MiB over the 10^4 cycles measured, after 2 × 200 warm-up cycles
+//! (allocator pools and one-time tables such as the variable tables settle there). A leak of
+//! anything an instance owns, even one 256-byte allocation per cycle (the smallest structure of
+//! an instance is larger: the value store alone is ~100 values), would add ≥ 2.4 MiB; the
+//! allocator's own drift between equal cycles is far below that (measured: see the printout).
+
+#[path = "fmi_calls/mod.rs"]
+mod fmi_calls;
+
+use animalopter::fmi::types::fmi2FMUstate;
+use animalopter::fmi::types::fmi2Status::*;
+use animalopter::fmi::FmuModel;
+use animalopter::models::{Controller, Plant};
+use fmi_calls::{file_uri, Master};
+use std::ffi::CString;
+use std::path::Path;
+use std::ptr::null_mut;
+
+/// Cycles of each FMU (10^4 lifecycles in all).
+const CYCLES: usize = 5_000;
+const WARM_UP: usize = 200;
+const THRESHOLD: usize = 2 << 20;
+
+fn resident_bytes() -> usize {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
+    let pages: usize = statm.split_whitespace().nth(1).unwrap().parse().unwrap();
+    pages * unsafe { libc::sysconf(libc::_SC_PAGESIZE) } as usize
+}
+
+/// One lifecycle: instantiate, cheap parameters, initialize, two steps, read the outputs,
+/// save / serialize / deserialize / restore / free FMU states, one rejected call, free.
+fn cycle<M: FmuModel>(resources: Option<&CString>, pins: &[(&str, f64)], h: f64) {
+    let mut m = Master::<M>::new(resources.map(|r| r.as_c_str())).expect("instantiate");
+    for (name, x) in pins {
+        let st = if *name == "strip.count" || *name == "wing.section" {
+            m.set_integer(name, *x as i32)
+        } else {
+            m.set_real(name, *x)
+        };
+        assert_eq!(st, fmi2OK);
+    }
+    assert_eq!(m.init(), fmi2OK);
+    assert_eq!(m.step(h), fmi2OK);
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(m.get_state(&mut s), fmi2OK);
+    let bytes = m.serialize(s);
+    let mut d: fmi2FMUstate = null_mut();
+    assert_eq!(m.deserialize(&bytes, &mut d), fmi2OK);
+    assert_eq!(m.deserialize(&bytes[..bytes.len() / 2], &mut d), fmi2Error);
+    assert_eq!(m.set_state(d), fmi2OK);
+    assert_eq!(m.step(h), fmi2OK);
+    assert!(m.outputs().iter().all(|(_, x)| x.is_finite()));
+    assert_eq!(m.free_state(&mut s), fmi2OK);
+    assert_eq!(m.free_state(&mut d), fmi2OK);
+    // Master's Drop frees the instance.
+}
+
+#[test]
+fn ten_thousand_lifecycles_do_not_grow_resident_memory() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let plant_res = file_uri(&root.join("fmus/animalopter/resources"));
+    let ctrl_res = file_uri(&root.join("fmus/nid-controller"));
+    // The plant at its cheapest (1 strip, 4 internal steps per cycle): the memory an instance
+    // owns does not depend on the resolution except for the strip arrays, which are freed the
+    // same way.
+    let pins = [("strip.count", 1.0), ("integrator.maxStepFraction", 0.25)];
+    // Loading and fitting the Clark Y polar costs ~7 ms, 2/3 of a plant cycle: every tenth
+    // cycle loads it from resources/, the others run the flat plate without a resource
+    // location (the instance then owns the same structures minus the polar).
+    let flat = [pins[0], pins[1], ("wing.section", 2.0)];
+    let run = |n: usize| {
+        for k in 0..n {
+            if k % 10 == 0 {
+                cycle::<Plant>(Some(&plant_res), &pins, 1e-3);
+            } else {
+                cycle::<Plant>(None, &flat, 1e-3);
+            }
+            cycle::<Controller>(Some(&ctrl_res), &[], 1e-3);
+        }
+    };
+    run(WARM_UP);
+    let before = resident_bytes();
+    let t = std::time::Instant::now();
+    run(CYCLES);
+    let after = resident_bytes();
+    let growth = after.saturating_sub(before);
+    println!(
+        "{CYCLES} lifecycles of each FMU ({} in all) in {:.1} s: resident {} KiB -> {} KiB (growth {} KiB, threshold {} KiB)",
+        2 * CYCLES,
+        t.elapsed().as_secs_f64(),
+        before >> 10,
+        after >> 10,
+        growth >> 10,
+        THRESHOLD >> 10
+    );
+    assert!(growth < THRESHOLD, "resident memory grew by {growth} bytes");
+}
