@@ -209,7 +209,11 @@ int main(int argc, char **argv) {
         fmi2FreeInstance(c);
     }
     free(xml);
-    CHECK(dlclose(lib) == 0);
+    /* Not unloaded by default: the FMU's one-time statics (the variable table and GUID,
+     * built on first use in a OnceLock and never dropped, as Rust statics are) would be
+     * reported as "definitely lost" once the library's memory is unmapped, and their stacks
+     * could not be symbolized. DRIVER_DLCLOSE=1 unloads (see docs/reliability.md). */
+    if (getenv("DRIVER_DLCLOSE")) CHECK(dlclose(lib) == 0);
     printf("%s: full lifecycle twice, %zu outputs, %d errors logged (all expected)\n", id, nout, errors_logged);
     return 0;
 }

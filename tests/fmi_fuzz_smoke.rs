@@ -61,8 +61,23 @@ fn smoke(name: &str, target: &Target, one: fn(&Target, &[u8]) -> Stats) {
             .unwrap_or_else(|_| panic!("{name}: seed {file} is a finding"));
         add(s);
     }
+    // ANIMALOPTER_FUZZ_SECONDS=N turns the smoke into a longer campaign (docs/reliability.md):
+    // random inputs from the same PRNG until N seconds have passed.
+    let campaign = std::env::var("ANIMALOPTER_FUZZ_SECONDS")
+        .ok()
+        .map(|s| std::time::Duration::from_secs(s.parse().expect("seconds")));
+    let started = std::time::Instant::now();
     let mut rng = 0x5EED_0000_0000_0000 ^ name.len() as u64;
-    for k in 0..RANDOM_INPUTS {
+    let mut inputs = 0;
+    for k in 0.. {
+        let more = match campaign {
+            Some(d) => started.elapsed() < d,
+            None => k < RANDOM_INPUTS,
+        };
+        if !more {
+            break;
+        }
+        inputs += 1;
         let len = 8 + (splitmix(&mut rng) % 400) as usize;
         let data: Vec<u8> = (0..len).map(|_| splitmix(&mut rng) as u8).collect();
         let s = std::panic::catch_unwind(|| one(target, &data))
@@ -70,7 +85,7 @@ fn smoke(name: &str, target: &Target, one: fn(&Target, &[u8]) -> Stats) {
         add(s);
     }
     println!(
-        "{name}: {} seeds + {RANDOM_INPUTS} random sequences: {} FMI calls, {} steps taken, {} discarded, {} refused",
+        "{name}: {} seeds + {inputs} random sequences: {} FMI calls, {} steps taken, {} discarded, {} refused",
         seeds.len(),
         total.calls,
         total.steps_ok,
