@@ -180,3 +180,43 @@ fn dive_into_the_ground_master_retries_with_smaller_steps() {
     // The retry continues after restoring: stepping on from the restored state works.
     assert_eq!(m.free_state(&mut saved), fmi2OK);
 }
+
+/// Fuzz finding (docs/reliability.md, open): the campaign of `tests/fmi_fuzz_smoke.rs` found a
+/// call sequence (`fuzz/findings/plant-cl-nan-in-initialization-mode`) after which fmi2GetReal
+/// in initialization mode returns CL = NaN for some in-range parameter set. Not minimized yet;
+/// ignored until the plant's output calculation is fixed (src/models, src/flight: not this
+/// branch's to change). Replay: `cargo test --test fmi_divergence -- --ignored`.
+#[test]
+#[ignore = "open finding: CL = NaN in initialization mode for some parameters"]
+fn replay_cl_nan_finding() {
+    let data = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("fuzz/findings/plant-cl-nan-in-initialization-mode"),
+    )
+    .unwrap();
+    let target = fmi_calls::plant_target(env!("CARGO_MANIFEST_DIR"));
+    fmi_calls::run::<Plant>(&target, &data);
+}
+
+/// The finding above, minimized: one strip per wing, 4 internal steps per cycle (the fuzz
+/// harness's pins) and `aero.viscous = false` (inviscid strip theory), then
+/// fmi2GetReal of the outputs in initialization mode.
+#[test]
+#[ignore = "open finding: CL = NaN in initialization mode with aero.viscous = false"]
+fn inviscid_outputs_in_initialization_mode_are_finite() {
+    let m = plant();
+    // The fuzz harness's cost pins.
+    assert_eq!(m.set_integer("strip.count", 1), fmi2OK);
+    assert_eq!(m.set_real("integrator.maxStepFraction", 0.25), fmi2OK);
+    assert_eq!(m.set_boolean("aero.viscous", false), fmi2OK);
+    // SAFETY: a live component.
+    unsafe {
+        use animalopter::fmi::ffi;
+        assert_eq!(
+            ffi::setup_experiment::<Plant>(m.c, 0, 0.0, 0.0, 0, 0.0),
+            fmi2OK
+        );
+        assert_eq!(ffi::enter_initialization_mode::<Plant>(m.c), fmi2OK);
+    }
+    assert_finite(&m, "in initialization mode, inviscid");
+}

@@ -1050,6 +1050,13 @@ impl<M: FmuModel> Run<'_, M> {
                 }
             };
             let st = run.status("fmi2Set*", st, live);
+            if std::env::var_os("FMI_FUZZ_TRACE").is_some() {
+                let names: Vec<_> = vrs
+                    .iter()
+                    .map(|&vr| M::variables().get(vr).map_or("?", |v| v.name))
+                    .collect();
+                eprintln!("set {ty:?} {names:?} = {reals:?} / {ints:?} -> {st:?} (live {live})");
+            }
             if !live {
                 if st != fmi2Error {
                     finding!("fmi2Set* on a foreign component returned {st:?}")
