@@ -172,14 +172,29 @@ CONTAINER_OUTPUTS = [("Animalopter.fmu", n) for n in MEASURED + ["x"]] + \
                     [("NidController.fmu", n) for n in CONTROLS + ["theta_ref"]]
 
 
+RESET_INPUT = "plant.reset"
+
+
 def container_description(sc, defaults):
     """The fmucontainer CSV: both FMUs, the loop's links, the commands as container inputs, the measured
     plant outputs and the controls as container outputs (prefixed plant./controller.), the perturbed start
-    as START values of the plant."""
+    as START values of the plant, and the plant's `container.reset` (option -reset-ports) as the container
+    input `plant.reset`.
+
+    Why the reset: fmucontainer initializes the FMUs in link order and cuts the loop before the plant, so
+    the plant leaves initialization with its inputs at the container's link buffers, which start at 0
+    (a START value on a linked input is overwritten by the link). The plant builds its initial flight state
+    (lag states, cycle means, internal step) from the controls at fmi2ExitInitializationMode, so it would
+    start from the periodic state of featherAmplitude = tailDeflection = 0 and then fly with the
+    controller's 0.25 rad: a start-up transient that does not shrink with h. Raising `plant.reset` for the
+    first step makes the container reset the plant and initialize it again at t = 0 with its inputs at the
+    controller's initial outputs, which is how the Rust master initializes it (plant inputs set to the
+    controller's outputs in initialization mode)."""
     lines = ["rule;from_fmu;from_port;to_fmu;to_port", "FMU;Animalopter.fmu;;;", "FMU;NidController.fmu;;;"]
     lines += [f"LINK;Animalopter.fmu;{m};NidController.fmu;{m}" for m in MEASURED]
     lines += [f"LINK;NidController.fmu;{u};Animalopter.fmu;{u}" for u in CONTROLS]
     lines += [f"INPUT;;{r};NidController.fmu;{r}" for r in ["V_ref", "altitude_ref"]]
+    lines.append(f"INPUT;;{RESET_INPUT};Animalopter.fmu;container.reset")
     for fmu, port in CONTAINER_OUTPUTS:
         prefix = "plant" if fmu.startswith("Animalopter") else "controller"
         lines.append(f"OUTPUT;{fmu};{port};;{prefix}.{port}")
@@ -196,7 +211,7 @@ def build_container(sc, workdir):
     (workdir / "ClosedLoop.csv").write_text(container_description(sc, plant_defaults()))
     tool = Path(sys.executable).with_name("fmucontainer")
     run = subprocess.run([str(tool), "-fmu-directory", str(workdir), "-container", f"ClosedLoop.csv:{sc.h!r}",
-                          "-no-auto-input", "-no-auto-output", "-no-auto-link"],
+                          "-no-auto-input", "-no-auto-output", "-no-auto-link", "-reset-ports"],
                          capture_output=True, text=True, timeout=600)
     log = run.stdout + run.stderr
     if run.returncode != 0 or not (workdir / "ClosedLoop.fmu").is_file():
@@ -205,17 +220,20 @@ def build_container(sc, workdir):
 
 
 def fly_container(sc, container):
-    """The container FMU simulated by fmpy at step sc.h, with the commands as input signals."""
+    """The container FMU simulated by fmpy at step sc.h, with the commands as input signals and
+    `plant.reset` true over the first step only (a Boolean input: fmpy holds it, no interpolation), which
+    re-initializes the plant with the controller's initial controls (see `container_description`)."""
     import numpy as np
     import fmpy
     defaults = plant_defaults()
-    times = sorted({0.0, sc.v_step[0], sc.altitude_step[0], sc.t_end})
+    times = sorted({0.0, sc.h, sc.v_step[0], sc.altitude_step[0], sc.t_end})
     rows = []
     for i, t in enumerate(times):
         if i > 0:
-            rows.append((t,) + references(sc, defaults, times[i - 1]))  # hold up to the step
-        rows.append((t,) + references(sc, defaults, t))
-    signals = np.array(rows, dtype=[("time", np.float64), ("V_ref", np.float64), ("altitude_ref", np.float64)])
+            rows.append((t,) + references(sc, defaults, times[i - 1]) + (False,))  # hold up to the step
+        rows.append((t,) + references(sc, defaults, t) + (t == 0.0,))
+    signals = np.array(rows, dtype=[("time", np.float64), ("V_ref", np.float64), ("altitude_ref", np.float64),
+                                    (RESET_INPUT, np.bool_)])
     return fmpy.simulate_fmu(str(container), fmi_type="CoSimulation", stop_time=sc.t_end, step_size=sc.h,
                              output_interval=sc.h, input=signals)
 

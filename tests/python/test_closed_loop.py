@@ -38,11 +38,12 @@ def as_columns(columns, rows):
 
 @pytest.fixture(scope="module")
 def rust(tmp_path_factory):
-    """The Rust master on SCENARIO (couplings ordered and Jacobi) and on HALF (ordered, step h/2)."""
+    """The Rust master on SCENARIO and on HALF (step h/2), couplings ordered and Jacobi."""
     return {
         "ordered": as_columns(*cl.run_rust(SCENARIO, tmp_path_factory.mktemp("ordered"), "ordered")),
         "jacobi": as_columns(*cl.run_rust(SCENARIO, tmp_path_factory.mktemp("jacobi"), "jacobi")),
         "half": as_columns(*cl.run_rust(HALF, tmp_path_factory.mktemp("half"), "ordered")),
+        "jacobi_half": as_columns(*cl.run_rust(HALF, tmp_path_factory.mktemp("jacobi_half"), "jacobi")),
     }
 
 
@@ -122,11 +123,39 @@ def container_run(sc, workdir):
     return other, result["time"]
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 6): the container run differs from the Rust master by a "
-                   "constant that does not shrink with h (V 2e-2 m/s): not yet explained")
-def test_container_fmu_runs_in_fmpy_and_matches_the_rust_master(rust, tmp_path):
-    coarse = differences(rust["ordered"], *container_run(SCENARIO, tmp_path / "h"), SCENARIO.h)
-    fine = differences(rust["half"], *container_run(HALF, tmp_path / "h2"), HALF.h)
+@pytest.fixture(scope="module")
+def container(tmp_path_factory):
+    """The container FMU's runs on SCENARIO and HALF, as (channels, time)."""
+    return {"h": container_run(SCENARIO, tmp_path_factory.mktemp("container_h")),
+            "h2": container_run(HALF, tmp_path_factory.mktemp("container_h2"))}
+
+
+def test_container_fmu_reproduces_the_rust_jacobi_master(rust, container):
+    """The container couples by Jacobi steps and, with the plant re-initialized at t = 0 (closed_loop.py:
+    container_description), initializes as the Rust master does: it must give the Rust master's Jacobi
+    trajectories. Same binaries and the same calls, but not bit for bit: the container computes its own
+    communication points and fmpy interpolates the command inputs, so rounding may differ (seen: <= 9e-15
+    absolute, from t = 2.4 s on); 1e-12 of a channel's scale is rounding, while the first step of a
+    different initialization shows up at 1e-4 (V 1.2e-3 m/s after 1 ms with the plant initialized at zero
+    controls)."""
+    for label, key, h in [("h", "jacobi", SCENARIO.h), ("h2", "jacobi_half", HALF.h)]:
+        other, time = container[label]
+        index = np.rint(time / h).astype(int)
+        assert np.all(np.abs(rust[key]["time"][index] - time) < 1e-9 * (1 + time)), "time grids differ"
+        for ch in CHANNELS:
+            theirs = rust[key][ch][index]
+            diff = np.max(np.abs(other[ch] - theirs))
+            print(f"container vs Rust Jacobi at {label}: {ch} max diff {diff:.2e}")
+            assert diff <= 1e-12 * (1 + np.max(np.abs(theirs))), f"{ch} at {label}: {diff:.3e}"
+
+
+@pytest.mark.xfail(strict=True, reason="open (issue 6): the container now equals the Rust Jacobi master to "
+                   "rounding, so this is the Rust master's own Jacobi-vs-ordered difference: first order in all "
+                   "channels (ratios 0.33-0.58) but the integral of tailDeflection (5.36e-5 rad s at h, 4.66e-5 "
+                   "at h/2, ratio 0.87; sign-changing in time, 10x below the one-step-shift bound)")
+def test_container_fmu_runs_in_fmpy_and_matches_the_rust_master(rust, container):
+    coarse = differences(rust["ordered"], *container["h"], SCENARIO.h)
+    fine = differences(rust["half"], *container["h2"], HALF.h)
     assert_first_order("container FMU (fmucontainer)", rust, coarse, fine)
 
 
