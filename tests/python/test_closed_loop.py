@@ -15,6 +15,8 @@ Tolerances:
   error for what it is: halving h about halves it (ratio <= 0.6; first order gives 0.5), and for the
   controls' integrals it is at most 5 one-step shifts of a full-size control. Differences at rounding level
   (1e-9 of scale) pass as equal. The Rust master's own ordered-vs-Jacobi difference is printed for scale.
+- Container vs the Rust master's Jacobi coupling: the same coupling and, with the plant re-initialized at
+  t = 0 (closed_loop.py: container_description), the same initialization: equal to rounding (1e-12 of scale).
 """
 
 import math
