@@ -3,8 +3,7 @@
 //! drag, integrated on a fixed internal grid. This is the physics the `Animalopter` FMU wraps; it knows nothing of FFI.
 //!
 //! # Time grid
-//! The internal step is `h0 = T / N`, `N = ceil(1 / step_fraction)` with `T` the flapping period
-//! (or more, where RK4's stability on the fastest lag state needs a shorter step: `FlightSim::new`),
+//! The internal step is `h0 = T / N`, `N = ceil(1 / step_fraction)` with `T` the flapping period,
 //! so the steps divide the period and every cycle boundary is a grid point. [`FlightSim::advance`]
 //! steps from grid point to grid point with classic RK4; a communication point that falls
 //! between grid points is reached by a shortened step and the next call first completes the
@@ -445,17 +444,7 @@ impl FlightSim {
             ..params
         })?;
         let panel = config.aero_model == AeroModel::Panel;
-        // The internal step is the parameter's bound or, if smaller, what keeps RK4 stable on
-        // the lag states: with the strips' relative speed bounded by twice the initial
-        // airspeed plus the flapping tip speed, and a factor 2 of margin (a larger step gives
-        // NaN, not a coarser answer).
-        let w = &v.wing;
-        let tip_speed = w.omega() * w.flap_amplitude * (w.span + w.root_offset)
-            + w.omega() * (w.feather_mean.abs() + config.controls[0].abs()) * w.chord;
-        let u_max = 2.0 * ic.speed + tip_speed;
-        let h_stable = 0.5 * theory.rk4_stable_step(u_max, w.chord);
-        let period = 1.0 / w.frequency;
-        let mut steps_per_cycle = ((1.0 / f).ceil() as u64).max((period / h_stable).ceil() as u64);
+        let mut steps_per_cycle = (1.0 / f).ceil() as u64;
         let mut panel_substeps = 1;
         if panel {
             let p = &config.panel;

@@ -250,20 +250,6 @@ impl StripTheory {
         2 * self.strips.len() * self.lag.n
     }
 
-    /// The largest step (s) with which classic RK4 integrates the lag states stably when no
-    /// strip of chord `chord` (m) sees a relative speed above `speed` (m/s): RK4's real
-    /// stability limit is λh ≈ 2.785, and the fastest state decays at λ = (2U/c)·b_max (see
-    /// [`Self::n_states`]).
-    pub fn rk4_stable_step(&self, speed: f64, chord: f64) -> f64 {
-        let b_max = self.lag.b[..self.lag.n]
-            .iter()
-            .fold(0.0f64, |m, &b| m.max(b));
-        if b_max <= 0.0 || speed <= 0.0 {
-            return f64::INFINITY;
-        }
-        2.785 / (2.0 * speed / chord * b_max)
-    }
-
     /// States in equilibrium with the flow at time `t`: as if the instantaneous flow had
     /// lasted forever (no starting transient of the circulation).
     pub fn initial_states(&self, t: f64, kin: &WingKinematics<f64>, body: &BodyMotion) -> Vec<f64> {
