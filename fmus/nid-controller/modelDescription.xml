@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{935a74f8-a7c2-3e88-a4e0-c8fa531a0c87}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{065568e0-cbaf-a102-d0aa-da845d3e78b4}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -142,7 +142,7 @@
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="nid.P0_V" valueReference="14" description="Airspeed error dynamics e&apos; + P0_V e = 0 (relative degree 1); 1/P0_V is the time constant" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.001" max="1000" start="1"/>
+      <Real unit="1/s" min="0.001" max="1000" start="3"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="nid.P0_theta" valueReference="15" description="Pitch error dynamics e&apos;&apos; + P1_theta e&apos; + P0_theta e = 0: stiffness (natural frequency squared)" causality="parameter" variability="fixed" initial="exact">
@@ -154,7 +154,7 @@
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="nid.airspeedIntegralGain" valueReference="17" description="Integral gain on the airspeed error (beyond Eq. 8, against model mismatch); 0 turns it off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" min="0" max="1000" start="0.2"/>
+      <Real unit="1/s2" min="0" max="1000" start="2.25"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="nid.pitchIntegralTime" valueReference="18" description="Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by (1/T_I) times the error integral; stable above 1/P1_theta; 0 turns it off" causality="parameter" variability="fixed" initial="exact">
@@ -170,15 +170,15 @@
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="outer.Kp" valueReference="21" description="Altitude loop: pitch command per metre of altitude error" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/m" min="0" max="10" start="0.05"/>
+      <Real unit="rad/m" min="0" max="10" start="0.25"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="outer.Ki" valueReference="22" description="Altitude loop: integral gain" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/(m.s)" min="0" max="10" start="0.005"/>
+      <Real unit="rad/(m.s)" min="0" max="10" start="0.06"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="outer.Td" valueReference="23" description="Altitude loop: derivative time; the climb rate enters the pitch command with the gain outer.Kp times outer.Td" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" max="10" start="0"/>
+      <Real unit="s" min="0" max="10" start="1.2"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="outer.thetaMin" valueReference="24" description="Lower limit of the pitch command" causality="parameter" variability="fixed" initial="exact">

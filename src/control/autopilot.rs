@@ -73,12 +73,17 @@ impl AutopilotParams {
     /// altitude loop a decade slower than pitch, limits from `design/model.md`.
     pub fn defaults(flap_frequency: f64) -> Self {
         Self {
-            airspeed_time_constant: 1.0,
-            airspeed_integral_gain: 0.2,
+            // Tuned through the FMUs against the flying plant (docs/closed-loop.md, "Tuning"):
+            // airspeed error poles s² + 3 s + 2.25 = (s + 1.5)², fast enough to remove the bias of
+            // the cycle-averaged model (≈ 0.7° of γ0) within 3 s of a step.
+            airspeed_time_constant: 1.0 / 3.0,
+            airspeed_integral_gain: 2.25,
             pitch_frequency: 6.0,
             pitch_damping: 0.8,
             pitch_integral_gain: 20.0,
             altitude: AltitudeHoldParams {
+                // For the placeholder vehicle; the NID controller FMU's defaults (outer.*) are
+                // tuned for the flying one (docs/closed-loop.md, "Tuning"): those oscillate here.
                 kp: 0.05,
                 ki: 0.005,
                 kd: 0.0,

@@ -116,18 +116,18 @@ vehicle_param_list!(model_variables! {
         PitchLimited => Variable::boolean("saturated.theta_ref", "true: the altitude loop's pitch command is at outer.thetaMin or outer.thetaMax").output(PITCH_COMMAND_INPUTS),
 
         // Gains of the linear error dynamics, the diagonal P_j of Eq. 8, and integral action.
-        P0V => r("nid.P0_V", "Airspeed error dynamics e' + P0_V e = 0 (relative degree 1); 1/P0_V is the time constant").parameter(1.0).unit("1/s").range(1e-3, 1.0e3),
+        P0V => r("nid.P0_V", "Airspeed error dynamics e' + P0_V e = 0 (relative degree 1); 1/P0_V is the time constant").parameter(3.0).unit("1/s").range(1e-3, 1.0e3),
         P0Theta => r("nid.P0_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: stiffness (natural frequency squared)").parameter(36.0).unit("1/s2").range(1e-3, 1.0e5),
         P1Theta => r("nid.P1_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: damping (2 zeta omega)").parameter(9.6).unit("1/s").range(0.0, 1.0e3),
-        AirspeedIntegral => r("nid.airspeedIntegralGain", "Integral gain on the airspeed error (beyond Eq. 8, against model mismatch); 0 turns it off").parameter(0.2).unit("1/s2").range(0.0, 1.0e3),
+        AirspeedIntegral => r("nid.airspeedIntegralGain", "Integral gain on the airspeed error (beyond Eq. 8, against model mismatch); 0 turns it off").parameter(2.25).unit("1/s2").range(0.0, 1.0e3),
         PitchIntegral => r("nid.pitchIntegralTime", "Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by (1/T_I) times the error integral; stable above 1/P1_theta; 0 turns it off").parameter(1.8).unit("s").range(0.0, 1.0e4).range(0.0, 1.0e5),
         MinInverseCondition => r("nid.minInverseCondition", "Smallest accepted inverse condition number of the row-scaled D(x); below it a damped inverse is used and a warning logged").parameter(1e-3).dimensionless().range(0.0, 1.0),
         TrimV => r("trim.V", "Airspeed of the model trim that gives the pitch feed-forward and where the relative degrees are checked; 0: V_ref at initialization").parameter(0.0).unit("m/s").range(0.0, 100.0),
 
         // Outer altitude loop and speed protection.
-        OuterKp => r("outer.Kp", "Altitude loop: pitch command per metre of altitude error").parameter(0.05).unit("rad/m").range(0.0, 10.0),
-        OuterKi => r("outer.Ki", "Altitude loop: integral gain").parameter(0.005).unit("rad/(m.s)").range(0.0, 10.0),
-        OuterTd => r("outer.Td", "Altitude loop: derivative time; the climb rate enters the pitch command with the gain outer.Kp times outer.Td").parameter(0.0).unit("s").range(0.0, 1.0e3).range(0.0, 10.0),
+        OuterKp => r("outer.Kp", "Altitude loop: pitch command per metre of altitude error").parameter(0.25).unit("rad/m").range(0.0, 10.0),
+        OuterKi => r("outer.Ki", "Altitude loop: integral gain").parameter(0.06).unit("rad/(m.s)").range(0.0, 10.0),
+        OuterTd => r("outer.Td", "Altitude loop: derivative time; the climb rate enters the pitch command with the gain outer.Kp times outer.Td").parameter(1.2).unit("s").range(0.0, 1.0e3).range(0.0, 10.0),
         OuterThetaMin => r("outer.thetaMin", "Lower limit of the pitch command").parameter(-12.0 * DEG).angle().range(-90.0 * DEG, 90.0 * DEG),
         OuterThetaMax => r("outer.thetaMax", "Upper limit of the pitch command").parameter(12.0 * DEG).angle().range(-90.0 * DEG, 90.0 * DEG),
         OuterAntiWindup => Variable::boolean("outer.antiWindup", "Stop the altitude integrator while the pitch command or the controls are limited").parameter(true),
@@ -773,13 +773,21 @@ mod tests {
         );
     }
 
-    /// The default gains are the autopilot's defaults (P0 = 1/tau, omega^2, 2 zeta omega).
+    /// The default gains are the autopilot's defaults (P0 = 1/tau, omega^2, 2 zeta omega),
+    /// except the altitude loop's: tuned through the FMUs for the flying vehicle
+    /// (docs/closed-loop.md, "Tuning"), where the library's are for the placeholder.
     #[test]
     fn default_parameters_are_the_autopilot_defaults() {
         let values = Controller::table().start_values();
         let d = Design::from_values(&values, |_| Ok(LongitudinalModel::placeholder())).unwrap();
         let f = values.real(ControllerVar::FlapFrequency);
         let mut expected = AutopilotParams::defaults(f);
+        expected.altitude = AltitudeHoldParams {
+            kp: 0.25,
+            ki: 0.06,
+            kd: 0.25 * 1.2,
+            ..expected.altitude
+        };
         // Computed through sqrt and divisions: equal to rounding.
         let p = &d.params;
         for (a, b) in [

@@ -182,8 +182,6 @@ def test_controls_stay_within_the_limits(paper_run):
     assert d.min() >= lo_t and d.max() <= hi_t, (d.min(), d.max())
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 6): settles 0.18 m/s off V_ref (limit 0.05); the integral "
-                   "gains are not yet tuned against the flying plant")
 def test_settles_to_level_flight_from_the_perturbed_start(paper_run):
     flight_physics_or_skip(paper_run)
     f = flap_frequency()
@@ -194,8 +192,6 @@ def test_settles_to_level_flight_from_the_perturbed_start(paper_run):
     assert err < 0.05
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 6): 0.14 m/s off 3 s after the step (limit 0.05); integral "
-                   "gains not yet tuned")
 def test_airspeed_step_is_tracked_within_3_s(paper_run):
     flight_physics_or_skip(paper_run)
     f = flap_frequency()
@@ -222,8 +218,6 @@ def test_altitude_is_held_within_0_1_m_over_20_s():
     assert err <= 0.1
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 6): with +20 % mass V is 0.12 m/s and altitude 0.25 m off "
-                   "after 20 s")
 def test_converges_with_a_plant_20_percent_heavier_than_the_controller_model(tmp_path):
     from fmpy import read_model_description
     md = read_model_description(str(cl.fmu_path("Animalopter")))
