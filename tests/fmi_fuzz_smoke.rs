@@ -11,9 +11,10 @@ use animalopter::models::{Controller, Plant};
 use fmi_calls::{controller_target, plant_target, run, Stats, Target};
 use std::path::Path;
 
-/// Random sequences per model. Each is up to `MAX_CALLS` calls; together with the seeds this
-/// runs in a few seconds at opt-level 2.
-const RANDOM_INPUTS: usize = 3000;
+/// Random sequences per model. Each is up to `MAX_CALLS` calls. 300 keep CI's smoke near a
+/// minute: every controller initialization builds its cycle-averaged strip-theory model
+/// (≈ 0.2 s); `ANIMALOPTER_FUZZ_SECONDS` runs a longer campaign.
+const RANDOM_INPUTS: usize = 300;
 
 /// splitmix64: a fixed-seed, dependency-free PRNG, so every CI run tries the same sequences.
 fn splitmix(state: &mut u64) -> u64 {
@@ -94,11 +95,11 @@ fn smoke(name: &str, target: &Target, one: fn(&Target, &[u8]) -> Stats) {
     );
     // The sequences must reach the interesting places, or the smoke is a no-op.
     assert!(
-        total.steps_ok > 3000,
+        total.steps_ok > 300,
         "{name}: too few steps taken: {total:?}"
     );
     assert!(
-        total.errors > 1000,
+        total.errors > 100,
         "{name}: too few refused calls: {total:?}"
     );
 }
