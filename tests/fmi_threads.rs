@@ -35,7 +35,7 @@ fn plant_run(k: usize) -> Trace {
 }
 
 fn controller_run(k: usize) -> Trace {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/nid-controller");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/nid-controller/resources");
     let mut m = Master::<Controller>::new(Some(&file_uri(&dir))).unwrap();
     assert_eq!(m.set_real("altitude_ref", 10.0 + k as f64), fmi2OK);
     assert_eq!(m.init(), fmi2OK);

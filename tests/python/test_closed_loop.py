@@ -151,10 +151,6 @@ def test_container_fmu_reproduces_the_rust_jacobi_master(rust, container):
             assert diff <= 1e-12 * (1 + np.max(np.abs(theirs))), f"{ch} at {label}: {diff:.3e}"
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 6): the container now equals the Rust Jacobi master to "
-                   "rounding, so this is the Rust master's own Jacobi-vs-ordered difference: first order in all "
-                   "channels (ratios 0.33-0.58) but the integral of tailDeflection (5.36e-5 rad s at h, 4.66e-5 "
-                   "at h/2, ratio 0.87; sign-changing in time, 10x below the one-step-shift bound)")
 def test_container_fmu_runs_in_fmpy_and_matches_the_rust_master(rust, container):
     coarse = differences(rust["ordered"], *container["h"], SCENARIO.h)
     fine = differences(rust["half"], *container["h2"], HALF.h)
