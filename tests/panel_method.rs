@@ -7,16 +7,10 @@ use animalopter::aero::BodyMotion;
 use animalopter::kinematics::{Side, WingKinematics};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
-use std::path::PathBuf;
 
-fn reference_dir() -> PathBuf {
-    let local = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference");
-    if local.exists() {
-        local
-    } else {
-        PathBuf::from("/work/shared/reference")
-    }
-}
+#[path = "common/reference.rs"]
+mod reference;
+use reference::reference_dir;
 
 /// A CSV file as a header and rows of strings.
 fn read_csv(rel: &str) -> (Vec<String>, Vec<Vec<String>>) {

@@ -12,16 +12,10 @@ use animalopter::kinematics::WingKinematics;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 use std::f64::consts::PI;
-use std::path::PathBuf;
 
-fn reference_dir() -> PathBuf {
-    let local = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference");
-    if local.exists() {
-        local
-    } else {
-        PathBuf::from("/work/shared/reference")
-    }
-}
+#[path = "common/reference.rs"]
+mod reference;
+use reference::reference_dir;
 
 /// Rows of a CSV file as column → text maps.
 fn read_csv(rel: &str) -> Vec<HashMap<String, String>> {
