@@ -45,40 +45,34 @@ where
     }
 }
 
-/// `L_F φ`: the derivative of `inner` along the drift F.
-struct AlongDrift<'a, S, Phi, const M: usize> {
+/// The vector field a Lie derivative is taken along.
+#[derive(Clone, Copy, Debug)]
+enum Field {
+    /// The drift F.
+    Drift,
+    /// The j-th control vector field G_j.
+    Input(usize),
+}
+
+/// `L_F φ` or `L_{G_j} φ`: the derivative of `inner` along `field`.
+struct Along<'a, S, Phi, const M: usize> {
     system: &'a S,
     inner: Phi,
+    field: Field,
 }
 
 impl<S, Phi, const N: usize, const M: usize, const P: usize> StateFunction<N, P>
-    for AlongDrift<'_, S, Phi, M>
+    for Along<'_, S, Phi, M>
 where
     S: ControlAffine<N, M, P>,
     Phi: StateFunction<N, P>,
 {
     fn eval<T: AdScalar>(&self, x: &SVector<T, N>) -> SVector<T, P> {
-        let f = self.system.f(x);
-        self.inner.eval(&seed(x, &f)).map(|d| d.eps)
-    }
-}
-
-/// `L_{G_j} φ`: the derivative of `inner` along the j-th control vector field.
-struct AlongInput<'a, S, Phi, const M: usize> {
-    system: &'a S,
-    inner: Phi,
-    j: usize,
-}
-
-impl<S, Phi, const N: usize, const M: usize, const P: usize> StateFunction<N, P>
-    for AlongInput<'_, S, Phi, M>
-where
-    S: ControlAffine<N, M, P>,
-    Phi: StateFunction<N, P>,
-{
-    fn eval<T: AdScalar>(&self, x: &SVector<T, N>) -> SVector<T, P> {
-        let gj: SVector<T, N> = self.system.g(x).column(self.j).into_owned();
-        self.inner.eval(&seed(x, &gj)).map(|d| d.eps)
+        let dir: SVector<T, N> = match self.field {
+            Field::Drift => self.system.f(x),
+            Field::Input(j) => self.system.g(x).column(j).into_owned(),
+        };
+        self.inner.eval(&seed(x, &dir)).map(|d| d.eps)
     }
 }
 
@@ -93,61 +87,35 @@ macro_rules! with_drift_power {
     ($self:ident, $k:expr, |$phi:ident| $apply:expr) => {{
         let s = $self.system;
         let h0 = Outputs::<S, M>(s);
+        // One more derivative along the drift F.
+        macro_rules! along_f {
+            ($inner:expr) => {
+                Along::<S, _, M> {
+                    system: s,
+                    inner: $inner,
+                    field: Field::Drift,
+                }
+            };
+        }
         match $k {
             0 => {
                 let $phi = h0;
                 $apply
             }
             1 => {
-                let $phi = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h0,
-                };
+                let $phi = along_f!(h0);
                 $apply
             }
             2 => {
-                let h1 = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h0,
-                };
-                let $phi = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h1,
-                };
+                let $phi = along_f!(along_f!(h0));
                 $apply
             }
             3 => {
-                let h1 = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h0,
-                };
-                let h2 = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h1,
-                };
-                let $phi = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h2,
-                };
+                let $phi = along_f!(along_f!(along_f!(h0)));
                 $apply
             }
             4 => {
-                let h1 = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h0,
-                };
-                let h2 = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h1,
-                };
-                let h3 = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h2,
-                };
-                let $phi = AlongDrift::<S, _, M> {
-                    system: s,
-                    inner: h3,
-                };
+                let $phi = along_f!(along_f!(along_f!(along_f!(h0))));
                 $apply
             }
             k => panic!("Lie derivative order {k} exceeds MAX_ORDER = {MAX_ORDER}"),
@@ -184,10 +152,10 @@ where
         );
         let mut out = SMatrix::<f64, P, M>::zeros();
         for j in 0..M {
-            let col = with_drift_power!(self, k, |phi| AlongInput::<S, _, M> {
+            let col = with_drift_power!(self, k, |phi| Along::<S, _, M> {
                 system: self.system,
                 inner: phi,
-                j
+                field: Field::Input(j),
             }
             .eval(x));
             out.set_column(j, &col);
