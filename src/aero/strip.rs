@@ -799,15 +799,21 @@ mod tests {
     use super::*;
     use crate::aero::polar::SectionModel;
 
+    /// The plant's wing (Clark Y polar) at its trim feathering amplitude.
+    fn plant_wing_at_trim() -> (WingKinematics<f64>, StripTheory) {
+        let kin = crate::dynamics::VehicleParams::default()
+            .kinematics(crate::trim::DEFAULT_TRIM.feather_amplitude);
+        let section = SectionModel::clark_y().unwrap();
+        let theory = StripTheory::new(StripParams::new(&kin, section)).unwrap();
+        (kin, theory)
+    }
+
     #[test]
     fn mirrored_evaluation_is_bit_identical() {
         // Symmetric flight at the trim's feathering: the mirrored left wing against its full
         // evaluation, bit for bit (loads, lag derivatives, added mass and power gradient), over
         // a cycle with attached and separated strips; and an asymmetric state is not mirrored.
-        let kin = crate::dynamics::VehicleParams::default()
-            .kinematics(crate::trim::DEFAULT_TRIM.feather_amplitude);
-        let section = SectionModel::clark_y().unwrap();
-        let theory = StripTheory::new(StripParams::new(&kin, section)).unwrap();
+        let (kin, theory) = plant_wing_at_trim();
         let body = BodyMotion {
             velocity: Vector3::new(9.7, 0.0, 0.83),
             rates: Vector3::new(0.0, -0.31, 0.0),
@@ -852,10 +858,7 @@ mod tests {
         // loads of O(1 N) lose ~1e-16 N each against entries of A of O(1e-3 kg), hence the
         // 1e-12 relative to the norm of A (and of the power gradient).
         // The plant's wing at its trim feathering.
-        let kin = crate::dynamics::VehicleParams::default()
-            .kinematics(crate::trim::DEFAULT_TRIM.feather_amplitude);
-        let section = SectionModel::clark_y().unwrap();
-        let theory = StripTheory::new(StripParams::new(&kin, section)).unwrap();
+        let (kin, theory) = plant_wing_at_trim();
         let cases = [
             (BodyMotion::wind_tunnel(10.0, 0.05), 0.0),
             // Mostly separated (45°): separated strips halve their k_n and lose the couple.
