@@ -165,3 +165,105 @@ fn the_couplings_agree_to_first_order_in_the_step() {
         assert!(coarse[j] > 0.0 && ratio <= 0.6, "{c}: ratio {ratio}");
     }
 }
+
+/// The span max − min of `x`.
+fn span(x: &[f64]) -> f64 {
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    hi - lo
+}
+
+/// Largest |x − x0|.
+fn max_dev(x: &[f64], x0: f64) -> f64 {
+    x.iter().map(|v| (v - x0).abs()).fold(0.0, f64::max)
+}
+
+/// Issue 6: the paper's scenario (perturbed start) with `aeroModel = panel` for 2 s is stable
+/// and finite. Panel settings: the cheap ones of `docs/flight.md` (2 × 6 panels per wing, 20
+/// steps per flapping cycle, wake kept for 2 cycles, free wake).
+///
+/// The controller's model is cycle-averaged strip theory, and at the strip trim the panel
+/// plant is not in trim (its Cm_mean is −0.166 against −0.113, `docs/flight.md`): held at the
+/// controller's first controls, the open panel plant pitches down and speeds up. "Stable" is
+/// checked against that open loop and against the start:
+/// - every step succeeds (an fmi2Discard or error fails `fly`), every output finite, the
+///   controls within their limits;
+/// - the closed loop's largest pitch deviation from the trim pitch (the plant's default
+///   `theta0`) is below half the open loop's, and below 10° (measured: 6.0° closed, 20.8° open);
+/// - the airspeed stays within the start's 0.5 m/s deficit plus 0.2 m/s of `V_ref` (the
+///   open loop gains 4.3 m/s), α within 5° of its trim (3.0°), altitude within 1 m of
+///   `altitude_ref` (0.41 m);
+/// - no growing oscillation: pitch and altitude spans over the second second are at most
+///   those over the first.
+#[test]
+fn panel_plant_closed_loop_is_stable_and_finite() {
+    let (plant, ctrl) = fmus();
+    let sc = Scenario {
+        t_end: 2.0,
+        plant_integers: [
+            ("aeroModel", 2),
+            ("panel.chordwise", 2),
+            ("panel.spanwise", 6),
+            ("panel.stepsPerCycle", 20),
+            ("panel.wakeCycles", 2),
+        ]
+        .map(|(n, v)| (n.to_owned(), v))
+        .to_vec(),
+        ..Scenario::default()
+    };
+    let tr = master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap();
+    assert!(tr.rows.iter().flatten().all(|x| x.is_finite()));
+    for (name, lo, hi) in [
+        (
+            "featherAmplitude",
+            "limit.featherAmplitudeMin",
+            "limit.featherAmplitudeMax",
+        ),
+        (
+            "tailDeflection",
+            "limit.tailDeflectionMin",
+            "limit.tailDeflectionMax",
+        ),
+    ] {
+        let u = tr.col(name);
+        let (lo, hi) = (ctrl.start(lo), ctrl.start(hi));
+        assert!(
+            u.iter().all(|&x| x >= lo && x <= hi),
+            "{name} outside [{lo}, {hi}]"
+        );
+    }
+    let u0 = [tr.col("featherAmplitude")[0], tr.col("tailDeflection")[0]];
+    let open = master::open_loop(&plant, &sc, u0).unwrap();
+
+    let deg = 180.0 / std::f64::consts::PI;
+    let (theta_trim, alpha_trim) = (plant.start("theta0"), plant.start("alpha0"));
+    let closed_theta = max_dev(&tr.col("theta"), theta_trim);
+    let open_theta = max_dev(&open.col("theta"), theta_trim);
+    let v_ref = tr.col("V_ref")[0];
+    let closed_v = max_dev(&tr.col("V"), v_ref);
+    let open_v = max_dev(&open.col("V"), v_ref);
+    let alpha = max_dev(&tr.col("alpha"), alpha_trim);
+    let altitude = max_dev(&tr.col("altitude"), tr.col("altitude_ref")[0]);
+    println!(
+        "panel, 2 s: max |theta - theta_trim| {:.2} deg closed loop, {:.2} deg open loop; \
+         max |V - V_ref| {closed_v:.3} m/s closed, {open_v:.3} m/s open; \
+         max |alpha - alpha_trim| {:.2} deg; max |altitude - altitude_ref| {altitude:.3} m",
+        closed_theta * deg,
+        open_theta * deg,
+        alpha * deg
+    );
+    assert!(closed_theta < 0.5 * open_theta && closed_theta < 10.0 / deg);
+    assert!(closed_v <= -sc.dv0 + 0.2);
+    assert!(alpha < 5.0 / deg);
+    assert!(altitude < 1.0);
+    let half = tr.rows.len() / 2;
+    for name in ["theta", "altitude"] {
+        let x = tr.col(name);
+        let (first, second) = (span(&x[..half]), span(&x[half..]));
+        println!("{name}: span {first:.4} over the first second, {second:.4} over the second");
+        assert!(second <= first, "{name}: growing");
+    }
+}

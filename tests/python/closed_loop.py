@@ -16,7 +16,7 @@ import shutil
 import subprocess
 import sys
 import zipfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
@@ -155,13 +155,38 @@ def build_ssp(out=None):
     return out
 
 
+def initial_controls(sc):
+    """The controller's controls at t = 0 for the scenario's start, as the Rust master and `fly_fmpy` give them
+    to the plant in initialization mode (the controller given the plant's initial outputs and the commands at
+    t = 0): the first row of a one-step `fly_fmpy`. Returns (featherAmplitude, tailDeflection)."""
+    columns, rows = fly_fmpy(replace(sc, t_end=sc.h))
+    return tuple(rows[0][columns.index(c)] for c in CONTROLS)
+
+
+def ssp_parameters(sc):
+    """The SSP parameter set of the scenario: the plant's perturbed start and, as the plant's initial
+    `featherAmplitude`/`tailDeflection`, the controller's initial controls (`initial_controls`).
+
+    Why the controls: fmpy's SSP simulator initializes every FMU alone, and the plant builds its initial
+    flight state at fmi2ExitInitializationMode from the controls it holds then (lag states after the warm-up
+    cycle, the cycle means that feed the tail). With its own start values (the design trim) it starts from
+    another periodic state than the plant of the Rust master, which holds the controller's first controls
+    there: an initial-state difference that does not shrink with h (docs/closed-loop.md, "The SSP run").
+    fmpy's simulator has no connector start values, so these are given as the plant's input start values."""
+    defaults = plant_defaults()
+    params = dict(initial_parameters(sc, defaults))
+    params.update(zip(CONTROLS, initial_controls(sc)))
+    return params
+
+
 def fly_ssp(sc, ssp):
     """fmpy.ssp.simulate_ssp (Jacobi: every component steps with the connector values of the previous
-    communication point; connectors start at 0). Returns its structured array."""
+    communication point; connectors start at 0; the plant starts with the controls of `ssp_parameters`).
+    Returns its structured array."""
     from types import SimpleNamespace
     from fmpy.ssp.simulation import simulate_ssp
     defaults = plant_defaults()
-    params = [SimpleNamespace(name=f"plant.{k}", value=v) for k, v in initial_parameters(sc, defaults).items()]
+    params = [SimpleNamespace(name=f"plant.{k}", value=v) for k, v in ssp_parameters(sc).items()]
     return simulate_ssp(str(ssp), stop_time=sc.t_end, step_size=sc.h,
                         parameter_set=SimpleNamespace(parameters=params),
                         input={"V_ref": lambda t: references(sc, defaults, t)[0],

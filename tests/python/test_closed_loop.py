@@ -8,7 +8,9 @@ Tolerances:
 - fmpy FMU2Slave vs Rust: the same calls in the same order on the same binaries; the FMUs are deterministic,
   so the trajectories must be bitwise equal (tolerance 0).
 - SSP and container vs Rust: those masters couple by Jacobi steps (each FMU gets the other's outputs of the
-  previous communication point; fmpy's SSP connectors also start at 0 and pass the commands one step late),
+  previous communication point; fmpy's SSP connectors also start at 0 and pass the commands one step late; the
+  SSP run's plant starts at the controller's first controls through the parameter set, closed_loop.py:
+  ssp_parameters, without which its initial state differs by O(1), docs/closed-loop.md "The SSP run"),
   the Rust master exchanges in feedthrough order. All are first-order consistent in the communication step h,
   so they differ by the coupling's O(h) error, in the plant states pointwise and in the controls' running
   integral (pointwise, a one-step shift of a control's jump at a command step is O(1)). The tests check that
@@ -108,9 +110,6 @@ def ssp_run(sc, ssp):
     return other, t[keep]
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 6): with the flying plant the SSP run differs from the Rust "
-                   "master by more than the first-order coupling error (theta, altitude, control integrals do not "
-                   "halve with h); the SSP run itself completes")
 def test_ssp_runs_in_fmpy_and_matches_the_rust_master(rust, tmp_path):
     ssp = cl.build_ssp(tmp_path / "ClosedLoop.ssp")
     coarse = differences(rust["ordered"], *ssp_run(SCENARIO, ssp), SCENARIO.h)

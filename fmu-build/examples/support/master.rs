@@ -128,6 +128,9 @@ pub struct Scenario {
     pub coupling: Coupling,
     /// Parameters set on the plant before initialization (name, value).
     pub plant_params: Vec<(String, f64)>,
+    /// Integer and Enumeration parameters set on the plant before initialization (name,
+    /// value), e.g. `aeroModel` = 2 (panel), `panel.stepsPerCycle`.
+    pub plant_integers: Vec<(String, i32)>,
     /// Parameters set on the controller before initialization (name, value).
     pub controller_params: Vec<(String, f64)>,
 }
@@ -143,6 +146,7 @@ impl Default for Scenario {
             altitude_step: (12.0, 2.0),
             coupling: Coupling::Ordered,
             plant_params: Vec::new(),
+            plant_integers: Vec::new(),
             controller_params: Vec::new(),
         }
     }
@@ -195,6 +199,14 @@ fn set_params(inst: &mut InstanceCS, fmu: &Fmu, params: &[(String, f64)]) -> Res
     Ok(())
 }
 
+/// Sets the Integers or Enumerations `params` (by name) on `inst`.
+fn set_integers(inst: &mut InstanceCS, fmu: &Fmu, params: &[(String, i32)]) -> Result<(), String> {
+    for (name, value) in params {
+        ok(inst.set_integer(&[fmu.vr(name)], &[*value]), name)?;
+    }
+    Ok(())
+}
+
 /// The commands at time `t`.
 pub fn references(sc: &Scenario, plant: &Fmu, t: f64) -> [f64; 2] {
     let v = plant.start("V0") + if t >= sc.v_step.0 { sc.v_step.1 } else { 0.0 };
@@ -205,6 +217,46 @@ pub fn references(sc: &Scenario, plant: &Fmu, t: f64) -> [f64; 2] {
             0.0
         };
     [v, h]
+}
+
+/// The plant's Real parameters of the scenario: the perturbed start, then `sc.plant_params`.
+fn plant_parameters(sc: &Scenario, plant: &Fmu) -> Vec<(String, f64)> {
+    let mut params = vec![
+        ("V0".to_owned(), plant.start("V0") + sc.dv0),
+        ("alpha0".to_owned(), plant.start("alpha0") + sc.dalpha0),
+        ("theta0".to_owned(), plant.start("theta0") + sc.dalpha0),
+    ];
+    params.extend(sc.plant_params.iter().cloned());
+    params
+}
+
+/// The plant alone from the scenario's start (its parameters as in [`fly`]) with the controls
+/// `u` (featherAmplitude, tailDeflection) held: the open loop the controller is compared with.
+/// Columns: `time` and [`MEASURED`].
+pub fn open_loop(plant: &Fmu, sc: &Scenario, u: [f64; 2]) -> Result<Trajectory, String> {
+    let mut p = ok(plant.import.instantiate_cs("plant", false, true), "plant")?;
+    ok(p.setup_experiment(None, 0.0, Some(sc.t_end)), "setup")?;
+    set_params(&mut p, plant, &plant_parameters(sc, plant))?;
+    set_integers(&mut p, plant, &sc.plant_integers)?;
+    ok(p.set_real(&plant.vrs(&CONTROLS), &u), "plant u")?;
+    ok(p.enter_initialization_mode(), "init")?;
+    ok(p.exit_initialization_mode(), "exit init")?;
+    let y_vrs = plant.vrs(&MEASURED);
+    let mut columns = vec!["time".to_owned()];
+    columns.extend(MEASURED.map(String::from));
+    let n = (sc.t_end / sc.h).round() as usize;
+    let mut rows = Vec::with_capacity(n + 1);
+    let mut y = [0.0; 5];
+    for k in 0..=n {
+        let t = k as f64 * sc.h;
+        ok(p.get_real(&y_vrs, &mut y), "plant y")?;
+        rows.push(std::iter::once(t).chain(y).collect());
+        if k < n {
+            ok(p.do_step(t, sc.h, true), &format!("plant step at t = {t}"))?;
+        }
+    }
+    ok(p.terminate(), "terminate")?;
+    Ok(Trajectory { columns, rows })
 }
 
 /// Flies the scenario; `progress(t)` is called every 100 communication steps.
@@ -223,12 +275,7 @@ pub fn fly(
         ctrl.import.instantiate_cs("controller", false, true),
         "controller",
     )?;
-    let mut plant_params = vec![
-        ("V0".to_owned(), plant.start("V0") + sc.dv0),
-        ("alpha0".to_owned(), plant.start("alpha0") + sc.dalpha0),
-        ("theta0".to_owned(), plant.start("theta0") + sc.dalpha0),
-    ];
-    plant_params.extend(sc.plant_params.iter().cloned());
+    let plant_params = plant_parameters(sc, plant);
     let t0 = 0.0;
     ok(p.setup_experiment(None, t0, Some(sc.t_end)), "plant setup")?;
     ok(
@@ -236,6 +283,7 @@ pub fn fly(
         "controller setup",
     )?;
     set_params(&mut p, plant, &plant_params)?;
+    set_integers(&mut p, plant, &sc.plant_integers)?;
     set_params(&mut c, ctrl, &sc.controller_params)?;
     let refs0 = references(sc, plant, t0);
     ok(
