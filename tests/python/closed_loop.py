@@ -193,6 +193,64 @@ def fly_ssp(sc, ssp):
                                "altitude_ref": lambda t: references(sc, defaults, t)[1]})
 
 
+SSP_QUIRKS = ("zero_start", "late_commands", "running_clock")
+
+
+def emulate_ssp(sc, quirks=SSP_QUIRKS):
+    """fmpy.ssp.simulate_ssp's loop (FMPy 0.3.32) on FMU2Slave, for finding what makes it differ from the Rust
+    master (docs/closed-loop.md, "The SSP run"). The plant starts as `fly_ssp` starts it (`ssp_parameters`).
+    Per communication point, plant then controller: set inputs from the connectors, step, read outputs; then
+    the connections copy outputs to inputs. With all `quirks` it is simulate_ssp call for call; without any it
+    is the Rust master's Jacobi coupling:
+    - "zero_start": connectors start at 0 (plant controls 0 over the first step, the controller's first sample
+      with measurements and commands 0) instead of the values at the end of initialization;
+    - "late_commands": the commands reach the controller through the connections, one step late;
+    - "running_clock": the communication point is a running sum of h, not k·h.
+    Returns ({channel: values after each step}, times), like test_closed_loop.ssp_run."""
+    plant, ctrl = Slave("Animalopter", "plant"), Slave("NidController", "controller")
+    defaults = real_starts(plant.md)
+    p, c = plant.fmu, ctrl.fmu
+    y_vrs, u_in = plant.vrs(MEASURED), plant.vrs(CONTROLS)
+    cy_in, cu_out, ref_vrs = ctrl.vrs(MEASURED), ctrl.vrs(CONTROLS), ctrl.vrs(["V_ref", "altitude_ref"])
+    try:
+        for fmu in (p, c):
+            fmu.setupExperiment(startTime=0.0)
+        params = ssp_parameters(sc)
+        p.setReal(plant.vrs(params), list(params.values()))
+        if "zero_start" not in quirks or "late_commands" not in quirks:
+            c.setReal(ref_vrs, list(references(sc, defaults, 0.0)))  # as the Rust master
+        for fmu in (p, c):
+            fmu.enterInitializationMode()
+        if "zero_start" not in quirks:
+            c.setReal(cy_in, p.getReal(y_vrs))
+        for fmu in (p, c):
+            fmu.exitInitializationMode()
+        zero = "zero_start" in quirks
+        y, u = ([0.0] * 5, [0.0] * 2) if zero else (p.getReal(y_vrs), c.getReal(cu_out))
+        r = [0.0, 0.0] if zero else list(references(sc, defaults, 0.0))
+        out, times, t = {ch: [] for ch in MEASURED + CONTROLS}, [], 0.0
+        for k in range(round(sc.t_end / sc.h)):
+            if "running_clock" not in quirks:
+                t = k * sc.h
+            command = list(references(sc, defaults, t))
+            if "late_commands" not in quirks:
+                r = command
+            p.setReal(u_in, u)
+            p.doStep(t, sc.h)
+            c.setReal(cy_in, y)
+            c.setReal(ref_vrs, r)
+            c.doStep(t, sc.h)
+            y, u, r = p.getReal(y_vrs), c.getReal(cu_out), command
+            for name, value in zip(MEASURED + CONTROLS, list(y) + list(u)):
+                out[name].append(value)
+            times.append(t + sc.h)
+            t += sc.h
+        return out, times
+    finally:
+        plant.free()
+        ctrl.free()
+
+
 CONTAINER_OUTPUTS = [("Animalopter.fmu", n) for n in MEASURED + ["x"]] + \
                     [("NidController.fmu", n) for n in CONTROLS + ["theta_ref"]]
 

@@ -117,6 +117,25 @@ def test_ssp_runs_in_fmpy_and_matches_the_rust_master(rust, tmp_path):
     assert_first_order("SSP (fmpy.ssp.simulate_ssp)", rust, coarse, fine)
 
 
+def test_ssp_run_is_the_jacobi_master_with_three_start_up_quirks(rust, tmp_path):
+    """What the SSP comparison stands on: fmpy's simulate_ssp is, to the bit, the loop `cl.emulate_ssp`
+    (0.5 s), and that loop without its quirks (connectors starting at 0, commands one step late, a running-sum
+    clock: one-step events, O(h) each) is, to the bit, the Rust master's Jacobi coupling (8 s). Same binaries,
+    same calls: tolerance 0. If a new fmpy changes its loop, the first part fails and docs/closed-loop.md
+    ("The SSP run") must be revisited."""
+    short = cl.Scenario(t_end=0.5)
+    ssp, t = ssp_run(short, cl.build_ssp(tmp_path / "ClosedLoop.ssp"))
+    emulated, te = cl.emulate_ssp(short)
+    assert np.array_equal(t, np.array(te)[:len(t)])
+    for ch in CHANNELS:
+        assert np.array_equal(ssp[ch], np.array(emulated[ch])[:len(t)]), f"SSP vs emulation: {ch}"
+    jacobi, tj = cl.emulate_ssp(SCENARIO, quirks=())
+    index = np.rint(np.array(tj) / SCENARIO.h).astype(int)
+    for ch in CHANNELS:
+        mismatch = np.flatnonzero(np.array(jacobi[ch]) != rust["jacobi"][ch][index])
+        assert mismatch.size == 0, f"emulation without quirks vs Rust Jacobi: {ch} first differs at {tj[mismatch[0]]}"
+
+
 def container_run(sc, workdir):
     container, _ = cl.build_container(sc, workdir)
     result = cl.fly_container(sc, container)
