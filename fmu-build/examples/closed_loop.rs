@@ -20,6 +20,8 @@
 //!   --altitude-step T,DH  time and size of the altitude_ref step (default 12,2)
 //!   --coupling ordered|jacobi  (default ordered)
 //!   --plant NAME=VALUE     set a plant parameter (repeatable), e.g. body.mass=0.06
+//!   --plant-int NAME=VALUE  set an Integer or Enumeration plant parameter (repeatable),
+//!                          e.g. aeroModel=2 (panel), panel.stepsPerCycle=20
 //!   --controller NAME=VALUE  set a controller parameter (repeatable)
 //!   --no-plots         CSV only
 //! ```
@@ -86,6 +88,13 @@ fn parse() -> Result<Options, String> {
                 }
             }
             "--plant" => sc.plant_params.push(assignment(&value()?)?),
+            "--plant-int" => {
+                let (name, v) = assignment(&value()?)?;
+                if v.fract() != 0.0 || v.abs() > i32::MAX as f64 {
+                    return Err(format!("--plant-int {name}: {v} is not an integer"));
+                }
+                sc.plant_integers.push((name, v as i32));
+            }
             "--controller" => sc.controller_params.push(assignment(&value()?)?),
             "--no-plots" => o.plots = false,
             "--help" | "-h" => {
