@@ -8,7 +8,9 @@ Tolerances:
 - fmpy FMU2Slave vs Rust: the same calls in the same order on the same binaries; the FMUs are deterministic,
   so the trajectories must be bitwise equal (tolerance 0).
 - SSP and container vs Rust: those masters couple by Jacobi steps (each FMU gets the other's outputs of the
-  previous communication point; fmpy's SSP connectors also start at 0 and pass the commands one step late),
+  previous communication point; fmpy's SSP connectors also start at 0 and pass the commands one step late; the
+  SSP run's plant starts at the controller's first controls through the parameter set, closed_loop.py:
+  ssp_parameters, without which its initial state differs by O(1), docs/closed-loop.md "The SSP run"),
   the Rust master exchanges in feedthrough order. All are first-order consistent in the communication step h,
   so they differ by the coupling's O(h) error, in the plant states pointwise and in the controls' running
   integral (pointwise, a one-step shift of a control's jump at a command step is O(1)). The tests check that
@@ -108,14 +110,30 @@ def ssp_run(sc, ssp):
     return other, t[keep]
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 6): with the flying plant the SSP run differs from the Rust "
-                   "master by more than the first-order coupling error (theta, altitude, control integrals do not "
-                   "halve with h); the SSP run itself completes")
 def test_ssp_runs_in_fmpy_and_matches_the_rust_master(rust, tmp_path):
     ssp = cl.build_ssp(tmp_path / "ClosedLoop.ssp")
     coarse = differences(rust["ordered"], *ssp_run(SCENARIO, ssp), SCENARIO.h)
     fine = differences(rust["half"], *ssp_run(HALF, ssp), HALF.h)
     assert_first_order("SSP (fmpy.ssp.simulate_ssp)", rust, coarse, fine)
+
+
+def test_ssp_run_is_the_jacobi_master_with_three_start_up_quirks(rust, tmp_path):
+    """What the SSP comparison stands on: fmpy's simulate_ssp is, to the bit, the loop `cl.emulate_ssp`
+    (0.5 s), and that loop without its quirks (connectors starting at 0, commands one step late, a running-sum
+    clock: one-step events, O(h) each) is, to the bit, the Rust master's Jacobi coupling (8 s). Same binaries,
+    same calls: tolerance 0. If a new fmpy changes its loop, the first part fails and docs/closed-loop.md
+    ("The SSP run") must be revisited."""
+    short = cl.Scenario(t_end=0.5)
+    ssp, t = ssp_run(short, cl.build_ssp(tmp_path / "ClosedLoop.ssp"))
+    emulated, te = cl.emulate_ssp(short)
+    assert np.array_equal(t, np.array(te)[:len(t)])
+    for ch in CHANNELS:
+        assert np.array_equal(ssp[ch], np.array(emulated[ch])[:len(t)]), f"SSP vs emulation: {ch}"
+    jacobi, tj = cl.emulate_ssp(SCENARIO, quirks=())
+    index = np.rint(np.array(tj) / SCENARIO.h).astype(int)
+    for ch in CHANNELS:
+        mismatch = np.flatnonzero(np.array(jacobi[ch]) != rust["jacobi"][ch][index])
+        assert mismatch.size == 0, f"emulation without quirks vs Rust Jacobi: {ch} first differs at {tj[mismatch[0]]}"
 
 
 def container_run(sc, workdir):
