@@ -5,46 +5,27 @@ container FMU made by fmu_manipulation_toolbox's fmucontainer. Shared by test_cl
 As a script: `python tests/python/closed_loop.py ssp|container` writes target/fmu/ClosedLoop.ssp or
 target/fmu/ClosedLoop.fmu from the FMUs in target/fmu.
 
-The scenario is the Rust example's: start off trim (V0 + dv0, alpha0 and theta0 + dalpha0), a step in V_ref
-from the plant's default V0, a step in altitude_ref from the default altitude0.
+The fmpy master itself (coupling, scenario) is animalopter_sweep.master (python/), which the sweep tool runs
+too; this module gives it freshly extracted FMUs.
 """
 
 import csv
-import math
 import os
 import shutil
 import subprocess
 import sys
 import zipfile
-from dataclasses import dataclass, field
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "python"))
+
+from animalopter_sweep.fmu import Instance  # noqa: E402
+from animalopter_sweep.master import (CONTROLS, MEASURED, Scenario, fly_ordered, initial_parameters,  # noqa: E402,F401
+                                      real_starts, references)
+
 FMU_DIR = Path(os.environ.get("ANIMALOPTER_FMU_DIR", REPO / "target" / "fmu"))
 SSD = REPO / "examples" / "ssp" / "SystemStructure.ssd"
-MEASURED = ["V", "alpha", "theta", "q", "altitude"]
-CONTROLS = ["featherAmplitude", "tailDeflection"]
-
-
-@dataclass
-class Scenario:
-    t_end: float = 8.0
-    h: float = 1e-3
-    dv0: float = -0.5
-    dalpha0: float = math.radians(2.0)
-    v_step: tuple = (3.0, 0.5)
-    altitude_step: tuple = (5.0, 2.0)
-    plant_params: dict = field(default_factory=dict)
-
-    def cli(self):
-        """The same scenario as options of the Rust example."""
-        args = ["--t-end", repr(self.t_end), "--step", repr(self.h), "--dv0", repr(self.dv0),
-                "--dalpha0", repr(math.degrees(self.dalpha0)),
-                "--v-step", f"{self.v_step[0]!r},{self.v_step[1]!r}",
-                "--altitude-step", f"{self.altitude_step[0]!r},{self.altitude_step[1]!r}"]
-        for name, value in self.plant_params.items():
-            args += ["--plant", f"{name}={value!r}"]
-        return args
 
 
 def fmu_path(model_identifier):
@@ -54,92 +35,32 @@ def fmu_path(model_identifier):
     return path
 
 
-def real_starts(model_description):
-    return {v.name: float(v.start) for v in model_description.modelVariables
-            if v.type == "Real" and v.start is not None}
-
-
 def plant_defaults():
     from fmpy import read_model_description
     return real_starts(read_model_description(str(fmu_path("Animalopter"))))
 
 
-def initial_parameters(sc, defaults):
-    """The plant parameters of the perturbed start."""
-    params = {"V0": defaults["V0"] + sc.dv0, "alpha0": defaults["alpha0"] + sc.dalpha0,
-              "theta0": defaults["theta0"] + sc.dalpha0}
-    params.update(sc.plant_params)
-    return params
-
-
-def references(sc, defaults, t):
-    v = defaults["V0"] + (sc.v_step[1] if t >= sc.v_step[0] else 0.0)
-    h = defaults["altitude0"] + (sc.altitude_step[1] if t >= sc.altitude_step[0] else 0.0)
-    return v, h
-
-
-class Slave:
-    """An FMU2Slave with its variables by name."""
+class Slave(Instance):
+    """An instance of the FMU in FMU_DIR, extracted into its own temporary directory (removed by free)."""
 
     def __init__(self, model_identifier, instance_name):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
         path = fmu_path(model_identifier)
-        self.md = read_model_description(str(path))
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.unzipdir = extract(str(path))
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance_name)
-        self.fmu.instantiate()
-
-    def vrs(self, names):
-        return [self.vr[n] for n in names]
+        super().__init__(self.unzipdir, read_model_description(str(path)), instance_name)
 
     def free(self):
         self.fmu.terminate()
-        self.fmu.freeInstance()
+        super().free()
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
 def fly_fmpy(sc):
-    """The Rust master's `Ordered` coupling on fmpy: at each communication point plant outputs → controller
-    inputs → controller outputs → plant inputs, then both step over h. Returns rows like the Rust CSV."""
+    """The Rust master's `Ordered` coupling on fmpy (animalopter_sweep.master.fly_ordered) on freshly extracted
+    FMUs. Returns rows like the Rust CSV."""
     plant, ctrl = Slave("Animalopter", "plant"), Slave("NidController", "controller")
-    defaults = real_starts(plant.md)
-    p, c = plant.fmu, ctrl.fmu
     try:
-        p.setupExperiment(startTime=0.0, stopTime=sc.t_end)
-        c.setupExperiment(startTime=0.0, stopTime=sc.t_end)
-        params = initial_parameters(sc, defaults)
-        p.setReal(plant.vrs(params), list(params.values()))
-        ref_vrs = ctrl.vrs(["V_ref", "altitude_ref"])
-        c.setReal(ref_vrs, list(references(sc, defaults, 0.0)))
-        y_vrs, u_in = plant.vrs(MEASURED), plant.vrs(CONTROLS)
-        cy_in, cu_out = ctrl.vrs(MEASURED), ctrl.vrs(CONTROLS + ["theta_ref"])
-        outputs = [v.name for v in plant.md.modelVariables if v.causality == "output" and v.type == "Real"]
-        all_y = plant.vrs(outputs)
-        p.enterInitializationMode()
-        c.enterInitializationMode()
-        c.setReal(cy_in, p.getReal(y_vrs))
-        p.setReal(u_in, c.getReal(cu_out)[:2])
-        p.exitInitializationMode()
-        c.exitInitializationMode()
-        columns = ["time"] + outputs + CONTROLS + ["theta_ref", "V_ref", "altitude_ref"]
-        rows = []
-        n = round(sc.t_end / sc.h)
-        for k in range(n + 1):
-            t = k * sc.h
-            refs = references(sc, defaults, t)
-            c.setReal(ref_vrs, list(refs))
-            c.setReal(cy_in, p.getReal(y_vrs))
-            u = c.getReal(cu_out)
-            p.setReal(u_in, u[:2])
-            rows.append([t] + list(p.getReal(all_y)) + list(u) + list(refs))
-            if k == n:
-                break
-            p.doStep(t, sc.h)
-            c.doStep(t, sc.h)
-        return columns, rows
+        return fly_ordered(plant, ctrl, sc)
     finally:
         plant.free()
         ctrl.free()

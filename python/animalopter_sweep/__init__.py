@@ -1,0 +1,6 @@
+"""animalopter_sweep: design-space sweeps of the animalopter FMUs on dask.distributed (docs/sweeps.md).
+
+`python -m animalopter_sweep --help` for the command line; modules: `design` (grid, Latin hypercube, uniform),
+`scenarios` (wind tunnel, trim, closed loop), `runner` (serial and dask runs, the per-worker FMU cache),
+`fmu` (extract once, reset and reuse instances), `master` (the closed-loop fmpy master), `results` (CSV, plots).
+"""

@@ -1,0 +1,136 @@
+"""Command line: `python -m animalopter_sweep run ...` (a sweep) and `python -m animalopter_sweep bench` (points per
+second on 1 and 2 local workers). See docs/sweeps.md."""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from . import design, results, runner, scenarios
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def settings_of(specs):
+    """`--setting NAME=VALUE` → scenario keyword arguments (numbers; `a,b` for a pair such as v_step)."""
+    out = {}
+    for s in specs:
+        name, value = design.split_assignment(s)
+        parts = [design.parse_value(v) for v in value.split(",")]
+        out[name.replace("-", "_")] = parts[0] if len(parts) == 1 else tuple(parts)
+    return out
+
+
+def print_progress(done, total):
+    print(f"\r[{'#' * (40 * done // total):<40}] {done}/{total}", end="\n" if done == total else "",
+          file=sys.stderr, flush=True)
+
+
+def run_design(points, scenario, args):
+    """Rows of the design on the chosen engine: serial, a LocalCluster, or the scheduler at args.scheduler."""
+    if args.serial:
+        rows, stats = runner.run_serial(points, scenario, args.fmu_dir, progress=print_progress)
+        return rows, {"serial": stats}
+    from distributed import Client
+    cluster = None
+    if args.scheduler:
+        client = Client(args.scheduler)
+    else:
+        cluster = runner.local_cluster(args.workers)
+        client = Client(cluster)
+    try:
+        runner.install(client, args.fmu_dir)
+        rows = runner.run_dask(points, scenario, client, progress=not args.quiet)
+        return rows, runner.worker_stats(client)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def cmd_run(args):
+    points = design.build(args.design, args.vary, args.set, args.samples, args.seed)
+    scenario = scenarios.make(args.scenario, **settings_of(args.setting))
+    print(f"{args.scenario}: {len(points)} points ({args.design}), "
+          f"{'serial' if args.serial else args.scheduler or f'LocalCluster of {args.workers} workers'}",
+          file=sys.stderr)
+    t0 = time.perf_counter()
+    rows, stats = run_design(points, scenario, args)
+    wall = time.perf_counter() - t0
+    out = Path(args.out or REPO / "out" / "sweep" / args.scenario)
+    out.mkdir(parents=True, exist_ok=True)
+    table = results.write_csv(rows, type(scenario).OUTPUTS, out / "results.csv")
+    failed = [r for r in rows if r["status"] != "ok"]
+    print(f"{len(rows) - len(failed)} ok, {len(failed)} failed in {wall:.2f} s; table {table}")
+    for r in failed:
+        print(f"  point {r['index']} {r['values']}: {r['error']}")
+    print(f"FMU extractions per worker: { {w: s['extractions'] for w, s in stats.items()} }")
+    varied = [design.split_assignment(s)[0] for s in args.vary]
+    axes = args.map.split(",") if args.map else varied[:2]
+    if args.scenario == "wind-tunnel" and len(axes) == 2:
+        print(f"plot {results.thrust_lift_map(rows, out / 'thrust_lift_map.png', *axes)}")
+    elif args.scenario == "trim":
+        others = [a for a in axes if a not in ("V_ref", "controller.V_ref")]
+        print(f"plot {results.trim_envelope(rows, out / 'trim_envelope.png', 'V_ref', others[0] if others else None)}")
+    return 1 if args.strict and failed else 0
+
+
+def cmd_bench(args):
+    """Points per second of one wind-tunnel sweep on LocalClusters of each size, in one run; FMUs are extracted
+    on every worker before the clock starts (the runs are timed, not the unzip or the cluster start)."""
+    from distributed import Client
+    freqs = [3.0 + 5.0 * i / (args.points // 4 - 1) for i in range(args.points // 4)] if args.points >= 8 else [5.0]
+    points = design.grid({"V0": [8.0, 11.0, 14.0, 16.0], "flap.frequency": freqs},
+                         {"flap.amplitude": 0.3490658503988659, "alpha0": 0.0, "featherAmplitude": 0.0})
+    scenario = scenarios.make("wind-tunnel", cycles=args.cycles)
+    rates = {}
+    for n in args.workers:
+        with runner.local_cluster(n) as cluster, Client(cluster) as client:
+            runner.install(client, args.fmu_dir)
+            runner.prepare(client, ["Animalopter"])
+            t0 = time.perf_counter()
+            rows = runner.run_dask(points, scenario, client, progress=False)
+            wall = time.perf_counter() - t0
+        failed = sum(r["status"] != "ok" for r in rows)
+        rates[n] = len(points) / wall
+        print(f"{n} worker(s): {len(points)} wind-tunnel points ({failed} failed) in {wall:.2f} s: "
+              f"{rates[n]:.2f} points/s")
+    base = rates[args.workers[0]]
+    for n in args.workers[1:]:
+        print(f"speed-up {n} vs {args.workers[0]} worker(s): {rates[n] / base:.2f}")
+    return 0
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python -m animalopter_sweep", description=__doc__)
+    p.add_argument("--fmu-dir", default=str(REPO / "target" / "fmu"), help="where Animalopter.fmu and "
+                   "NidController.fmu are (default target/fmu)")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a sweep")
+    r.add_argument("--scenario", choices=list(scenarios.SCENARIOS), default="wind-tunnel")
+    r.add_argument("--design", choices=["grid", "lhs", "uniform"], default="grid")
+    r.add_argument("--vary", action="append", default=[], metavar="NAME=SPEC",
+                   help="a factor: grid a,b,c or lo:hi:n; lhs/uniform lo:hi (SI, as declared in the FMU)")
+    r.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a fixed value for every point")
+    r.add_argument("--setting", action="append", default=[], metavar="NAME=VALUE",
+                   help="a scenario setting, e.g. cycles=3 (wind-tunnel), settle=6 (trim), t_end=4 (closed-loop)")
+    r.add_argument("--samples", type=int, help="number of points of a random design")
+    r.add_argument("--seed", type=int, default=0)
+    engine = r.add_mutually_exclusive_group()
+    engine.add_argument("--workers", type=int, default=runner.default_workers(), help="LocalCluster size")
+    engine.add_argument("--scheduler", help="address of a running dask scheduler, e.g. tcp://host:8786")
+    engine.add_argument("--serial", action="store_true", help="no dask: all points in this process")
+    r.add_argument("--map", metavar="X,Y", help="the plot's axes (default: the first two varied factors)")
+    r.add_argument("--out", help="output directory (default out/sweep/<scenario>)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--strict", action="store_true", help="exit 1 if any point failed")
+    b = sub.add_parser("bench", help="points per second of a wind-tunnel sweep on 1 and 2 local workers")
+    b.add_argument("--points", type=int, default=32)
+    b.add_argument("--cycles", type=int, default=3)
+    b.add_argument("--workers", type=lambda s: [int(x) for x in s.split(",")], default=[1, 2])
+    args = p.parse_args(argv)
+    return cmd_run(args) if args.command == "run" else cmd_bench(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

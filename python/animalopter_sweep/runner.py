@@ -1,0 +1,146 @@
+"""Running a design: serially in this process, or on a dask.distributed cluster.
+
+Every point becomes one row (`run_point`): its values, the scenario's outputs, `status` (ok or failed),
+`error` (the exception and the FMU's warnings and errors, for a failed point), `wall_time_s` and `worker`.
+A point's failure is caught where it happens, so it never reaches dask as a task error (no retries, no
+cancelled sweep); a worker that dies under a point (a crash of the FMU's process) shows up as that future's
+error and is recorded the same way.
+
+On a cluster, `FmuCachePlugin` gives every worker one `FmuCache`: the FMU archives travel inside the plugin
+(bytes, so workers on other machines need no shared file system), each worker extracts each FMU once and its
+tasks reuse the instances (fmi2Reset between runs).
+"""
+
+import logging
+import os
+import socket
+import time
+
+from .fmu import FmuCache, read_archives
+
+PLUGIN_NAME = "animalopter-fmus"
+MODEL_IDENTIFIERS = ["Animalopter", "NidController"]
+
+
+def run_point(cache, scenario, index, values, worker="local"):
+    """One point as a row; never raises for a failure of the point itself."""
+    start = time.perf_counter()
+    row = {"index": index, "values": dict(values), "outputs": {}, "status": "ok", "error": "", "worker": worker}
+    try:
+        row["outputs"] = scenario.run(cache, values)
+    except Exception as exc:  # the point failed: record why, go on with the others
+        row["status"] = "failed"
+        row["error"] = describe_failure(exc)
+    row["wall_time_s"] = time.perf_counter() - start
+    return row
+
+
+def describe_failure(exc):
+    """`Type: message`, plus what the FMU logged (warnings and worse) during the failing run."""
+    text = f"{type(exc).__name__}: {exc}"
+    log = getattr(exc, "fmu_log", None)
+    if log:
+        text += " | FMU log: " + " / ".join(log[-3:])
+    return text
+
+
+def run_serial(points, scenario, source, progress=None):
+    """All points one after the other in this process, on one FmuCache (the reference the cluster must match)."""
+    cache = FmuCache(source)
+    try:
+        rows = []
+        for i, values in enumerate(points):
+            rows.append(run_point(cache, scenario, i, values))
+            if progress:
+                progress(i + 1, len(points))
+        return rows, cache.stats()
+    finally:
+        cache.close()
+
+
+try:
+    from distributed.diagnostics.plugin import WorkerPlugin
+except ImportError:  # dask not installed: serial runs still work
+    WorkerPlugin = object
+
+
+class FmuCachePlugin(WorkerPlugin):
+    """Installs one FmuCache per worker (built from the archive bytes it carries), closed at teardown."""
+
+    name = PLUGIN_NAME
+
+    def __init__(self, archives):
+        self.archives = archives
+        self.cache = None
+
+    def setup(self, worker):
+        self.cache = FmuCache(self.archives)
+
+    def teardown(self, worker):
+        if self.cache is not None:
+            self.cache.close()
+
+
+def worker_cache():
+    from distributed import get_worker
+    return get_worker().plugins[PLUGIN_NAME].cache
+
+
+def _run_on_worker(scenario, index, values):
+    from distributed import get_worker
+    worker = get_worker()
+    return run_point(worker_cache(), scenario, index, values, worker=f"{socket.gethostname()}:{worker.name}")
+
+
+def _stats(dask_worker):
+    return dask_worker.plugins[PLUGIN_NAME].cache.stats()
+
+
+def worker_stats(client):
+    """{worker address: FmuCache.stats()} of every worker."""
+    return client.run(_stats)
+
+
+def install(client, fmu_dir):
+    """Ship the FMUs to every worker (present and future) as the cache plugin."""
+    client.register_plugin(FmuCachePlugin(read_archives(fmu_dir, MODEL_IDENTIFIERS)), name=PLUGIN_NAME)
+
+
+def prepare(client, scenario_needs=MODEL_IDENTIFIERS):
+    """Extract the FMUs on every worker now (for benchmarks that time the runs, not the unzip)."""
+    def extract_all(dask_worker):
+        cache = dask_worker.plugins[PLUGIN_NAME].cache
+        for mid in scenario_needs:
+            cache.extracted(mid)
+        return cache.stats()
+    return client.run(extract_all)
+
+
+def run_dask(points, scenario, client, progress=True):
+    """All points as tasks on `client` (its workers must have the plugin: `install`). Rows in point order."""
+    from distributed import progress as progress_bar, wait
+    futures = client.map(_run_on_worker, [scenario] * len(points), range(len(points)), points, pure=False)
+    if progress:
+        progress_bar(futures)  # a text bar on stdout, returns when all are done
+    wait(futures)
+    rows = []
+    for i, future in enumerate(futures):
+        if future.status == "finished":
+            rows.append(future.result())
+        else:  # the task itself died (e.g. its worker was killed): the point is failed, the sweep goes on
+            rows.append({"index": i, "values": dict(points[i]), "outputs": {}, "status": "failed",
+                         "error": describe_failure(future.exception()), "wall_time_s": float("nan"),
+                         "worker": ""})
+    return rows
+
+
+def local_cluster(n_workers):
+    """A LocalCluster of n worker processes with one thread each (the FMUs are CPU-bound; processes avoid the
+    GIL between ctypes calls)."""
+    from distributed import LocalCluster
+    return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                        silence_logs=logging.ERROR)
+
+
+def default_workers():
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)

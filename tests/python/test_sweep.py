@@ -1,0 +1,181 @@
+"""The sweep tool (python/animalopter_sweep, issue 8) on a dask LocalCluster of 2 worker processes.
+
+- Distribution changes nothing: a 12-point wind-tunnel grid on the cluster gives the same rows, float for
+  float (tolerance 0: the FMUs are deterministic and every run starts from fmi2Reset or a fresh instance), as
+  the same points run serially in this process. Each worker extracts the FMU once and instantiates it once for
+  all its runs (counted by the workers' FmuCache), so runs reuse it by fmi2Reset; the serial run does the
+  same, in another order, which is what makes the comparison a check of reset against fresh instances too.
+- Failures are data: an out-of-range parameter (the FMU refuses it with fmi2Error), an unknown variable and a
+  diverging flight (fmi2Discard: ground impact) are rows with status `failed` and the FMU's own message; the
+  other points of the same sweeps complete, equal to their serial runs.
+- The scenarios' numbers against independent ones: the wind tunnel's lift and thrust (computed here from Fx, Fz
+  in wind axes) against the FMU's own CL_mean, CD_mean with tails and body drag off (same trapezoidal nodes, so
+  to rounding: 1e-12 relative); the closed-loop trim at 10 m/s against the plant's start values, which are the
+  periodic trim of the Rust shooting (Trim::periodic): 1e-3 rad on both controls, i.e. what a 0.03 m/s speed
+  error would shift the feathering amplitude by (about 0.035 rad per m/s near 10 m/s, docs/flight.md), since the
+  loop is asked to hold the speed to 0.05 m/s and the shooting's orbit is a cycle-mean 10 m/s; 16 m/s is past
+  the envelope (the trim table ends at 14 m/s) and must come out untrimmed.
+"""
+
+import math
+import subprocess
+import sys
+
+import pytest
+
+from conftest import FMU_DIR, REPO
+from animalopter_sweep import design, results, runner, scenarios
+from animalopter_sweep.master import real_starts
+
+DEG = math.pi / 180.0
+# Coarse strips where the physics is not what is tested: the tests compare runs with runs.
+WIND_TUNNEL = {"flap.amplitude": 20 * DEG, "alpha0": 0.05, "strip.count": 6}
+
+
+@pytest.fixture(scope="module")
+def client():
+    distributed = pytest.importorskip("distributed")
+    for mid in runner.MODEL_IDENTIFIERS:
+        if not (FMU_DIR / f"{mid}.fmu").is_file():
+            pytest.fail(f"{FMU_DIR / mid}.fmu not found: build the FMUs with `cargo run --release -p fmu-build`")
+    with runner.local_cluster(2) as cluster, distributed.Client(cluster) as c:
+        yield c
+
+
+def plant_starts():
+    from fmpy import read_model_description
+    return real_starts(read_model_description(str(FMU_DIR / "Animalopter.fmu")))
+
+
+def fresh_caches(client):
+    """A new FmuCache on every worker (re-registering the plugin replaces it), so its counters start at 0."""
+    runner.install(client, FMU_DIR)
+    assert all(s == {"extractions": 0, "instantiations": 0} for s in runner.worker_stats(client).values())
+
+
+def wind_tunnel_grid():
+    return design.grid({"V0": [6.0, 10.0, 14.0], "flap.frequency": [4.0, 6.0], "featherAmplitude": [0.0, 0.2]},
+                       WIND_TUNNEL)
+
+
+def test_cluster_sweep_equals_serial_run_bitwise_and_extracts_once_per_worker(client):
+    points = wind_tunnel_grid()
+    assert len(points) == 12
+    scenario = scenarios.WindTunnel(cycles=2)
+    serial, serial_stats = runner.run_serial(points, scenario, FMU_DIR)
+    fresh_caches(client)
+    distributed = runner.run_dask(points, scenario, client, progress=False)
+    stats = runner.worker_stats(client)
+
+    assert [r["status"] for r in serial] == ["ok"] * 12, [r["error"] for r in serial]
+    for a, b in zip(serial, distributed):
+        assert a["index"] == b["index"] and a["values"] == b["values"]
+        assert a["outputs"] == b["outputs"], (a["values"], a["outputs"], b["outputs"])  # bitwise: == on floats
+    # The outputs depend on the point (so equality is not that of constants).
+    assert len({r["outputs"]["thrust"] for r in serial}) == 12
+    workers = {r["worker"] for r in distributed}
+    print(f"points per worker: { {w: sum(r['worker'] == w for r in distributed) for w in workers} }; "
+          f"caches {stats}; serial {serial_stats}")
+    assert len(workers) == 2, "both worker processes ran points"
+    # One unzip and one fmi2Instantiate per worker for all its runs; the other runs reused it by fmi2Reset.
+    assert sorted(stats.values(), key=str) == [{"extractions": 1, "instantiations": 1}] * 2
+    assert serial_stats == {"extractions": 1, "instantiations": 1}
+
+
+def test_failed_points_are_recorded_with_the_fmus_message_and_the_others_complete(client, tmp_path):
+    good = wind_tunnel_grid()[:3]
+    points = [good[0], {**good[1], "V0": 100.0}, good[1], {**good[2], "no.such": 1.0}, good[2],
+              {**good[0], "strip.count": 0}]
+    scenario = scenarios.WindTunnel(cycles=2)
+    rows = runner.run_dask(points, scenario, client, progress=False)
+    status = [r["status"] for r in rows]
+    assert status == ["ok", "failed", "ok", "failed", "ok", "failed"], [r["error"] for r in rows]
+    assert "outside [0.1, 60]" in rows[1]["error"] and "V0" in rows[1]["error"]
+    assert "no variable 'no.such'" in rows[3]["error"]
+    assert "strip.count" in rows[5]["error"]
+    for r in rows:
+        print(r["status"], r["values"].get("V0"), r["error"])
+    # What completed is what it would have been without the failures around it.
+    serial, _ = runner.run_serial(good, scenario, FMU_DIR)
+    assert [r["outputs"] for r in rows if r["status"] == "ok"] == [r["outputs"] for r in serial]
+
+    # The table keeps them: a failed row has its message and empty outputs; floats read back to the same bits.
+    table = results.write_csv(rows, scenarios.WindTunnel.OUTPUTS, tmp_path / "results.csv")
+    back = results.read_csv(table)
+    assert [b["status"] for b in back] == status
+    assert back[1]["error"] == rows[1]["error"] and back[1]["thrust"] == ""
+    assert back[0]["thrust"] == rows[0]["outputs"]["thrust"]
+    png = results.thrust_lift_map(rows, tmp_path / "map.png", "V0", "flap.frequency")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_trim_sweep_matches_the_rust_trim_and_reports_a_diverging_flight(client, tmp_path):
+    points = [{"V_ref": 10.0}, {"V_ref": 16.0}, {"V_ref": 10.0, "plant.body.mass": 0.3}]
+    rows = runner.run_dask(points, scenarios.Trim(settle=6.0), client, progress=False)
+    for r in rows:
+        print(r["values"], r["status"], r["error"], r["outputs"])
+    at10, at16, heavy = rows
+    # A plant 5x heavier than the controller's model cannot hold altitude: it sinks and hits the ground, the FMU
+    # discards the step and says so; the other points complete.
+    assert heavy["status"] == "failed"
+    assert "discard" in heavy["error"] and "ground impact" in heavy["error"]
+    assert at10["status"] == at16["status"] == "ok"
+    # The closed loop's trim at 10 m/s is the periodic trim of the Rust shooting (the plant's start values).
+    trim = plant_starts()
+    out = at10["outputs"]
+    assert out["trimmed"] is True and out["saturated_fraction"] == 0.0
+    assert abs(out["V_mean"] - 10.0) < 0.05 and abs(out["climb_rate"]) < 0.05
+    for control in ["featherAmplitude", "tailDeflection"]:
+        error = out[f"{control}_mean"] - trim[control]
+        print(f"{control}: closed-loop trim {out[f'{control}_mean']:.6f}, shooting {trim[control]:.6f}, "
+              f"difference {error:.2e} rad")
+        assert abs(error) < 1e-3
+    # 16 m/s is beyond the envelope: the loop saturates and does not hold the speed.
+    assert at16["outputs"]["trimmed"] is False and at16["outputs"]["saturated_fraction"] > 0.5
+    png = results.trim_envelope(rows, tmp_path / "trim.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_wind_tunnel_lift_and_thrust_are_the_fmus_coefficients_without_tails():
+    """Lift and thrust from Fx, Fz rotated into wind axes (at a nonzero incidence, so the rotation matters)
+    against CL_mean, CD_mean of the FMU times q S, with everything but the wings off."""
+    values = {**WIND_TUNNEL, "strip.count": 10, "alpha0": 0.1, "V0": 8.0, "flap.frequency": 5.0,
+              "featherAmplitude": 0.1, "tail.area": 0.0, "fin.area": 0.0, "body.dragArea": 0.0}
+    rows, _ = runner.run_serial([values], scenarios.WindTunnel(cycles=3), FMU_DIR)
+    out = rows[0]["outputs"]
+    p = plant_starts()
+    q_s = 0.5 * p["air.density"] * values["V0"] ** 2 * 2 * p["wing.span"] * p["wing.chord"]
+    print(out, q_s)
+    assert out["lift"] == pytest.approx(out["CL_mean"] * q_s, rel=1e-12)
+    assert out["thrust"] == pytest.approx(-out["CD_mean"] * q_s, rel=1e-12)
+    assert abs(out["CL_mean_change"]) < 1e-3 * abs(out["CL_mean"])  # periodic after the warm-up
+
+
+def test_designs():
+    g = design.build("grid", ["V0=8:16:5", "flap.frequency=4,6"], ["windTunnel=true"])
+    assert len(g) == 10 and g[0] == {"windTunnel": True, "V0": 8.0, "flap.frequency": 4}
+    assert [p["V0"] for p in g[::2]] == [8.0, 10.0, 12.0, 14.0, 16.0]
+    n = 16
+    lhs = design.build("lhs", ["V0=4:20", "flap.amplitude=0.1:0.5"], samples=n, seed=3)
+    assert lhs == design.build("lhs", ["V0=4:20", "flap.amplitude=0.1:0.5"], samples=n, seed=3)
+    assert lhs != design.build("lhs", ["V0=4:20", "flap.amplitude=0.1:0.5"], samples=n, seed=4)
+    for name, (lo, hi) in {"V0": (4, 20), "flap.amplitude": (0.1, 0.5)}.items():
+        strata = sorted(int((p[name] - lo) / (hi - lo) * n) for p in lhs)
+        assert strata == list(range(n)), f"{name}: one point in each of the {n} strata"
+    u = design.build("uniform", ["V0=4:20"], samples=50, seed=1)
+    assert all(4 <= p["V0"] < 20 for p in u) and len({p["V0"] for p in u}) == 50
+    with pytest.raises(ValueError):
+        design.build("lhs", ["V0=4:20"])
+
+
+def test_command_line_serial_run_writes_the_table_and_the_map(tmp_path):
+    cmd = [sys.executable, "-m", "animalopter_sweep", "--fmu-dir", str(FMU_DIR), "run", "--serial",
+           "--vary", "V0=8,12", "--vary", "flap.frequency=4,6", "--set", "strip.count=4",
+           "--setting", "cycles=2", "--out", str(tmp_path)]
+    run = subprocess.run(cmd, cwd=REPO / "python", capture_output=True, text=True, timeout=300)
+    print(run.stdout, run.stderr)
+    assert run.returncode == 0
+    assert "4 ok, 0 failed" in run.stdout and "extractions" in run.stdout
+    rows = results.read_csv(tmp_path / "results.csv")
+    assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
+    assert (tmp_path / "thrust_lift_map.png").read_bytes()[:4] == b"\x89PNG"
