@@ -2,6 +2,8 @@
 second on 1 and 2 local workers). See docs/sweeps.md."""
 
 import argparse
+import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -24,6 +26,20 @@ def settings_of(specs):
 def print_progress(done, total):
     print(f"\r[{'#' * (40 * done // total):<40}] {done}/{total}", end="\n" if done == total else "",
           file=sys.stderr, flush=True)
+
+
+def variable_units(fmu_dir):
+    """{variable name: unit} of both FMUs (prefixed names too), for the plots' axes."""
+    from fmpy import read_model_description
+    units = {}
+    for mid in reversed(runner.MODEL_IDENTIFIERS):
+        path = Path(fmu_dir) / f"{mid}.fmu"
+        if path.is_file():
+            for v in read_model_description(str(path)).modelVariables:
+                if getattr(v, "unit", None):
+                    prefix = "plant." if mid == "Animalopter" else "controller."
+                    units[v.name] = units[prefix + v.name] = v.unit
+    return units
 
 
 def run_design(points, scenario, args):
@@ -67,37 +83,55 @@ def cmd_run(args):
     print(f"FMU extractions per worker: { {w: s['extractions'] for w, s in stats.items()} }")
     varied = [design.split_assignment(s)[0] for s in args.vary]
     axes = args.map.split(",") if args.map else varied[:2]
+    units = variable_units(args.fmu_dir)
     if args.scenario == "wind-tunnel" and len(axes) == 2:
-        print(f"plot {results.thrust_lift_map(rows, out / 'thrust_lift_map.png', *axes)}")
+        print(f"plot {results.thrust_lift_map(rows, out / 'thrust_lift_map.png', *axes, units=units)}")
     elif args.scenario == "trim":
         others = [a for a in axes if a not in ("V_ref", "controller.V_ref")]
-        print(f"plot {results.trim_envelope(rows, out / 'trim_envelope.png', 'V_ref', others[0] if others else None)}")
+        path = results.trim_envelope(rows, out / "trim_envelope.png", "V_ref", others[0] if others else None, units)
+        print(f"plot {path}")
     return 1 if args.strict and failed else 0
 
 
 def cmd_bench(args):
-    """Points per second of one wind-tunnel sweep on LocalClusters of each size, in one run; FMUs are extracted
-    on every worker before the clock starts (the runs are timed, not the unzip or the cluster start)."""
+    """Points per second of one wind-tunnel sweep on LocalClusters of each size, measured in one run: the clusters
+    are started and the FMUs extracted on every worker before any clock starts (the runs are timed, not the
+    cluster start or the unzip), then the sizes take turns `repeats` times and each keeps its best time (the
+    machine is shared: interleaving and the best of several runs keep the others' load out of the ratio)."""
+    from contextlib import ExitStack
     from distributed import Client
-    freqs = [3.0 + 5.0 * i / (args.points // 4 - 1) for i in range(args.points // 4)] if args.points >= 8 else [5.0]
+    n_freq = max(1, args.points // 4)
+    freqs = [3.0 + 5.0 * i / max(1, n_freq - 1) for i in range(n_freq)]
     points = design.grid({"V0": [8.0, 11.0, 14.0, 16.0], "flap.frequency": freqs},
                          {"flap.amplitude": 0.3490658503988659, "alpha0": 0.0, "featherAmplitude": 0.0})
     scenario = scenarios.make("wind-tunnel", cycles=args.cycles)
-    rates = {}
+    best, busy = {}, {}
+    with ExitStack() as stack:
+        clients = {}
+        for n in args.workers:
+            cluster = stack.enter_context(runner.local_cluster(n))
+            clients[n] = stack.enter_context(Client(cluster))
+            runner.install(clients[n], args.fmu_dir)
+            runner.prepare(clients[n], ["Animalopter"])
+        for _ in range(args.repeats):
+            for n, client in clients.items():
+                t0 = time.perf_counter()
+                rows = runner.run_dask(points, scenario, client, progress=False)
+                wall = time.perf_counter() - t0
+                failed = sum(r["status"] != "ok" for r in rows)
+                if failed:
+                    raise SystemExit(f"{failed} benchmark points failed: {rows[0]['error']}")
+                if wall < best.get(n, math.inf):
+                    best[n], busy[n] = wall, sum(r["wall_time_s"] for r in rows)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
+    print(f"wind tunnel, {len(points)} points ({args.cycles} cycles each, default strips), best of {args.repeats}; "
+          f"{os.cpu_count()} CPUs, load average {load:.2f}")
     for n in args.workers:
-        with runner.local_cluster(n) as cluster, Client(cluster) as client:
-            runner.install(client, args.fmu_dir)
-            runner.prepare(client, ["Animalopter"])
-            t0 = time.perf_counter()
-            rows = runner.run_dask(points, scenario, client, progress=False)
-            wall = time.perf_counter() - t0
-        failed = sum(r["status"] != "ok" for r in rows)
-        rates[n] = len(points) / wall
-        print(f"{n} worker(s): {len(points)} wind-tunnel points ({failed} failed) in {wall:.2f} s: "
-              f"{rates[n]:.2f} points/s")
-    base = rates[args.workers[0]]
+        print(f"{n} worker(s): {best[n]:.3f} s, {len(points) / best[n]:.2f} points/s "
+              f"(in the workers {busy[n] / len(points) * 1e3:.1f} ms per point)")
+    base = args.workers[0]
     for n in args.workers[1:]:
-        print(f"speed-up {n} vs {args.workers[0]} worker(s): {rates[n] / base:.2f}")
+        print(f"speed-up {n} vs {base} worker(s): {best[base] / best[n]:.2f}")
     return 0
 
 
@@ -128,6 +162,7 @@ def main(argv=None):
     b.add_argument("--points", type=int, default=32)
     b.add_argument("--cycles", type=int, default=3)
     b.add_argument("--workers", type=lambda s: [int(x) for x in s.split(",")], default=[1, 2])
+    b.add_argument("--repeats", type=int, default=3)
     args = p.parse_args(argv)
     return cmd_run(args) if args.command == "run" else cmd_bench(args)
 

@@ -79,7 +79,12 @@ def _map(ax, fig, x, y, z, ok, label, zero_contour=False):
     ax.set_title(label)
 
 
-def thrust_lift_map(rows, path, x="V0", y="flap.frequency"):
+def axis_label(name, units):
+    unit = (units or {}).get(name)
+    return f"{name} ({unit})" if unit and unit != "1" else name
+
+
+def thrust_lift_map(rows, path, x="V0", y="flap.frequency", units=None):
     """Cycle-mean thrust and lift (wind tunnel) over x × y, default speed × flapping frequency."""
     import matplotlib
     matplotlib.use("Agg")
@@ -90,14 +95,14 @@ def thrust_lift_map(rows, path, x="V0", y="flap.frequency"):
     for ax, name, label in [(axes[0], "thrust", "cycle-mean thrust (N)"), (axes[1], "lift", "cycle-mean lift (N)")]:
         z = np.array([r["outputs"].get(name, math.nan) for r in rows], dtype=float)
         _map(ax, fig, xs, ys, z, ok, label, zero_contour=(name == "thrust"))
-        ax.set_xlabel(f"{x}"), ax.set_ylabel(f"{y}")
+        ax.set_xlabel(axis_label(x, units)), ax.set_ylabel(axis_label(y, units))
     fig.suptitle("Wind tunnel: last-cycle means (white line: zero thrust)")
     fig.savefig(path)
     plt.close(fig)
     return path
 
 
-def trim_envelope(rows, path, x="V_ref", y=None):
+def trim_envelope(rows, path, x="V_ref", y=None, units=None):
     """The trim scenario's envelope. Over V_ref alone: the trim's cycle-mean alpha, featherAmplitude (gamma0) and
     tailDeflection (delta_H) against V_ref, trimmed points joined, points that did not trim (saturated, off the
     commanded speed or climbing) hollow, failed ones (stall, dive: the step was discarded) as red crosses. With a
@@ -109,7 +114,12 @@ def trim_envelope(rows, path, x="V_ref", y=None):
     def output(name):
         return np.array([float(r["outputs"].get(name, math.nan)) for r in rows])
 
-    xs = output("V_target") if x == "V_ref" else _axes_values(rows, x)
+    if x == "V_ref":  # the commanded speed: the point's, or the default the scenario used (failed rows: the point's)
+        xs = np.array([float(r["values"].get("V_ref", r["values"].get("controller.V_ref",
+                                                                     r["outputs"].get("V_target", math.nan))))
+                       for r in rows])
+    else:
+        xs = _axes_values(rows, x)
     ok = np.array([r["status"] == "ok" for r in rows])
     trimmed = np.array([bool(r["outputs"].get("trimmed", False)) for r in rows])
     if y is None:
@@ -127,7 +137,8 @@ def trim_envelope(rows, path, x="V_ref", y=None):
                 ax.axvline(xf, c="r", ls=":", lw=1)
             if (~ok).any():
                 ax.plot([], [], "r:", label="failed")
-            ax.set_xlabel(f"{x} (m/s)" if x == "V_ref" else x), ax.set_ylabel(label), ax.grid(alpha=0.3)
+            ax.set_xlabel(axis_label(x, {"V_ref": "m/s", **(units or {})})), ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
         axes[0].legend(fontsize=8)
     else:
         ys = _axes_values(rows, y)
@@ -137,7 +148,7 @@ def trim_envelope(rows, path, x="V_ref", y=None):
         off = ok & ~trimmed
         ax.scatter(xs[off], ys[off], facecolors="none", edgecolors="grey", s=30, label="not trimmed")
         ax.legend(loc="upper right", fontsize=8)
-        ax.set_xlabel(x), ax.set_ylabel(y)
+        ax.set_xlabel(axis_label(x, {"V_ref": "m/s", **(units or {})})), ax.set_ylabel(axis_label(y, units))
     fig.suptitle("Trim envelope: level flight held by the closed loop")
     fig.savefig(path)
     plt.close(fig)

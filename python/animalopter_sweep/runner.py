@@ -138,7 +138,7 @@ def local_cluster(n_workers):
     """A LocalCluster of n worker processes with one thread each (the FMUs are CPU-bound; processes avoid the
     GIL between ctypes calls)."""
     from distributed import LocalCluster
-    return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None,
+    return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                         silence_logs=logging.ERROR)
 
 
