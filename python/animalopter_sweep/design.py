@@ -75,6 +75,9 @@ def build(kind, factor_specs, fixed_specs=(), samples=None, seed=0):
     fixed = dict(split_assignment(s) for s in fixed_specs)
     fixed = {k: parse_value(v) for k, v in fixed.items()}
     specs = [split_assignment(s) for s in factor_specs]
+    both = sorted({name for name, _ in specs} & set(fixed))
+    if both:
+        raise ValueError(f"both varied and fixed: {', '.join(both)}")
     if kind == "grid":
         return grid({name: grid_values(spec) for name, spec in specs}, fixed)
     if samples is None or samples < 1:

@@ -4,7 +4,8 @@ Every point becomes one row (`run_point`): its values, the scenario's outputs, `
 `error` (the exception and the FMU's warnings and errors, for a failed point), `wall_time_s` and `worker`.
 A point's failure is caught where it happens, so it never reaches dask as a task error (no retries, no
 cancelled sweep); a worker that dies under a point (a crash of the FMU's process) shows up as that future's
-error and is recorded the same way.
+error: the tasks lost with it run again one by one, and the point that kills its worker alone is recorded as
+failed the same way.
 
 On a cluster, `FmuCachePlugin` gives every worker one `FmuCache`: the FMU archives travel inside the plugin
 (bytes, so workers on other machines need no shared file system), each worker extracts each FMU once and its
@@ -117,29 +118,44 @@ def prepare(client, scenario_needs=MODEL_IDENTIFIERS):
 
 
 def run_dask(points, scenario, client, progress=True):
-    """All points as tasks on `client` (its workers must have the plugin: `install`). Rows in point order."""
+    """All points as tasks on `client` (its workers must have the plugin: `install`). Rows in point order.
+
+    A worker that dies takes with it every task it held, the one that killed it and those queued behind it.
+    So the tasks that died are run again, one at a time: a point that kills its worker on its own as well is
+    the culprit and is failed (KilledWorker), the others get their rows."""
     from distributed import progress as progress_bar, wait
     futures = client.map(_run_on_worker, [scenario] * len(points), range(len(points)), points, pure=False)
     if progress:
         progress_bar(futures)  # a text bar on stdout, returns when all are done
     wait(futures)
-    rows = []
-    for i, future in enumerate(futures):
-        if future.status == "finished":
-            rows.append(future.result())
-        else:  # the task itself died (e.g. its worker was killed): the point is failed, the sweep goes on
-            rows.append({"index": i, "values": dict(points[i]), "outputs": {}, "status": "failed",
-                         "error": describe_failure(future.exception()), "wall_time_s": float("nan"),
-                         "worker": ""})
+    rows = [future.result() if future.status == "finished" else None for future in futures]
+    for i, row in enumerate(rows):
+        if row is None:
+            alone = client.submit(_run_on_worker, scenario, i, points[i], pure=False)
+            wait(alone)
+            rows[i] = alone.result() if alone.status == "finished" else task_failure(i, points[i], alone)
     return rows
+
+
+def task_failure(index, values, future):
+    """The row of a point whose task itself failed (its worker died): the point is failed, the sweep goes on."""
+    try:
+        error = future.exception()
+    except Exception as exc:  # a cancelled future has no exception of its own
+        error = exc
+    return {"index": index, "values": dict(values), "outputs": {}, "status": "failed",
+            "error": describe_failure(error), "wall_time_s": float("nan"), "worker": ""}
 
 
 def local_cluster(n_workers):
     """A LocalCluster of n worker processes with one thread each (the FMUs are CPU-bound; processes avoid the
-    GIL between ctypes calls)."""
+    GIL between ctypes calls). A task whose worker dies is not retried (allowed-failures 0): a point that crashes
+    the FMU would crash every worker it is retried on; it fails once, its worker is restarted by the nanny."""
+    import dask
     from distributed import LocalCluster
-    return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
-                        silence_logs=logging.ERROR)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+                            silence_logs=logging.ERROR)
 
 
 def default_workers():

@@ -18,6 +18,7 @@
 """
 
 import math
+import os
 import subprocess
 import sys
 
@@ -39,6 +40,7 @@ def client():
         if not (FMU_DIR / f"{mid}.fmu").is_file():
             pytest.fail(f"{FMU_DIR / mid}.fmu not found: build the FMUs with `cargo run --release -p fmu-build`")
     with runner.local_cluster(2) as cluster, distributed.Client(cluster) as c:
+        runner.install(c, FMU_DIR)
         yield c
 
 
@@ -109,6 +111,30 @@ def test_failed_points_are_recorded_with_the_fmus_message_and_the_others_complet
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+class CrashingWindTunnel(scenarios.WindTunnel):
+    """The wind tunnel, except that a point with `crash` ends its worker process as a crashing FMU would."""
+
+    def run(self, cache, values):
+        if values.get("crash"):
+            os._exit(3)
+        return super().run(cache, values)
+
+
+def test_a_point_that_kills_its_worker_is_failed_and_the_sweep_goes_on(client):
+    good = wind_tunnel_grid()[:3]
+    points = [good[0], {"crash": True}, good[1], good[2]]
+    rows = runner.run_dask(points, CrashingWindTunnel(cycles=2), client, progress=False)
+    print([(r["status"], r["error"][:120]) for r in rows])
+    assert [r["status"] for r in rows] == ["ok", "failed", "ok", "ok"]
+    assert "KilledWorker" in rows[1]["error"]
+    serial, _ = runner.run_serial(good, scenarios.WindTunnel(cycles=2), FMU_DIR)
+    assert [r["outputs"] for r in rows if r["status"] == "ok"] == [r["outputs"] for r in serial]
+    # The nanny restarted the worker, with the FMU cache plugin: the cluster still has two working workers.
+    client.wait_for_workers(2, timeout=60)
+    again = runner.run_dask(good, scenarios.WindTunnel(cycles=2), client, progress=False)
+    assert [r["outputs"] for r in again] == [r["outputs"] for r in serial]
+
+
 def test_trim_sweep_matches_the_rust_trim_and_reports_a_diverging_flight(client, tmp_path):
     points = [{"V_ref": 10.0}, {"V_ref": 16.0}, {"V_ref": 10.0, "plant.body.mass": 0.3}]
     rows = runner.run_dask(points, scenarios.Trim(settle=6.0), client, progress=False)
@@ -166,6 +192,8 @@ def test_designs():
     assert all(4 <= p["V0"] < 20 for p in u) and len({p["V0"] for p in u}) == 50
     with pytest.raises(ValueError):
         design.build("lhs", ["V0=4:20"])
+    with pytest.raises(ValueError, match="both varied and fixed: V0"):
+        design.build("grid", ["V0=4,8"], ["V0=6"])
 
 
 def test_command_line_serial_run_writes_the_table_and_the_map(tmp_path):
