@@ -164,7 +164,12 @@ def main(argv=None):
     b.add_argument("--workers", type=lambda s: [int(x) for x in s.split(",")], default=[1, 2])
     b.add_argument("--repeats", type=int, default=3)
     args = p.parse_args(argv)
-    return cmd_run(args) if args.command == "run" else cmd_bench(args)
+    if args.command == "bench":
+        return cmd_bench(args)
+    try:
+        return cmd_run(args)
+    except ValueError as exc:  # a malformed design or setting: say so, as argparse does
+        p.error(str(exc))
 
 
 if __name__ == "__main__":

@@ -197,4 +197,7 @@ SCENARIOS = {"wind-tunnel": WindTunnel, "trim": Trim, "closed-loop": ClosedLoop}
 def make(name, **settings):
     if name not in SCENARIOS:
         raise ValueError(f"unknown scenario {name!r}; one of {', '.join(SCENARIOS)}")
-    return SCENARIOS[name](**settings)
+    try:
+        return SCENARIOS[name](**settings)
+    except TypeError as exc:  # an unknown setting
+        raise ValueError(f"{name}: {exc}") from exc
