@@ -303,12 +303,20 @@ pub enum FlightError {
     },
     /// `advance` called with a non-positive or non-finite step.
     BadStep(f64),
+    /// The state is finite but an output at it is not (the state is left there).
+    NonFiniteOutput {
+        /// Time (s).
+        time: f64,
+    },
 }
 
 impl std::fmt::Display for FlightError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::NonFinite { time } => write!(f, "non-finite state at t = {time} s"),
+            Self::NonFiniteOutput { time } => {
+                write!(f, "non-finite output at t = {time} s (the state is finite)")
+            }
             Self::Stall { time, speed } => write!(
                 f,
                 "airspeed {speed:.3} m/s below the minimum at t = {time} s: the vehicle departed"
@@ -361,6 +369,50 @@ pub struct Outputs {
     pub power: f64,
 }
 
+impl Outputs {
+    /// All values, in declaration order.
+    pub fn values(&self) -> [f64; 30] {
+        let o = self;
+        [
+            o.time,
+            o.V,
+            o.alpha,
+            o.beta,
+            o.u,
+            o.v,
+            o.w,
+            o.p,
+            o.q,
+            o.r,
+            o.phi,
+            o.theta,
+            o.psi,
+            o.x,
+            o.y,
+            o.altitude,
+            o.flapAngle,
+            o.featherAngle,
+            o.CL,
+            o.CD,
+            o.Cm,
+            o.CL_mean,
+            o.CD_mean,
+            o.Fx,
+            o.Fy,
+            o.Fz,
+            o.Mx,
+            o.My,
+            o.Mz,
+            o.power,
+        ]
+    }
+
+    /// Whether every value is finite.
+    pub fn is_finite(&self) -> bool {
+        self.values().iter().all(|x| x.is_finite())
+    }
+}
+
 /// One evaluation of the right-hand side and what the outputs need from it.
 struct Evaluation {
     /// Body-state derivative (zero in the wind tunnel).
@@ -410,6 +462,10 @@ pub struct FlightSim {
     /// Reference path: the added mass from six more strip evaluations at unit accelerations
     /// instead of the one-pass analytic one (benchmark baseline, tests).
     unit_acceleration_added_mass: bool,
+    /// The outputs at the current state for the controls they were computed with: `advance`
+    /// computes them to check them, `outputs` then returns them (cleared by every change of
+    /// the state).
+    outputs: Option<([f64; 2], Outputs)>,
 }
 
 impl FlightSim {
@@ -473,6 +529,7 @@ impl FlightSim {
         let lag = if panel {
             vec![]
         } else {
+            check_lag_stability(&theory, &kin, &motion, h0, f, ic.speed)?;
             theory.initial_states(0.0, &kin, &motion)
         };
         let mut sim = Self {
@@ -492,11 +549,21 @@ impl FlightSim {
             panel_substeps,
             h0,
             unit_acceleration_added_mass: false,
+            outputs: None,
         };
         if panel {
             sim.panel_warm_up();
         } else {
             sim.warm_up();
+        }
+        // The warm-up runs on the grid without `advance`'s per-step checks: a state it left
+        // non-finite (a divergence the stability check above does not foresee) refuses the
+        // parameters rather than reach the outputs.
+        if let Err(e) = sim.check_finite() {
+            return Err(format!(
+                "the initialization's warm-up diverged ({e}); lower \
+                 integrator.maxStepFraction (now {f}) or check the parameters"
+            ));
         }
         Ok(sim)
     }
@@ -582,6 +649,7 @@ impl FlightSim {
     /// Back to t = 0 at the body state `body`, keeping the lag states and the last cycle mean.
     fn rewind(&mut self, body: RigidBodyState<f64>) {
         self.state.body = body;
+        self.outputs = None;
         self.state.step = 0;
         self.state.offset = 0.0;
         self.state.means.integral = [0.0; 3];
@@ -655,6 +723,7 @@ impl FlightSim {
             }
         }
         self.state = s;
+        self.outputs = None;
         Ok(())
     }
     /// Sets the controls γ0 (featherAmplitude) and δ_H (tailDeflection) (rad), held until the
@@ -669,6 +738,7 @@ impl FlightSim {
     /// to round-off (≈1e-12 relative); not a model option.
     pub fn set_unit_acceleration_added_mass(&mut self, on: bool) {
         self.unit_acceleration_added_mass = on;
+        self.outputs = None;
         self.theory.set_mirror(!on);
     }
     /// The strip theory.
@@ -726,23 +796,21 @@ impl FlightSim {
                 return Err(e);
             }
         }
+        // A finite state can still give non-finite loads (an overflowing product): no step
+        // ends with an output a master cannot use. The outputs are kept for `outputs`.
+        let o = self.compute_outputs();
+        if !o.is_finite() {
+            return Err(FlightError::NonFiniteOutput { time: self.time() });
+        }
+        self.outputs = Some((self.state.controls, o));
         Ok(())
     }
 
     /// Divergence checks of the current state.
     fn check(&self) -> Result<(), FlightError> {
+        self.check_finite()?;
         let s = &self.state;
         let time = self.time();
-        let finite = s.body.to_vector().iter().all(|x| x.is_finite())
-            && s.lag.iter().all(|x| x.is_finite())
-            && s.means.grid.iter().all(|x| x.is_finite())
-            && s.panel.as_ref().is_none_or(|p| {
-                let l = p.loads.total();
-                l.force.iter().chain(l.moment.iter()).all(|x| x.is_finite())
-            });
-        if !finite {
-            return Err(FlightError::NonFinite { time });
-        }
         if self.config.wind_tunnel {
             return Ok(());
         }
@@ -756,9 +824,27 @@ impl FlightSim {
         Ok(())
     }
 
+    /// Whether every state component and the grid point's coefficients are finite.
+    fn check_finite(&self) -> Result<(), FlightError> {
+        let s = &self.state;
+        let time = self.time();
+        let finite = s.body.to_vector().iter().all(|x| x.is_finite())
+            && s.lag.iter().all(|x| x.is_finite())
+            && s.means.grid.iter().all(|x| x.is_finite())
+            && s.panel.as_ref().is_none_or(|p| {
+                let l = p.loads.total();
+                l.force.iter().chain(l.moment.iter()).all(|x| x.is_finite())
+            });
+        if !finite {
+            return Err(FlightError::NonFinite { time });
+        }
+        Ok(())
+    }
+
     /// One RK4 step of length `dt` from the current time, ending at or before the next grid
     /// point; updates the grid position and the cycle means.
     fn grid_step(&mut self, dt: f64) {
+        self.outputs = None;
         let t = self.time();
         let n = self.state.lag.len();
         let pack = |b: &RigidBodyState<f64>, l: &[f64]| {
@@ -998,6 +1084,13 @@ impl FlightSim {
 
     /// The plant outputs at the current time (`interface.md`; module docs for Fx … Mz, power).
     pub fn outputs(&self) -> Outputs {
+        match self.outputs {
+            Some((controls, o)) if controls == self.state.controls => o,
+            _ => self.compute_outputs(),
+        }
+    }
+
+    fn compute_outputs(&self) -> Outputs {
         let s = &self.state;
         let t = self.time();
         let e = self.evaluate(t, &s.body, &s.lag, s.controls, self.config.wind_tunnel);
@@ -1096,6 +1189,45 @@ impl FlightSim {
 }
 
 /// (v, ω) of a motion as one array (m/s, rad/s).
+/// Real stability limit of classic RK4: |R(z)| ≤ 1 on the negative real axis for
+/// z ∈ [−2.7853, 0] (R(z) = 1 + z + z²/2 + z³/6 + z⁴/24).
+pub const RK4_REAL_STABILITY: f64 = 2.7853;
+
+/// Refuses an internal step `h0` on which RK4 is unstable for the strip theory's lag states
+/// (eigenvalues −(2U/c)·bᵢ, real; `StripTheory::n_states` on their stiffness) at the initial
+/// motion: the fastest rate over one flapping cycle, sampled at the grid points and midpoints
+/// where RK4 evaluates. Without this the warm-up's 20 cycles amplify the lag states by
+/// |R(z)| > 1 per step until they overflow. Bounding the step by the limit instead would make
+/// the cost grow without bound at low flapping frequency, so the parameters are refused with
+/// the fix named. Along the flight the speed may grow past the limit; `advance`'s per-step
+/// checks discard such a step.
+fn check_lag_stability(
+    theory: &StripTheory,
+    kin: &WingKinematics<f64>,
+    motion: &BodyMotion,
+    h0: f64,
+    step_fraction: f64,
+    speed: f64,
+) -> Result<(), String> {
+    let period = 1.0 / kin.frequency;
+    let samples = 2 * (period / h0).round().max(1.0) as usize;
+    let fastest = (0..samples)
+        .map(|k| theory.fastest_lag_rate(k as f64 * period / samples as f64, kin, motion))
+        .fold(0.0_f64, f64::max);
+    let limit = RK4_REAL_STABILITY / fastest;
+    if h0 <= limit {
+        return Ok(());
+    }
+    Err(format!(
+        "integrator.maxStepFraction = {step_fraction} gives an internal step of {h0:.4e} s, above \
+         the stability limit {limit:.4e} s of the aerodynamic lag states at V0 = {speed} m/s \
+         (their fastest decay rate over the flapping cycle is {fastest:.1} 1/s, 2U/c times the \
+         lag's largest b, U the local air speed of the fastest strip, c = wing.chord); lower \
+         integrator.maxStepFraction below {:.4} (the limit times flap.frequency)",
+        limit / period
+    ))
+}
+
 fn motion6(m: &BodyMotion) -> [f64; 6] {
     let (v, w) = (m.velocity, m.rates);
     [v.x, v.y, v.z, w.x, w.y, w.z]

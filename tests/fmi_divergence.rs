@@ -181,13 +181,11 @@ fn dive_into_the_ground_master_retries_with_smaller_steps() {
     assert_eq!(m.free_state(&mut saved), fmi2OK);
 }
 
-/// Fuzz finding (docs/reliability.md, open): the campaign of `tests/fmi_fuzz_smoke.rs` found a
+/// Fuzz finding (docs/reliability.md, fixed): the campaign of `tests/fmi_fuzz_smoke.rs` found a
 /// call sequence (`fuzz/findings/plant-cl-nan-in-initialization-mode`) after which fmi2GetReal
-/// in initialization mode returns CL = NaN for some in-range parameter set. Not minimized yet;
-/// ignored until the plant's output calculation is fixed (src/models, src/flight: not this
-/// branch's to change). Replay: `cargo test --test fmi_divergence -- --ignored`.
+/// in initialization mode returned CL = NaN. The harness replays it with its oracle (every
+/// Real output finite in initialization mode and after every good step).
 #[test]
-#[ignore = "open finding: CL = NaN in initialization mode for some parameters"]
 fn replay_cl_nan_finding() {
     let data = std::fs::read(
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -198,25 +196,61 @@ fn replay_cl_nan_finding() {
     fmi_calls::run::<Plant>(&target, &data);
 }
 
-/// The finding above, minimized: one strip per wing, 4 internal steps per cycle (the fuzz
-/// harness's pins) and `aero.viscous = false` (inviscid strip theory), then
-/// fmi2GetReal of the outputs in initialization mode.
+/// The finding above, minimized: one strip per wing, 4 internal steps per flapping cycle
+/// (25 ms at 10 Hz, the fuzz harness's former pins) and `aero.viscous = false`. The lag
+/// states' fastest decay rate (2U/c)·b_max makes 25 ms unstable for RK4, and the warm-up's
+/// 20 cycles grew them until the loads overflowed. Now the parameters are refused: the
+/// outputs in initialization mode are the initial condition (finite), ExitInitializationMode
+/// returns fmi2Error naming the parameter, the internal step, the limit and the largest
+/// fraction that works, and a fraction below that initializes and flies with finite outputs.
 #[test]
-#[ignore = "open finding: CL = NaN in initialization mode with aero.viscous = false"]
-fn inviscid_outputs_in_initialization_mode_are_finite() {
-    let m = plant();
-    // The fuzz harness's cost pins.
-    assert_eq!(m.set_integer("strip.count", 1), fmi2OK);
-    assert_eq!(m.set_real("integrator.maxStepFraction", 0.25), fmi2OK);
-    assert_eq!(m.set_boolean("aero.viscous", false), fmi2OK);
-    // SAFETY: a live component.
-    unsafe {
-        use animalopter::fmi::ffi;
-        assert_eq!(
-            ffi::setup_experiment::<Plant>(m.c, 0, 0.0, 0.0, 0, 0.0),
-            fmi2OK
-        );
-        assert_eq!(ffi::enter_initialization_mode::<Plant>(m.c), fmi2OK);
+fn an_unstable_internal_step_is_refused_with_the_limit() {
+    let start = |fraction: f64| {
+        let m = plant();
+        assert_eq!(m.set_integer("strip.count", 1), fmi2OK);
+        assert_eq!(m.set_real("integrator.maxStepFraction", fraction), fmi2OK);
+        assert_eq!(m.set_boolean("aero.viscous", false), fmi2OK);
+        // SAFETY: a live component.
+        unsafe {
+            use animalopter::fmi::ffi;
+            assert_eq!(
+                ffi::setup_experiment::<Plant>(m.c, 0, 0.0, 0.0, 0, 0.0),
+                fmi2OK
+            );
+            assert_eq!(ffi::enter_initialization_mode::<Plant>(m.c), fmi2OK);
+        }
+        assert_finite(&m, &format!("in initialization mode, fraction {fraction}"));
+        // SAFETY: a live component.
+        let st = unsafe { animalopter::fmi::ffi::exit_initialization_mode::<Plant>(m.c) };
+        (m, st)
+    };
+    let (m, st) = start(0.25);
+    assert_eq!(st, fmi2Error);
+    let why = m.messages(fmi2Error).join("\n");
+    println!("refused: {why}");
+    for part in [
+        "integrator.maxStepFraction = 0.25",
+        "internal step of 2.5000e-2 s",
+        "stability limit",
+        "lag states",
+    ] {
+        assert!(why.contains(part), "{part:?} not in {why:?}");
     }
-    assert_finite(&m, "in initialization mode, inviscid");
+    // "lower integrator.maxStepFraction below Z": Z is the limit as a fraction of the period.
+    let z: f64 = why
+        .rsplit("below ")
+        .next()
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|w| w.parse().ok())
+        .unwrap_or_else(|| panic!("no fraction in {why:?}"));
+    assert!(z > 0.0 && z < 0.25, "{z}");
+    // Just below the advertised fraction the same vehicle initializes and flies: the limit is
+    // not conservative by more than the rounding of the message (4 digits).
+    let (mut m, st) = start(z * 0.999);
+    assert_eq!(st, fmi2OK, "{:?}", m.messages(fmi2Error));
+    assert_finite(&m, "after initialization below the limit");
+    for _ in 0..20 {
+        assert_eq!(m.step(0.01), fmi2OK, "{:?}", m.messages(fmi2Discard));
+        assert_finite(&m, &format!("t = {}", m.t));
+    }
 }

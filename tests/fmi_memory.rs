@@ -69,10 +69,11 @@ fn lifecycles_do_not_grow_resident_memory() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let plant_res = file_uri(&root.join("fmus/animalopter/resources"));
     let ctrl_res = file_uri(&root.join("fmus/nid-controller/resources"));
-    // The plant at its cheapest (1 strip, 4 internal steps per cycle): the memory an instance
+    // The plant at its cheapest (1 strip, 8 internal steps per cycle; 4 are unstable on the lag
+    // states and refused, tests/fmi_divergence.rs): the memory an instance
     // owns does not depend on the resolution except for the strip arrays, which are freed the
     // same way.
-    let pins = [("strip.count", 1.0), ("integrator.maxStepFraction", 0.25)];
+    let pins = [("strip.count", 1.0), ("integrator.maxStepFraction", 0.125)];
     // Loading and fitting the Clark Y polar costs ~7 ms, 2/3 of a plant cycle: every tenth
     // cycle loads it from resources/, the others run the flat plate without a resource
     // location (the instance then owns the same structures minus the polar).

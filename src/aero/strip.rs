@@ -264,12 +264,38 @@ impl StripTheory {
             &mut d,
             None,
             false,
-            |k, y| {
+            |k, y, _| {
                 let n = self.lag.n;
                 self.lag.equilibrium(y, &mut x[k * n..(k + 1) * n]);
             },
         );
         x
+    }
+
+    /// The fastest decay rate of the lag states at time `t` (1/s): max over the strips of
+    /// (2U/c)·b_max, U the strip's local air speed (body motion and flapping, as the lag
+    /// derivatives use it; module [`super::wagner`]). The lag states are linear in
+    /// themselves with these real eigenvalues, so an explicit integrator is stable on them
+    /// only while its step times this rate stays inside its real stability interval.
+    pub fn fastest_lag_rate(&self, t: f64, kin: &WingKinematics<f64>, body: &BodyMotion) -> f64 {
+        let x = vec![0.0; self.n_states()];
+        let mut d = vec![0.0; self.n_states()];
+        let b_max = self.lag.b[..self.lag.n]
+            .iter()
+            .fold(0.0_f64, |m, &b| m.max(b));
+        let mut fastest = 0.0_f64;
+        self.visit(
+            t,
+            kin,
+            body,
+            &BodyAcceleration::default(),
+            &x,
+            &mut d,
+            None,
+            true,
+            |_, _, rate| fastest = fastest.max(rate * b_max),
+        );
+        fastest
     }
 
     /// Loads of the right and left wing at time `t`, and the lag-state derivatives
@@ -296,7 +322,7 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> [Loads; 2] {
-        self.visit(t, kin, body, acc, states, dstates, None, true, |_, _| {})
+        self.visit(t, kin, body, acc, states, dstates, None, true, |_, _, _| {})
     }
 
     /// As [`Self::evaluate`] (loads at zero body acceleration), and in the same pass over the
@@ -332,7 +358,7 @@ impl StripTheory {
             dstates,
             Some(&mut added),
             true,
-            |_, _| {},
+            |_, _, _| {},
         );
         (loads, added)
     }
@@ -374,7 +400,8 @@ impl StripTheory {
         added
     }
 
-    /// The strip loop; `seen(k, y)` receives each strip's (global index, lag input y).
+    /// The strip loop; `seen(k, y, r)` receives each strip's (global index, lag input y,
+    /// reduced-time rate r = 2U/c in 1/s).
     #[allow(clippy::too_many_arguments)]
     fn visit(
         &self,
@@ -386,7 +413,7 @@ impl StripTheory {
         dstates: &mut [f64],
         mut added: Option<&mut AddedMass>,
         mirror_ok: bool,
-        mut seen: impl FnMut(usize, f64),
+        mut seen: impl FnMut(usize, f64, f64),
     ) -> [Loads; 2] {
         assert_eq!(states.len(), self.n_states(), "state vector length");
         assert_eq!(dstates.len(), self.n_states(), "state derivative length");
@@ -471,7 +498,7 @@ impl StripTheory {
                     theta_ddot,
                 };
                 let (f, lag_in, rate) = self.section(&flow, c, x);
-                seen(k, lag_in);
+                seen(k, lag_in, rate);
                 self.lag
                     .derivatives(lag_in, rate, x, &mut dstates[k * nl..(k + 1) * nl]);
                 let (q, n, ch) = (f.n_quarter * dy, f.n_mid * dy, f.fx * dy);
@@ -819,7 +846,17 @@ mod tests {
                 matrix: Matrix6::zeros(),
                 power: Vector6::zeros(),
             };
-            let l = theory.visit(t, &kin, body, &zero, x, d, Some(&mut a), false, |_, _| {});
+            let l = theory.visit(
+                t,
+                &kin,
+                body,
+                &zero,
+                x,
+                d,
+                Some(&mut a),
+                false,
+                |_, _, _| {},
+            );
             (l, a)
         };
         let (mut d, mut d_full) = (vec![0.0; n], vec![0.0; n]);

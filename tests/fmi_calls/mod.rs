@@ -173,15 +173,19 @@ pub struct Target {
     pub pins: Vec<(&'static str, Value)>,
 }
 
-/// The plant's resources in the source tree, and its cost pins: 1 strip per wing, 4 internal
-/// steps per flapping cycle (the warm-up at initialization is then 80 cheap steps, not 4000).
+/// The plant's resources in the source tree, and its cost pins: 1 strip per wing, 8 internal
+/// steps per flapping cycle (the warm-up at initialization is then 160 cheap steps, not 4000).
+/// 8, not 4: at 4 (25 ms at the default 10 Hz) RK4 is unstable on the aerodynamic lag states
+/// near the default trim (limit ≈ 15 ms at 10 m/s) and the plant refuses every
+/// initialization (`tests/fmi_divergence.rs`); 12.5 ms initializes up to V0 ≈ 12 m/s, and
+/// faster starts are refused with fmi2Error, which the harness counts as refused calls.
 pub fn plant_target(manifest_dir: &str) -> Target {
     Target {
         resources: CString::new(format!("file://{manifest_dir}/fmus/animalopter/resources"))
             .unwrap(),
         pins: vec![
             ("strip.count", Value::Integer(1)),
-            ("integrator.maxStepFraction", Value::Real(0.25)),
+            ("integrator.maxStepFraction", Value::Real(0.125)),
         ],
     }
 }
