@@ -466,6 +466,9 @@ mod tests {
         let p = parse(&xml);
         assert_eq!(p.root["fmiVersion"], "2.0");
         assert_eq!(p.root["guid"], guid::<M>());
+        // The cached GUID fmi2Instantiate checks is the description's, also on a second call.
+        assert_eq!(M::guid(), guid::<M>());
+        assert_eq!(M::guid(), guid::<M>());
         assert_eq!(p.root["variableNamingConvention"], "structured");
         assert_eq!(p.root["numberOfEventIndicators"], "0");
         assert!(!p.root.contains_key("generationDateAndTime"));

@@ -22,7 +22,7 @@ use super::types::fmi2Status::{self, *};
 use super::types::*;
 use super::uri::file_uri_to_path;
 use super::variables::{Value, VarType};
-use super::{description, FmuModel};
+use super::FmuModel;
 use libc::{c_char, size_t};
 use std::any::Any;
 use std::ffi::CStr;
@@ -210,7 +210,7 @@ pub unsafe fn instantiate<M: FmuModel>(
                 M::MODEL_IDENTIFIER
             ));
         }
-        let guid = description::guid::<M>();
+        let guid = M::guid();
         // SAFETY: C string from the master.
         match unsafe { c_str(fmu_guid) } {
             Some(Ok(g)) if g == guid => {}

@@ -100,6 +100,13 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// `DefaultExperiment`.
     fn default_experiment() -> DefaultExperiment;
 
+    /// The GUID, [`description::guid`], which `fmi2Instantiate` checks. Computing it renders
+    /// the whole model description, so models cache it: [`cached_guid!`] is the body that does
+    /// (an immutable value computed once per model, like [`Self::variables`]).
+    fn guid() -> String {
+        description::guid::<Self>()
+    }
+
     /// Creates the model (e.g. loads data from the resources). `Err` makes `fmi2Instantiate`
     /// return NULL, with the message logged.
     fn instantiate(ctx: &InstantiateContext) -> Result<Self, String>;
@@ -126,6 +133,17 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Advances the model from `t` to `t + h` with the inputs in `values`.
     fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult;
+}
+
+/// Body of [`FmuModel::guid`] that computes the GUID once, in a `static` of the calling
+/// (non-generic) impl: `fn guid() -> String { crate::cached_guid!() }`.
+#[macro_export]
+macro_rules! cached_guid {
+    () => {{
+        static GUID: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+        GUID.get_or_init($crate::fmi::description::guid::<Self>)
+            .clone()
+    }};
 }
 
 #[cfg(test)]

@@ -476,6 +476,10 @@ are the control for the inputs set at that point (direct feedthrough: set the in
         Self::table()
     }
 
+    fn guid() -> String {
+        crate::cached_guid!()
+    }
+
     fn default_experiment() -> DefaultExperiment {
         // Coupled with the plant at the plant's communication step.
         crate::models::Plant::default_experiment()

@@ -312,6 +312,10 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
         Self::table()
     }
 
+    fn guid() -> String {
+        crate::cached_guid!()
+    }
+
     fn default_experiment() -> DefaultExperiment {
         // 1 ms resolves the 10 Hz flapping cycle with 100 points.
         DefaultExperiment {

@@ -1,0 +1,101 @@
+//! Where a fuzz input's time goes (docs/reliability.md, "Cost per input"): the harness of
+//! `tests/fmi_calls/mod.rs` over the committed seeds and random inputs, per model, and the
+//! parts of a lifecycle timed alone: the GUID, instantiation (the plant's polar load and fit),
+//! initialization (the plant's warm-up, the controller's strip-theory model).
+//! Run: `cargo run --release --example fuzz_cost` (no sanitizer; libFuzzer's ASan build is
+//! several times slower).
+
+#[path = "../tests/fmi_calls/mod.rs"]
+#[allow(dead_code)]
+mod fmi_calls;
+
+use animalopter::fmi::types::fmi2Status::*;
+use animalopter::fmi::FmuModel;
+use animalopter::models::{Controller, Plant};
+use fmi_calls::{file_uri, run, Master, Stats, Target};
+use std::path::Path;
+use std::time::Instant;
+
+fn per_call<F: FnMut()>(n: usize, mut f: F) -> f64 {
+    let t = Instant::now();
+    for _ in 0..n {
+        f();
+    }
+    t.elapsed().as_secs_f64() / n as f64
+}
+
+fn inputs(name: &str) -> Vec<Vec<u8>> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/seeds")
+        .join(name);
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| std::fs::read(e.unwrap().path()).unwrap())
+        .collect();
+    // Plus random byte strings (splitmix64, as the CI smoke).
+    let mut s = 0x5EED_u64;
+    let mut next = || {
+        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    for _ in 0..200 {
+        let len = 8 + (next() % 400) as usize;
+        v.push((0..len).map(|_| next() as u8).collect());
+    }
+    v
+}
+
+fn harness<M: FmuModel>(name: &str, target: &Target) {
+    let data = inputs(name);
+    let t = Instant::now();
+    let mut calls = 0;
+    for d in &data {
+        let s: Stats = run::<M>(target, d);
+        calls += s.calls;
+    }
+    let dt = t.elapsed().as_secs_f64();
+    println!(
+        "{name}: {} inputs ({calls} FMI calls) in {dt:.2} s: {:.2} ms per input",
+        data.len(),
+        1e3 * dt / data.len() as f64
+    );
+}
+
+fn main() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let plant_res = file_uri(&Path::new(root).join("fmus/animalopter/resources"));
+    let ctrl_res = file_uri(&Path::new(root).join("fmus/nid-controller/resources"));
+    println!(
+        "guid: plant {:.3} ms, controller {:.3} ms",
+        1e3 * per_call(20, || drop(animalopter::fmi::description::guid::<Plant>())),
+        1e3 * per_call(20, || drop(
+            animalopter::fmi::description::guid::<Controller>()
+        ))
+    );
+    println!(
+        "instantiate + free: plant {:.3} ms (resources), {:.3} ms (none); controller {:.3} ms",
+        1e3 * per_call(20, || drop(Master::<Plant>::new(Some(&plant_res)).unwrap())),
+        1e3 * per_call(20, || drop(Master::<Plant>::new(None).unwrap())),
+        1e3 * per_call(5, || drop(
+            Master::<Controller>::new(Some(&ctrl_res)).unwrap()
+        )),
+    );
+    println!(
+        "instantiate + init (pins) + free: plant {:.3} ms, controller {:.3} ms",
+        1e3 * per_call(20, || {
+            let mut m = Master::<Plant>::new(Some(&plant_res)).unwrap();
+            assert_eq!(m.set_integer("strip.count", 1), fmi2OK);
+            assert_eq!(m.set_real("integrator.maxStepFraction", 0.125), fmi2OK);
+            assert_eq!(m.init(), fmi2OK);
+        }),
+        1e3 * per_call(3, || {
+            let mut m = Master::<Controller>::new(Some(&ctrl_res)).unwrap();
+            assert_eq!(m.init(), fmi2OK);
+        }),
+    );
+    harness::<Plant>("plant", &fmi_calls::plant_target(root));
+    harness::<Controller>("controller", &fmi_calls::controller_target(root));
+}
