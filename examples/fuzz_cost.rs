@@ -10,7 +10,7 @@
 mod fmi_calls;
 
 use animalopter::fmi::types::fmi2Status::*;
-use animalopter::fmi::FmuModel;
+use animalopter::fmi::{FmuModel, Value};
 use animalopter::models::{Controller, Plant};
 use fmi_calls::{file_uri, run, Master, Stats, Target};
 use std::path::Path;
@@ -51,29 +51,69 @@ fn inputs(name: &str) -> Vec<Vec<u8>> {
 fn harness<M: FmuModel>(name: &str, target: &Target) {
     let data = inputs(name);
     let t = Instant::now();
-    let mut calls = 0;
+    let (mut calls, mut steps, mut refused) = (0, 0, 0);
     for d in &data {
         let s: Stats = run::<M>(target, d);
         calls += s.calls;
+        steps += s.steps_ok;
+        refused += s.errors;
     }
     let dt = t.elapsed().as_secs_f64();
     println!(
-        "{name}: {} inputs ({calls} FMI calls) in {dt:.2} s: {:.2} ms per input",
+        "{name}: {} inputs ({calls} FMI calls, {steps} steps taken, {refused} refused) in {dt:.2} s: {:.2} ms per input",
         data.len(),
         1e3 * dt / data.len() as f64
     );
+}
+
+/// Instantiates `M` with resources, sets `pins`, initializes, frees.
+fn init_with<M: FmuModel>(resources: &std::ffi::CStr, pins: &[(&'static str, Value)]) {
+    let mut m = Master::<M>::new(Some(resources)).unwrap();
+    for (name, v) in pins {
+        let st = match v {
+            Value::Integer(i) => m.set_integer(name, *i),
+            Value::Real(x) => m.set_real(name, *x),
+            other => panic!("pin {other:?}"),
+        };
+        assert_eq!(st, fmi2OK, "{name}");
+    }
+    assert_eq!(m.init(), fmi2OK, "{:?}", m.messages(fmi2Error));
 }
 
 fn main() {
     let root = env!("CARGO_MANIFEST_DIR");
     let plant_res = file_uri(&Path::new(root).join("fmus/animalopter/resources"));
     let ctrl_res = file_uri(&Path::new(root).join("fmus/nid-controller/resources"));
+    // `fuzz_cost init N`: only N controller initializations (for a profiler).
+    if let Some(n) = std::env::args()
+        .nth(2)
+        .filter(|_| std::env::args().nth(1).as_deref() == Some("init"))
+    {
+        for _ in 0..n.parse().unwrap() {
+            let pins = match std::env::args().nth(3).as_deref() {
+                Some("pinned") => fmi_calls::controller_target(root).pins,
+                _ => vec![],
+            };
+            init_with::<Controller>(&ctrl_res, &pins);
+        }
+        return;
+    }
     println!(
         "guid: plant {:.3} ms, controller {:.3} ms",
         1e3 * per_call(20, || drop(animalopter::fmi::description::guid::<Plant>())),
         1e3 * per_call(20, || drop(
             animalopter::fmi::description::guid::<Controller>()
         ))
+    );
+    let polar = animalopter::aero::polar::clark_y_polar_path();
+    println!(
+        "Clark Y polar: load {:.3} ms, load + fit {:.3} ms",
+        1e3 * per_call(50, || drop(
+            animalopter::aero::polar::PolarTable::load(&polar).unwrap()
+        )),
+        1e3 * per_call(50, || drop(
+            animalopter::aero::polar::SectionModel::clark_y().unwrap()
+        )),
     );
     println!(
         "instantiate + free: plant {:.3} ms (resources), {:.3} ms (none); controller {:.3} ms",
@@ -83,18 +123,17 @@ fn main() {
             Master::<Controller>::new(Some(&ctrl_res)).unwrap()
         )),
     );
+    let (plant_pins, ctrl_pins) = (
+        fmi_calls::plant_target(root).pins,
+        fmi_calls::controller_target(root).pins,
+    );
     println!(
-        "instantiate + init (pins) + free: plant {:.3} ms, controller {:.3} ms",
-        1e3 * per_call(20, || {
-            let mut m = Master::<Plant>::new(Some(&plant_res)).unwrap();
-            assert_eq!(m.set_integer("strip.count", 1), fmi2OK);
-            assert_eq!(m.set_real("integrator.maxStepFraction", 0.125), fmi2OK);
-            assert_eq!(m.init(), fmi2OK);
-        }),
-        1e3 * per_call(3, || {
-            let mut m = Master::<Controller>::new(Some(&ctrl_res)).unwrap();
-            assert_eq!(m.init(), fmi2OK);
-        }),
+        "instantiate + init + free: plant {:.3} ms (harness pins), {:.3} ms (defaults); \
+         controller {:.3} ms (harness pins), {:.3} ms (defaults)",
+        1e3 * per_call(20, || init_with::<Plant>(&plant_res, &plant_pins)),
+        1e3 * per_call(3, || init_with::<Plant>(&plant_res, &[])),
+        1e3 * per_call(20, || init_with::<Controller>(&ctrl_res, &ctrl_pins)),
+        1e3 * per_call(3, || init_with::<Controller>(&ctrl_res, &[])),
     );
     harness::<Plant>("plant", &fmi_calls::plant_target(root));
     harness::<Controller>("controller", &fmi_calls::controller_target(root));

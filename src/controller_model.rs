@@ -35,14 +35,31 @@ pub fn base_point(v: f64) -> [f64; 3] {
     ]
 }
 
+/// Internal steps per flapping cycle of the model plant (module docs).
+pub const STEPS_PER_CYCLE: usize = 100;
+
 /// Builds the controller model from `plant` on the airspeed grid `speeds` (m/s, increasing):
 /// cheaper model plant (module docs), base points from [`base_point`].
 pub fn controller_model(plant: &FlightSim, speeds: &[f64]) -> Result<LongitudinalModel, String> {
+    controller_model_at(plant, speeds, STEPS_PER_CYCLE)
+}
+
+/// [`controller_model`] with `steps_per_cycle` RK4 steps per cycle in the cycle averages
+/// (the strips are the plant's). Fails if a coefficient is not finite (a step the lag states
+/// are unstable on at the grid's higher airspeeds).
+pub fn controller_model_at(
+    plant: &FlightSim,
+    speeds: &[f64],
+    steps_per_cycle: usize,
+) -> Result<LongitudinalModel, String> {
     let mut cfg = plant.config().clone();
-    cfg.step_fraction = 1.0 / 100.0;
-    cfg.warm_cycles = 3;
+    cfg.step_fraction = 1.0 / steps_per_cycle.max(1) as f64;
+    cfg.warm_cycles = 0;
     cfg.wind_tunnel = true;
-    let sim = FlightSim::new(cfg.clone(), plant.theory().params().section.clone())?;
+    // Every cycle average sets its own state and warms it up 3 cycles: the construction's
+    // warm-up would be discarded.
+    let sim =
+        FlightSim::new(cfg.clone(), plant.theory().params().section.clone())?.with_warm_cycles(3);
     let p = &cfg.vehicle;
     let s_ref = 2.0 * p.wing.span * p.wing.chord;
     let c = p.wing.chord;
@@ -79,7 +96,7 @@ pub fn controller_model(plant: &FlightSim, speeds: &[f64]) -> Result<Longitudina
         let clw = b[0] - s_g[0] * g_b - s_d[0] * d_b;
         let k = s_a[1] / (2.0 * clw * s_a[0]);
         let ct_g = -s_g[1];
-        cols.push([
+        let col = [
             clw - s_a[0] * a_b,
             s_a[0],
             s_g[0],
@@ -92,7 +109,14 @@ pub fn controller_model(plant: &FlightSim, speeds: &[f64]) -> Result<Longitudina
             s_q[2],
             s_g[2],
             s_d[2],
-        ]);
+        ];
+        if col.iter().any(|x| !x.is_finite()) {
+            return Err(format!(
+                "the controller's internal model is not finite at V = {v} m/s: its cycle averages \
+                 diverged with {steps_per_cycle} steps per flapping cycle; raise model.stepsPerCycle"
+            ));
+        }
+        cols.push(col);
     }
     let spline = |i: usize| {
         if speeds.len() == 1 {

@@ -684,6 +684,14 @@ impl FlightSim {
         Ok(())
     }
 
+    /// The same plant with `warm_cycles` for the warm-ups to come ([`Self::cycle_average`]),
+    /// the current state kept. A plant built only to take cycle averages (whose states it sets
+    /// itself) is built with `warm_cycles = 0`, skipping a warm-up it would discard.
+    pub fn with_warm_cycles(mut self, warm_cycles: usize) -> Self {
+        self.config.warm_cycles = warm_cycles;
+        self
+    }
+
     /// The configuration.
     pub fn config(&self) -> &FlightConfig {
         &self.config

@@ -11,10 +11,10 @@ use animalopter::models::{Controller, Plant};
 use fmi_calls::{controller_target, plant_target, run, Stats, Target};
 use std::path::Path;
 
-/// Random sequences per model. Each is up to `MAX_CALLS` calls. 300 keep CI's smoke near a
-/// minute: every controller initialization builds its cycle-averaged strip-theory model
-/// (≈ 0.2 s); `ANIMALOPTER_FUZZ_SECONDS` runs a longer campaign.
-const RANDOM_INPUTS: usize = 300;
+/// Random sequences per model. Each is up to `MAX_CALLS` calls. 1000 keep CI's smoke near
+/// 20 s (a controller initialization builds its cycle-averaged strip-theory model, a few ms at
+/// the harness's pinned resolution); `ANIMALOPTER_FUZZ_SECONDS` runs a longer campaign.
+const RANDOM_INPUTS: usize = 1000;
 
 /// splitmix64: a fixed-seed, dependency-free PRNG, so every CI run tries the same sequences.
 fn splitmix(state: &mut u64) -> u64 {

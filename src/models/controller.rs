@@ -25,7 +25,7 @@ use crate::control::autopilot::{
 use crate::control::longitudinal::LongitudinalModel;
 use crate::control::nid::{ControlLimits, Inversion, SingularityGuard};
 use crate::control::ripple_filter::RippleFilterKind;
-use crate::flight::{FlightConfig, FlightSim};
+use crate::flight::{FlightConfig, FlightSim, StripSettings};
 use crate::fmi::{
     DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
     Value, Values, Variable, VariableTable,
@@ -145,6 +145,10 @@ vehicle_param_list!(model_variables! {
         FilterTimeConstant => r("filter.timeConstant", "Time constant of the firstOrder filter").parameter(0.05).unit("s").range(1e-4, 10.0),
         FilterPredict => Variable::boolean("filter.predictDelay", "Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)").parameter(true),
 
+        // Resolution of the internal model's strip-theory cycle averages (built at initialization).
+        ModelStripCount => Variable::integer("model.stripCount", "Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant's default); fewer build it faster and coarser").parameter(DEFAULT_MODEL_RESOLUTION.strips as i32).range(1.0, 500.0),
+        ModelStepsPerCycle => Variable::integer("model.stepsPerCycle", "Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states' stability make initialization fail with the reason").parameter(DEFAULT_MODEL_RESOLUTION.steps_per_cycle as i32).range(8.0, 5000.0),
+
         // ...followed by the shared vehicle parameters (wing.*, flap.*, feather.*, air.density,
         // gravity, body.*, tail.*), appended by `model_variables!`.
     }
@@ -154,12 +158,39 @@ vehicle_param_list!(model_variables! {
 /// the default vehicle and a margin (`examples/trim_table.rs`).
 pub const MODEL_SPEEDS: [f64; 5] = [8.0, 9.5, 11.0, 12.5, 14.0];
 
+/// Resolution of the strip theory the internal model is fitted to (`model.stripCount`,
+/// `model.stepsPerCycle`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ModelResolution {
+    /// Strips per wing.
+    pub strips: usize,
+    /// RK4 steps per flapping cycle.
+    pub steps_per_cycle: usize,
+}
+
+/// The default: the plant's default strips and [`crate::controller_model::STEPS_PER_CYCLE`].
+pub const DEFAULT_MODEL_RESOLUTION: ModelResolution = ModelResolution {
+    strips: 20,
+    steps_per_cycle: crate::controller_model::STEPS_PER_CYCLE,
+};
+
+impl ModelResolution {
+    /// From the parameters.
+    pub fn of(values: &Values) -> Self {
+        Self {
+            strips: values.integer(ControllerVar::ModelStripCount).max(1) as usize,
+            steps_per_cycle: values.integer(ControllerVar::ModelStepsPerCycle).max(1) as usize,
+        }
+    }
+}
+
 /// The controller's internal model of the vehicle from its own copy of the vehicle parameters:
 /// the cycle-averaged strip-theory coefficients of that vehicle
 /// ([`crate::controller_model::controller_model`]) on [`MODEL_SPEEDS`]. `clark_y` is the Clark Y
 /// section (from the FMU's resources), needed unless `wing.section` is `flatPlate`.
 pub fn controller_model(
     vehicle: &Vehicle,
+    resolution: ModelResolution,
     clark_y: Option<&SectionModel>,
 ) -> Result<LongitudinalModel, String> {
     let section = match vehicle.section {
@@ -169,14 +200,21 @@ pub fn controller_model(
              FMU's resources/ (pass fmuResourceLocation) or wing.section = flatPlate",
         )?,
     };
+    // Only the configuration and the section are used (`controller_model` sets its own
+    // states): no warm-up (at the plant's resolution it would cost more than the model).
     let sim = FlightSim::new(
         FlightConfig {
             vehicle: vehicle.params,
+            warm_cycles: 0,
+            strip: StripSettings {
+                count: resolution.strips,
+                ..FlightConfig::trimmed_default().strip
+            },
             ..FlightConfig::trimmed_default()
         },
         section,
     )?;
-    crate::controller_model::controller_model(&sim, &MODEL_SPEEDS)
+    crate::controller_model::controller_model_at(&sim, &MODEL_SPEEDS, resolution.steps_per_cycle)
 }
 
 /// The Clark Y section from a resources directory (`clarky_polar.csv`).
@@ -189,20 +227,21 @@ pub fn load_clark_y(resources: &std::path::Path) -> Result<SectionModel, String>
 /// The last model built, for the vehicle it was built for (building takes a few tenths of a
 /// second and masters read outputs after every set in initialization mode).
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct ModelCache(Option<(Vehicle, LongitudinalModel)>);
+pub struct ModelCache(Option<(Vehicle, ModelResolution, LongitudinalModel)>);
 
 impl ModelCache {
-    /// The model of `vehicle`, built unless cached.
+    /// The model of `vehicle` at `resolution`, built unless cached.
     pub fn get(
         &mut self,
         vehicle: &Vehicle,
+        resolution: ModelResolution,
         clark_y: Option<&SectionModel>,
     ) -> Result<LongitudinalModel, String> {
         match &self.0 {
-            Some((v, m)) if v == vehicle => Ok(m.clone()),
+            Some((v, r, m)) if v == vehicle && *r == resolution => Ok(m.clone()),
             _ => {
-                let m = controller_model(vehicle, clark_y)?;
-                self.0 = Some((vehicle.clone(), m.clone()));
+                let m = controller_model(vehicle, resolution, clark_y)?;
+                self.0 = Some((vehicle.clone(), resolution, m.clone()));
                 Ok(m)
             }
         }
@@ -515,7 +554,9 @@ are the control for the inputs set at that point (direct feedthrough: set the in
         log: &Logger,
     ) -> Result<(), String> {
         let (models, clark_y) = (Arc::make_mut(&mut self.models), self.clark_y.as_deref());
-        let design = Design::from_values(values, |v| models.get(v, clark_y))?;
+        let design = Design::from_values(values, |v| {
+            models.get(v, ModelResolution::of(values), clark_y)
+        })?;
         self.autopilot = Some(design.build()?);
         log.event(&format!(
             "NID controller built around the model trim at {} m/s",
@@ -535,7 +576,11 @@ are the control for the inputs set at that point (direct feedthrough: set the in
             // the current inputs. Parameters that build none give the provisional trim (the
             // end of initialization then fails with the reason).
             let (models, clark_y) = (Arc::make_mut(&mut self.models), self.clark_y.as_deref());
-            match Design::from_values(values, |v| models.get(v, clark_y)).and_then(|d| d.build()) {
+            match Design::from_values(values, |v| {
+                models.get(v, ModelResolution::of(values), clark_y)
+            })
+            .and_then(|d| d.build())
+            {
                 Ok(autopilot) => {
                     self.autopilot = Some(autopilot);
                     self.last_sample = None;

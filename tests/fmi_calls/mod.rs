@@ -190,13 +190,20 @@ pub fn plant_target(manifest_dir: &str) -> Target {
     }
 }
 
+/// The controller's resources and its cost pins: the internal model's cycle averages with 1
+/// strip per wing and 20 steps per flapping cycle (initialization then builds the model in a
+/// few ms instead of ~0.15 s at the default 20 strips and 100 steps; `docs/reliability.md`).
+/// The model is coarser, the code paths are the same.
 pub fn controller_target(manifest_dir: &str) -> Target {
     Target {
         resources: CString::new(format!(
             "file://{manifest_dir}/fmus/nid-controller/resources"
         ))
         .unwrap(),
-        pins: vec![],
+        pins: vec![
+            ("model.stripCount", Value::Integer(1)),
+            ("model.stepsPerCycle", Value::Integer(20)),
+        ],
     }
 }
 
