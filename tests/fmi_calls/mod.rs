@@ -173,26 +173,37 @@ pub struct Target {
     pub pins: Vec<(&'static str, Value)>,
 }
 
-/// The plant's resources in the source tree, and its cost pins: 1 strip per wing, 4 internal
-/// steps per flapping cycle (the warm-up at initialization is then 80 cheap steps, not 4000).
+/// The plant's resources in the source tree, and its cost pins: 1 strip per wing, 8 internal
+/// steps per flapping cycle (the warm-up at initialization is then 160 cheap steps, not 4000).
+/// 8, not 4: at 4 (25 ms at the default 10 Hz) RK4 is unstable on the aerodynamic lag states
+/// near the default trim (limit ≈ 15 ms at 10 m/s) and the plant refuses every
+/// initialization (`tests/fmi_divergence.rs`); 12.5 ms initializes up to V0 ≈ 12 m/s, and
+/// faster starts are refused with fmi2Error, which the harness counts as refused calls.
 pub fn plant_target(manifest_dir: &str) -> Target {
     Target {
         resources: CString::new(format!("file://{manifest_dir}/fmus/animalopter/resources"))
             .unwrap(),
         pins: vec![
             ("strip.count", Value::Integer(1)),
-            ("integrator.maxStepFraction", Value::Real(0.25)),
+            ("integrator.maxStepFraction", Value::Real(0.125)),
         ],
     }
 }
 
+/// The controller's resources and its cost pins: the internal model's cycle averages with 1
+/// strip per wing and 20 steps per flapping cycle (initialization then builds the model in a
+/// few ms instead of ~0.15 s at the default 20 strips and 100 steps; `docs/reliability.md`).
+/// The model is coarser, the code paths are the same.
 pub fn controller_target(manifest_dir: &str) -> Target {
     Target {
         resources: CString::new(format!(
             "file://{manifest_dir}/fmus/nid-controller/resources"
         ))
         .unwrap(),
-        pins: vec![],
+        pins: vec![
+            ("model.stripCount", Value::Integer(1)),
+            ("model.stepsPerCycle", Value::Integer(20)),
+        ],
     }
 }
 
