@@ -10,7 +10,9 @@
 mod master;
 
 use animalopter::control::autopilot::{Measurement, Reference};
-use animalopter::models::controller::{load_clark_y, ControllerVar, Design, ModelCache};
+use animalopter::models::controller::{
+    load_clark_y, ControllerVar, Design, ModelCache, ModelResolution,
+};
 use animalopter::models::Controller;
 use master::{Coupling, Fmu, Scenario};
 
@@ -47,10 +49,12 @@ fn controller_fmu_is_the_sampled_autopilot() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fmus/nid-controller/resources");
     let clark_y = load_clark_y(&resources).unwrap();
     let mut models = ModelCache::default();
-    let mut ap = Design::from_values(&values, |v| models.get(v, Some(&clark_y)))
-        .unwrap()
-        .build()
-        .unwrap();
+    let mut ap = Design::from_values(&values, |v| {
+        models.get(v, ModelResolution::of(&values), Some(&clark_y))
+    })
+    .unwrap()
+    .build()
+    .unwrap();
     let cols = |names: &[&str]| names.iter().map(|n| tr.col(n)).collect::<Vec<_>>();
     let y = cols(&master::MEASURED);
     let r = cols(&["V_ref", "altitude_ref"]);
