@@ -64,7 +64,7 @@ use crate::dynamics::eom::{
     accelerations_with_added_mass, gravity_body, wing_inertial_power, Wrench,
 };
 use crate::dynamics::state::{dcm, quaternion_rate};
-use crate::dynamics::{RigidBodyState, SystemMass, VehicleParams};
+use crate::dynamics::{RigidBodyState, StateVector, SystemMass, VehicleParams};
 use crate::kinematics::WingKinematics;
 use nalgebra::{Matrix6, Vector3};
 use serde::{Deserialize, Serialize};
@@ -362,6 +362,7 @@ pub struct Outputs {
 }
 
 /// One evaluation of the right-hand side and what the outputs need from it.
+#[derive(Clone, Debug)]
 struct Evaluation {
     /// Body-state derivative (zero in the wind tunnel).
     pub body: RigidBodyState<f64>,
@@ -377,6 +378,47 @@ struct Evaluation {
     pub inertial_power: f64,
     /// Instantaneous system CG from O, body axes (m) (zero when held).
     pub cg: Vector3<f64>,
+}
+
+/// The last right-hand side evaluated at the start of an internal step, for the outputs or for
+/// the cycle means, with everything it was computed from (time, body, lag states, controls,
+/// wind tunnel or free, the tail's downwash mean, the panel step count; the configuration is
+/// fixed). At a grid point the same evaluation is wanted up to three times — the cycle-mean
+/// sample closing a grid step, the outputs a master reads, the first RK4 stage of the next
+/// step — and a hit returns the identical computation's result: arguments are compared by
+/// their bit patterns (so 0.0 and −0.0 differ, and NaN never hits), results stay
+/// bit-identical.
+#[derive(Clone, Debug, Default)]
+struct EvaluationCache {
+    /// t, the downwash mean CL, the two controls, then the body state vector.
+    scalars: [u64; 17],
+    /// Wind tunnel; panel step count (u64::MAX with the strip theory).
+    flags: (bool, u64),
+    lag: Vec<u64>,
+    evaluation: Option<Evaluation>,
+}
+
+impl EvaluationCache {
+    /// Whether the stored evaluation was computed from these arguments, by bit patterns.
+    fn holds(&self, scalars: &[u64; 17], flags: (bool, u64), lag: &[f64]) -> bool {
+        self.evaluation.is_some()
+            && self.scalars == *scalars
+            && self.flags == flags
+            && self.lag.len() == lag.len()
+            && self.lag.iter().zip(lag).all(|(a, b)| *a == b.to_bits())
+    }
+
+    fn store(&mut self, scalars: [u64; 17], flags: (bool, u64), lag: &[f64], e: &Evaluation) {
+        self.scalars = scalars;
+        self.flags = flags;
+        self.lag.clear();
+        self.lag.extend(lag.iter().map(|x| x.to_bits()));
+        match &mut self.evaluation {
+            // Reuse the buffers.
+            Some(old) => old.clone_from(e),
+            None => self.evaluation = Some(e.clone()),
+        }
+    }
 }
 
 /// Cycle averages of the released vehicle's derivative with the body held at one state, over
@@ -410,6 +452,9 @@ pub struct FlightSim {
     /// Reference path: the added mass from six more strip evaluations at unit accelerations
     /// instead of the one-pass analytic one (benchmark baseline, tests).
     unit_acceleration_added_mass: bool,
+    /// The last evaluation at a step start ([`EvaluationCache`]); interior mutability because
+    /// [`Self::outputs`] takes `&self`.
+    cache: std::cell::RefCell<EvaluationCache>,
 }
 
 impl FlightSim {
@@ -492,6 +537,7 @@ impl FlightSim {
             panel_substeps,
             h0,
             unit_acceleration_added_mass: false,
+            cache: Default::default(),
         };
         if panel {
             sim.panel_warm_up();
@@ -655,6 +701,8 @@ impl FlightSim {
             }
         }
         self.state = s;
+        // The panel state is keyed by its step count only: a foreign state may share it.
+        self.cache = Default::default();
         Ok(())
     }
     /// Sets the controls γ0 (featherAmplitude) and δ_H (tailDeflection) (rad), held until the
@@ -669,6 +717,7 @@ impl FlightSim {
     /// to round-off (≈1e-12 relative); not a model option.
     pub fn set_unit_acceleration_added_mass(&mut self, on: bool) {
         self.unit_acceleration_added_mass = on;
+        self.cache = Default::default();
         self.theory.set_mirror(!on);
     }
     /// The strip theory.
@@ -760,35 +809,34 @@ impl FlightSim {
     /// point; updates the grid position and the cycle means.
     fn grid_step(&mut self, dt: f64) {
         let t = self.time();
-        let n = self.state.lag.len();
-        let pack = |b: &RigidBodyState<f64>, l: &[f64]| {
-            let mut y = b.to_vector().as_slice().to_vec();
-            y.extend_from_slice(l);
-            y
-        };
-        let y0 = pack(&self.state.body, &self.state.lag);
         let held = self.config.wind_tunnel;
-        let rhs = |tt: f64, y: &[f64]| -> Vec<f64> {
-            let body = RigidBodyState::from_vector(
-                &crate::dynamics::StateVector::from_column_slice(&y[..13]),
-            );
-            let e = self.evaluate(tt, &body, &y[13..], self.state.controls, held);
-            pack(&e.body, &e.lag)
+        let controls = self.state.controls;
+        // Body and lag parts of the RK4 stages kept apart: the body on the stack, the lag
+        // states in two reused buffers (no allocation per stage beyond the evaluation's own).
+        let (b0, lag0) = (self.state.body.to_vector(), &self.state.lag);
+        let e1 = self.evaluate_cached(t, &self.state.body, lag0, controls, held);
+        let (kb1, kl1) = (e1.body.to_vector(), e1.lag);
+        let mut lag = vec![0.0; lag0.len()];
+        let mut stage = |tt: f64, kb: &StateVector<f64>, kl: &[f64], f: f64| {
+            for ((y, a), k) in lag.iter_mut().zip(lag0).zip(kl) {
+                *y = a + f * k;
+            }
+            let body = RigidBodyState::from_vector(&(b0 + kb * f));
+            let e = self.evaluate(tt, &body, &lag, controls, held);
+            (e.body.to_vector(), e.lag)
         };
-        let axpy = |a: &[f64], k: &[f64], f: f64| -> Vec<f64> {
-            a.iter().zip(k).map(|(a, k)| a + f * k).collect()
+        let (kb2, kl2) = stage(t + 0.5 * dt, &kb1, &kl1, 0.5 * dt);
+        let (kb3, kl3) = stage(t + 0.5 * dt, &kb2, &kl2, 0.5 * dt);
+        let (kb4, kl4) = stage(t + dt, &kb3, &kl3, dt);
+        let rk4 = |y0: f64, k1: f64, k2: f64, k3: f64, k4: f64| {
+            y0 + dt / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
         };
-        let k1 = rhs(t, &y0);
-        let k2 = rhs(t + 0.5 * dt, &axpy(&y0, &k1, 0.5 * dt));
-        let k3 = rhs(t + 0.5 * dt, &axpy(&y0, &k2, 0.5 * dt));
-        let k4 = rhs(t + dt, &axpy(&y0, &k3, dt));
-        let y1: Vec<f64> = (0..13 + n)
-            .map(|i| y0[i] + dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
-            .collect();
-        self.state.body = RigidBodyState::from_vector(
-            &crate::dynamics::StateVector::from_column_slice(&y1[..13]),
-        );
-        self.state.lag = y1[13..].to_vec();
+        let b1 = StateVector::from_fn(|i, _| rk4(b0[i], kb1[i], kb2[i], kb3[i], kb4[i]));
+        for (i, y) in lag.iter_mut().enumerate() {
+            *y = rk4(lag0[i], kl1[i], kl2[i], kl3[i], kl4[i]);
+        }
+        self.state.body = RigidBodyState::from_vector(&b1);
+        self.state.lag = lag;
         // Advance the clock: a step ends on the next grid point or short of it.
         let end = self.state.offset + dt;
         if self.h0 - end <= 1e-9 * self.h0 {
@@ -818,7 +866,7 @@ impl FlightSim {
 
     /// Recomputes the wing coefficients at the current state (a grid point).
     fn refresh_grid_value(&mut self) {
-        let e = self.evaluate(
+        let e = self.evaluate_cached(
             self.time(),
             &self.state.body,
             &self.state.lag,
@@ -897,6 +945,35 @@ impl FlightSim {
             power: wings_held.power + drift.power - dpower.dot(&seen),
         };
         (added, dpower, loads)
+    }
+
+    /// [`Self::evaluate`] through the [`EvaluationCache`]: the stored result if it was computed
+    /// from bit-identical arguments and state, else a fresh one, stored.
+    fn evaluate_cached(
+        &self,
+        t: f64,
+        body: &RigidBodyState<f64>,
+        lag: &[f64],
+        controls: [f64; 2],
+        held: bool,
+    ) -> Evaluation {
+        let b = body.to_vector();
+        let mut scalars = [0u64; 17];
+        let head = [t, self.state.means.last[0], controls[0], controls[1]];
+        for (k, x) in scalars.iter_mut().zip(head.iter().chain(b.iter())) {
+            *k = x.to_bits();
+        }
+        let flags = (
+            held,
+            self.state.panel.as_ref().map_or(u64::MAX, |p| p.steps),
+        );
+        let mut cache = self.cache.borrow_mut();
+        if cache.holds(&scalars, flags, lag) {
+            return cache.evaluation.clone().expect("held");
+        }
+        let e = self.evaluate(t, body, lag, controls, held);
+        cache.store(scalars, flags, lag, &e);
+        e
     }
 
     /// Right-hand side at time `t` for the body state `body`, lag states `lag`, controls; in
@@ -1000,7 +1077,7 @@ impl FlightSim {
     pub fn outputs(&self) -> Outputs {
         let s = &self.state;
         let t = self.time();
-        let e = self.evaluate(t, &s.body, &s.lag, s.controls, self.config.wind_tunnel);
+        let e = self.evaluate_cached(t, &s.body, &s.lag, s.controls, self.config.wind_tunnel);
         let c = self.coefficients(&e.wings);
         let (speed, alpha, beta) = s.body.air_data();
         let eu = s.body.euler();
@@ -1052,6 +1129,7 @@ impl FlightSim {
         sim.config.wind_tunnel = true;
         // The cycle-averaged model is the strip theory's (the trim's), whatever drives the plant.
         sim.config.aero_model = AeroModel::Strip;
+        sim.cache = Default::default();
         let kin = sim.config.vehicle.kinematics(controls[0]);
         sim.state = FlightState {
             panel: None,

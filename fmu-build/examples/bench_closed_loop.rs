@@ -8,7 +8,14 @@
 //! so the controller's and the coupling's share is the difference. Each is timed `--repeat`
 //! times (default 3) and the best run reported, as the machine is shared.
 //!
-//! `cargo run --release -p fmu-build --example bench_closed_loop [-- --t-end 20 --step 0.001 --repeat 3]`
+//! Initialization (instantiation to the end of ExitInitializationMode: the plant's warm-up, the
+//! controller's model built from cycle-averaged strip-theory runs) is part of each run; it is
+//! also timed alone (a run of zero steps) and the stepping cost per step given without it.
+//!
+//! `cargo run --release -p fmu-build --example bench_closed_loop [-- --t-end 20 --step 0.001
+//! --repeat 3 --plant name=value ...]`; e.g. `--plant aeroModel=2 --plant panel.wakeCycles=2`
+//! for the panel-method closed loop (`--plant` sets a Real, Integer or Enumeration parameter
+//! of the plant before initialization).
 
 #[path = "support/master.rs"]
 mod master;
@@ -25,6 +32,14 @@ fn main() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let v = args.next().ok_or(format!("{a} needs a value"))?;
+        if a == "--plant" {
+            let (name, value) = v
+                .split_once('=')
+                .ok_or(format!("--plant {v}: name=value"))?;
+            let x: f64 = value.parse().map_err(|e| format!("{value}: {e}"))?;
+            sc.plant_params.push((name.to_owned(), x));
+            continue;
+        }
         let x: f64 = v.parse().map_err(|e| format!("{v}: {e}"))?;
         match a.as_str() {
             "--t-end" => sc.t_end = x,
@@ -49,22 +64,53 @@ fn main() -> Result<(), String> {
         Ok(best)
     };
     let steps = (sc.t_end / sc.h).round();
-    let alone = best(&mut || master::plant_alone(&plant, sc.t_end, sc.h))?;
+    let params = sc.plant_params.clone();
+    let alone = best(&mut || master::plant_alone(&plant, &params, sc.t_end, sc.h))?;
     let closed = best(&mut || master::fly(&plant, &ctrl, &sc, &mut |_| {}).map(|_| ()))?;
+    // Initialization alone: the same runs with no step.
+    let init_alone = best(&mut || master::plant_alone(&plant, &params, 0.0, sc.h))?;
+    let no_steps = Scenario {
+        t_end: 0.0,
+        ..sc.clone()
+    };
+    let init_closed = best(&mut || master::fly(&plant, &ctrl, &no_steps, &mut |_| {}).map(|_| ()))?;
     println!(
-        "{} s of flight, communication step {} s ({steps} steps), best of {repeat}:",
-        sc.t_end, sc.h
+        "{} s of flight, communication step {} s ({steps} steps), best of {repeat}{}:",
+        sc.t_end,
+        sc.h,
+        if params.is_empty() {
+            String::new()
+        } else {
+            format!(", plant {params:?}")
+        }
     );
-    for (what, wall) in [("plant alone (baseline)", alone), ("closed loop", closed)] {
+    println!(
+        "  {:24} {:>9}  {:>15}  {:>15}  {:>9}  {:>14}",
+        "", "wall", "real time", "per step", "init", "per step w/o init"
+    );
+    for (what, wall, init) in [
+        ("plant alone (baseline)", alone, init_alone),
+        ("closed loop", closed, init_closed),
+    ] {
         println!(
-            "  {what:24} {wall:8.3} s wall  {:8.2}x real time  {:7.2} µs per step",
+            "  {what:24} {wall:7.3} s  {:13.2}x  {:12.2} µs  {init:7.3} s  {:14.2} µs",
             sc.t_end / wall,
-            wall / steps * 1e6
+            wall / steps * 1e6,
+            (wall - init) / steps * 1e6
         );
     }
     println!(
-        "  controller + coupling    {:8.2} µs per step",
-        (closed - alone) / steps * 1e6
+        "  controller + coupling    {:7.3} s  {:>13}   {:12.2} µs  {:7.3} s  {:14.2} µs",
+        closed - alone,
+        "",
+        (closed - alone) / steps * 1e6,
+        init_closed - init_alone,
+        ((closed - init_closed) - (alone - init_alone)) / steps * 1e6
+    );
+    println!(
+        "  closed loop / plant alone: {:.2} (with init), {:.2} (stepping only)",
+        closed / alone,
+        (closed - init_closed) / (alone - init_alone)
     );
     Ok(())
 }

@@ -82,6 +82,11 @@ impl Spline {
     }
 
     /// The table's value at `v`.
+    ///
+    /// Inlined: the controller's model evaluates its twelve splines in every right-hand side
+    /// (forty per sample with the delay prediction), so the call and the search are much of
+    /// the controller's cost.
+    #[inline]
     pub fn eval<T: AdScalar>(&self, v: T) -> T {
         let n = self.knots.len();
         if n == 1 {
@@ -104,7 +109,12 @@ impl Spline {
             let slope_end = b + hl * (2.0 * c + 3.0 * d * hl);
             return (v - self.knots[n - 1]) * slope_end + y_end;
         } else {
-            let i = self.knots.partition_point(|&k| k <= vr) - 1;
+            // knots[0] < vr < knots[n − 1]: i is the last knot not above vr. A linear scan:
+            // the tables have a handful of knots.
+            let i = self.knots[1..n - 1]
+                .iter()
+                .take_while(|&&k| k <= vr)
+                .count();
             (i, v - self.knots[i])
         };
         let [a, b, c, d] = self.coefs[i];

@@ -307,7 +307,8 @@ impl<M: FmuModel> Instance<M> {
     /// `fmi2DoStep`. Bad arguments (a non-positive or non-finite step, a communication point
     /// that is not the current time, a step past the stop time) are refused with `fmi2Error`
     /// and leave everything as it was. A `Discard` from the model restores the model to the
-    /// start of the step and leads to StepFailed; an `Error` leads to the Error state.
+    /// start of the step (its [`FmuModel::checkpoint`]) and leads to StepFailed; an `Error`
+    /// leads to the Error state.
     pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
         let f = "fmi2DoStep";
         if !(h.is_finite() && h > 0.0) {
@@ -332,7 +333,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         let c = &mut self.core;
-        let before = c.model.clone();
+        let before = c.model.checkpoint();
         let result = c.model.do_step(t, h, &c.values, &self.logger);
         match result {
             StepResult::Ok | StepResult::Warning(_) => {
@@ -346,7 +347,7 @@ impl<M: FmuModel> Instance<M> {
                 fmi2OK
             }
             StepResult::Discard(msg) => {
-                c.model = before;
+                c.model.restore(before);
                 c.state = State::StepFailed;
                 self.logger.status(
                     fmi2Discard,

@@ -126,6 +126,19 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Advances the model from `t` to `t + h` with the inputs in `values`.
     fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult;
+
+    /// What [`Self::restore`] needs to undo a step ending in [`StepResult::Discard`]: taken
+    /// before every `fmi2DoStep`, so it should be the part of the model a step changes, not
+    /// the fixed data (a clone of the whole model is always correct, but a model with large
+    /// fixed data pays for it on every step).
+    type Checkpoint: Send;
+
+    /// The checkpoint of the model as it is now (before a step).
+    fn checkpoint(&self) -> Self::Checkpoint;
+
+    /// Puts the model back to `checkpoint` after a discarded step: afterwards it must behave
+    /// exactly as before the step (the next step, `fmi2GetFMUstate`, outputs).
+    fn restore(&mut self, checkpoint: Self::Checkpoint);
 }
 
 #[cfg(test)]

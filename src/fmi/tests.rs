@@ -119,6 +119,14 @@ impl<const V: u8> FmuModel for Probe<V> {
             _ => StepResult::Ok,
         }
     }
+
+    type Checkpoint = Self;
+    fn checkpoint(&self) -> Self {
+        self.clone()
+    }
+    fn restore(&mut self, checkpoint: Self) {
+        *self = checkpoint;
+    }
 }
 
 type P0 = Probe<0>;

@@ -590,6 +590,16 @@ are the control for the inputs set at that point (direct feedthrough: set the in
         }
         StepResult::Ok
     }
+
+    /// Nothing to keep: the step above never discards (it commits its sample and returns Ok, or
+    /// Error before changing anything but `pending`), so [`FmuModel::restore`] is never called
+    /// for the controller. A discarding path added to `do_step` must checkpoint the autopilot
+    /// state, `last_sample`, the warning counters and `pending` here.
+    type Checkpoint = ();
+
+    fn checkpoint(&self) {}
+
+    fn restore(&mut self, (): ()) {}
 }
 
 #[cfg(test)]

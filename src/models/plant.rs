@@ -449,6 +449,22 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
         }
         StepResult::Ok
     }
+
+    /// A step changes the simulation's state and the cycle count only; the configuration,
+    /// the strip theory and the polar are fixed after initialization.
+    type Checkpoint = (Option<FlightState>, u64);
+
+    fn checkpoint(&self) -> Self::Checkpoint {
+        (self.sim.as_ref().map(|s| s.state().clone()), self.cycles)
+    }
+
+    fn restore(&mut self, (state, cycles): Self::Checkpoint) {
+        if let (Some(sim), Some(state)) = (self.sim.as_mut(), state) {
+            sim.set_state(state)
+                .expect("the checkpoint is a state of this simulation");
+        }
+        self.cycles = cycles;
+    }
 }
 
 #[cfg(test)]

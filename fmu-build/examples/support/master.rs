@@ -41,6 +41,8 @@ pub fn fmu_dir() -> PathBuf {
 pub struct Fmu {
     pub import: Fmi2Import,
     vrs: HashMap<String, u32>,
+    /// Names of the Integer and Enumeration variables (set as integers).
+    integers: std::collections::HashSet<String>,
     starts: HashMap<String, f64>,
     /// Names of the Real outputs, in model-description order.
     pub real_outputs: Vec<String>,
@@ -60,10 +62,17 @@ impl Fmu {
             .map_err(|e| format!("importing {}: {e:?}", path.display()))?;
         let md = import.model_description();
         let mut vrs = HashMap::new();
+        let mut integers = std::collections::HashSet::new();
         let mut starts = HashMap::new();
         let mut real_outputs = Vec::new();
         for v in &md.model_variables.variables {
             vrs.insert(v.name.clone(), v.value_reference);
+            if matches!(
+                v.elem,
+                ScalarVariableElement::Integer(_) | ScalarVariableElement::Enumeration
+            ) {
+                integers.insert(v.name.clone());
+            }
             if let ScalarVariableElement::Real(r) = &v.elem {
                 if let Some(s) = r.start {
                     starts.insert(v.name.clone(), s);
@@ -76,6 +85,7 @@ impl Fmu {
         Ok(Fmu {
             import,
             vrs,
+            integers,
             starts,
             real_outputs,
         })
@@ -187,10 +197,18 @@ fn ok<T, E: std::fmt::Debug>(r: Result<T, E>, what: &str) -> Result<T, String> {
     r.map_err(|e| format!("{what}: {e:?}"))
 }
 
-/// Sets the Reals `params` (by name) on `inst`.
+/// Sets the parameters `params` (by name) on `inst`: Reals, or Integers and Enumerations
+/// (whose values must then be whole numbers).
 fn set_params(inst: &mut InstanceCS, fmu: &Fmu, params: &[(String, f64)]) -> Result<(), String> {
     for (name, value) in params {
-        ok(inst.set_real(&[fmu.vr(name)], &[*value]), name)?;
+        if fmu.integers.contains(name) {
+            if value.fract() != 0.0 {
+                return Err(format!("{name} is an Integer, not {value}"));
+            }
+            ok(inst.set_integer(&[fmu.vr(name)], &[*value as i32]), name)?;
+        } else {
+            ok(inst.set_real(&[fmu.vr(name)], &[*value]), name)?;
+        }
     }
     Ok(())
 }
@@ -336,11 +354,17 @@ pub fn fly(
     Ok(Trajectory { columns, rows })
 }
 
-/// Runs the plant alone for `t_end` at step `h` with its start inputs (the benchmark's
-/// baseline).
-pub fn plant_alone(plant: &Fmu, t_end: f64, h: f64) -> Result<(), String> {
+/// Runs the plant alone for `t_end` at step `h` with its start inputs and the parameters
+/// `params` (the benchmark's baseline).
+pub fn plant_alone(
+    plant: &Fmu,
+    params: &[(String, f64)],
+    t_end: f64,
+    h: f64,
+) -> Result<(), String> {
     let mut p = ok(plant.import.instantiate_cs("plant", false, true), "plant")?;
     ok(p.setup_experiment(None, 0.0, Some(t_end)), "setup")?;
+    set_params(&mut p, plant, params)?;
     ok(p.enter_initialization_mode(), "init")?;
     ok(p.exit_initialization_mode(), "exit init")?;
     let y_vrs = plant.vrs(&MEASURED);
