@@ -376,8 +376,6 @@ struct Evaluation {
     pub acceleration: [f64; 6],
     /// Actuator power against the wings' inertia and weight (W).
     pub inertial_power: f64,
-    /// Instantaneous system CG from O, body axes (m) (zero when held).
-    pub cg: Vector3<f64>,
 }
 
 /// The last right-hand side evaluated at the start of an internal step, for the outputs or for
@@ -405,7 +403,12 @@ impl EvaluationCache {
             && self.scalars == *scalars
             && self.flags == flags
             && self.lag.len() == lag.len()
-            && self.lag.iter().zip(lag).all(|(a, b)| *a == b.to_bits())
+            // No early exit: a hit compares everything anyway, and this vectorizes.
+            && self
+                .lag
+                .iter()
+                .zip(lag)
+                .fold(true, |same, (a, b)| same & (*a == b.to_bits()))
     }
 
     fn store(&mut self, scalars: [u64; 17], flags: (bool, u64), lag: &[f64], e: &Evaluation) {
@@ -988,6 +991,8 @@ impl FlightSim {
     ) -> Evaluation {
         let p = &self.config.vehicle;
         let kin: WingKinematics<f64> = p.kinematics(controls[0]);
+        // Once for the strip theory and the mass model.
+        let poses = kin.poses(t);
         let motion = motion_of(body);
         let n = self.theory.n_states();
         let mut dlag = vec![0.0; n];
@@ -1006,7 +1011,9 @@ impl FlightSim {
                 (ps.loads.total(), None)
             }
             None if held => (
-                sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag)),
+                sum(self
+                    .theory
+                    .evaluate_at(&kin, &poses, &motion, lag, &mut dlag)),
                 None,
             ),
             None if self.unit_acceleration_added_mass => {
@@ -1019,7 +1026,7 @@ impl FlightSim {
             None => {
                 let (l, a) = self
                     .theory
-                    .evaluate_with_added_mass(t, &kin, &motion, lag, &mut dlag);
+                    .evaluate_with_added_mass_at(&kin, &poses, &motion, lag, &mut dlag);
                 (sum(l), Some(a))
             }
         };
@@ -1032,7 +1039,6 @@ impl FlightSim {
                 airframe,
                 acceleration: [0.0; 6],
                 inertial_power: 0.0,
-                cg: Vector3::zeros(),
             };
         }
         let (added, dpower, wings0) = match (panel, strip_added) {
@@ -1040,7 +1046,6 @@ impl FlightSim {
             (None, None) => unreachable!("the strip theory always gives its added mass"),
             (Some(ps), _) => self.panel_loads(t, &kin, &motion, ps, wings_held),
         };
-        let poses = kin.poses(t);
         let parts = p.mass_model().parts(&poses);
         let q = body.quaternion();
         let (v, w) = (body.velocity(), body.rates());
@@ -1069,7 +1074,6 @@ impl FlightSim {
             airframe,
             acceleration: [v_dot.x, v_dot.y, v_dot.z, w_dot.x, w_dot.y, w_dot.z],
             inertial_power,
-            cg: SystemMass::of(&parts).cg,
         }
     }
 
@@ -1147,13 +1151,17 @@ impl FlightSim {
         let mut power = 0.0;
         for _ in 0..n {
             let s = &sim.state;
-            let e = sim.evaluate(sim.time(), &s.body, &s.lag, controls, false);
+            let t = sim.time();
+            let e = sim.evaluate(t, &s.body, &s.lag, controls, false);
+            // Instantaneous system CG from O, body axes (m).
+            let v = &sim.config.vehicle;
+            let cg = SystemMass::of(&v.mass_model().parts(&kin.poses(t))).cg;
             for (a, b) in acc.iter_mut().zip(e.acceleration) {
                 *a += b;
             }
             let total = Wrench::from(&e.wings) + e.airframe;
             force += total.force;
-            moment += total.moment - e.cg.cross(&total.force);
+            moment += total.moment - cg.cross(&total.force);
             power += e.wings.power + e.inertial_power;
             sim.grid_step(sim.h0);
         }

@@ -391,6 +391,7 @@ impl SectionModel {
 
     /// Viscous section constants at Reynolds number `re`, linear in Re between the tabulated
     /// ones and clamped to the nearest outside the table.
+    #[inline]
     pub fn at(&self, re: f64) -> SectionConstants {
         match &self.kind {
             SectionKind::FlatPlate => SectionConstants {

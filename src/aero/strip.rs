@@ -256,8 +256,8 @@ impl StripTheory {
         let mut x = vec![0.0; self.n_states()];
         let mut d = vec![0.0; self.n_states()];
         self.visit(
-            t,
             kin,
+            &kin.poses(t),
             body,
             &BodyAcceleration::default(),
             &x.clone(),
@@ -283,7 +283,30 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> [Loads; 2] {
-        self.evaluate_accelerating(t, kin, body, &BodyAcceleration::default(), states, dstates)
+        self.evaluate_at(kin, &kin.poses(t), body, states, dstates)
+    }
+
+    /// [`Self::evaluate`] with the wings' poses at time t already computed (`kin.poses(t)`).
+    pub fn evaluate_at(
+        &self,
+        kin: &WingKinematics<f64>,
+        poses: &[WingPose<f64>; 2],
+        body: &BodyMotion,
+        states: &[f64],
+        dstates: &mut [f64],
+    ) -> [Loads; 2] {
+        let acc = BodyAcceleration::default();
+        self.visit(
+            kin,
+            poses,
+            body,
+            &acc,
+            states,
+            dstates,
+            None,
+            true,
+            |_, _| {},
+        )
     }
 
     /// As [`Self::evaluate`], with the body's accelerations in the apparent-mass term.
@@ -296,7 +319,17 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> [Loads; 2] {
-        self.visit(t, kin, body, acc, states, dstates, None, true, |_, _| {})
+        self.visit(
+            kin,
+            &kin.poses(t),
+            body,
+            acc,
+            states,
+            dstates,
+            None,
+            true,
+            |_, _| {},
+        )
     }
 
     /// As [`Self::evaluate`] (loads at zero body acceleration), and in the same pass over the
@@ -318,14 +351,28 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> ([Loads; 2], AddedMass) {
+        self.evaluate_with_added_mass_at(kin, &kin.poses(t), body, states, dstates)
+    }
+
+    /// [`Self::evaluate_with_added_mass`] with the wings' poses at time t already computed
+    /// (`kin.poses(t)`; the flight dynamics needs them too, and their sines and cosines are a
+    /// noticeable part of an evaluation).
+    pub fn evaluate_with_added_mass_at(
+        &self,
+        kin: &WingKinematics<f64>,
+        poses: &[WingPose<f64>; 2],
+        body: &BodyMotion,
+        states: &[f64],
+        dstates: &mut [f64],
+    ) -> ([Loads; 2], AddedMass) {
         let mut added = AddedMass {
             matrix: Matrix6::zeros(),
             power: Vector6::zeros(),
         };
         let acc = BodyAcceleration::default();
         let loads = self.visit(
-            t,
             kin,
+            poses,
             body,
             &acc,
             states,
@@ -378,8 +425,8 @@ impl StripTheory {
     #[allow(clippy::too_many_arguments)]
     fn visit(
         &self,
-        t: f64,
         kin: &WingKinematics<f64>,
+        poses: &[WingPose<f64>; 2],
         body: &BodyMotion,
         acc: &BodyAcceleration,
         states: &[f64],
@@ -390,7 +437,6 @@ impl StripTheory {
     ) -> [Loads; 2] {
         assert_eq!(states.len(), self.n_states(), "state vector length");
         assert_eq!(dstates.len(), self.n_states(), "state derivative length");
-        let poses = kin.poses(t);
         let nl = self.lag.n;
         let mut out = [Loads::default(); 2];
         let c = kin.chord;
@@ -526,7 +572,8 @@ impl StripTheory {
     }
 
     /// Section forces of one strip per unit span, the lag input y = α¾ − α_L0 and the
-    /// reduced-time rate 2U/c.
+    /// reduced-time rate 2U/c. Inlined into the strip loop (the plant's innermost loop).
+    #[inline(always)]
     fn section(&self, f: &SectionFlow, c: f64, x: &[f64]) -> (StripForce, f64, f64) {
         let p = &self.params;
         let rho = p.density;
@@ -819,7 +866,17 @@ mod tests {
                 matrix: Matrix6::zeros(),
                 power: Vector6::zeros(),
             };
-            let l = theory.visit(t, &kin, body, &zero, x, d, Some(&mut a), false, |_, _| {});
+            let l = theory.visit(
+                &kin,
+                &kin.poses(t),
+                body,
+                &zero,
+                x,
+                d,
+                Some(&mut a),
+                false,
+                |_, _| {},
+            );
             (l, a)
         };
         let (mut d, mut d_full) = (vec![0.0; n], vec![0.0; n]);
