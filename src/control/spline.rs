@@ -86,7 +86,7 @@ impl Spline {
     /// Inlined: the controller's model evaluates its twelve splines in every right-hand side
     /// (forty per sample with the delay prediction), so the call and the search are much of
     /// the controller's cost.
-    #[inline]
+    #[inline(always)]
     pub fn eval<T: AdScalar>(&self, v: T) -> T {
         let n = self.knots.len();
         if n == 1 {
