@@ -64,7 +64,7 @@ use crate::dynamics::eom::{
     accelerations_with_added_mass, gravity_body, wing_inertial_power, Wrench,
 };
 use crate::dynamics::state::{dcm, quaternion_rate};
-use crate::dynamics::{RigidBodyState, SystemMass, VehicleParams};
+use crate::dynamics::{RigidBodyState, StateVector, SystemMass, VehicleParams};
 use crate::kinematics::WingKinematics;
 use nalgebra::{Matrix6, Vector3};
 use serde::{Deserialize, Serialize};
@@ -414,6 +414,7 @@ impl Outputs {
 }
 
 /// One evaluation of the right-hand side and what the outputs need from it.
+#[derive(Clone, Debug)]
 struct Evaluation {
     /// Body-state derivative (zero in the wind tunnel).
     pub body: RigidBodyState<f64>,
@@ -427,8 +428,52 @@ struct Evaluation {
     pub acceleration: [f64; 6],
     /// Actuator power against the wings' inertia and weight (W).
     pub inertial_power: f64,
-    /// Instantaneous system CG from O, body axes (m) (zero when held).
-    pub cg: Vector3<f64>,
+}
+
+/// The last right-hand side evaluated at the start of an internal step, for the outputs or for
+/// the cycle means, with everything it was computed from (time, body, lag states, controls,
+/// wind tunnel or free, the tail's downwash mean, the panel step count; the configuration is
+/// fixed). At a grid point the same evaluation is wanted up to three times — the cycle-mean
+/// sample closing a grid step, the outputs a master reads, the first RK4 stage of the next
+/// step — and a hit returns the identical computation's result: arguments are compared by
+/// their bit patterns (so 0.0 and −0.0 differ, and NaN never hits), results stay
+/// bit-identical.
+#[derive(Clone, Debug, Default)]
+struct EvaluationCache {
+    /// t, the downwash mean CL, the two controls, then the body state vector.
+    scalars: [u64; 17],
+    /// Wind tunnel; panel step count (u64::MAX with the strip theory).
+    flags: (bool, u64),
+    lag: Vec<u64>,
+    evaluation: Option<Evaluation>,
+}
+
+impl EvaluationCache {
+    /// Whether the stored evaluation was computed from these arguments, by bit patterns.
+    fn holds(&self, scalars: &[u64; 17], flags: (bool, u64), lag: &[f64]) -> bool {
+        self.evaluation.is_some()
+            && self.scalars == *scalars
+            && self.flags == flags
+            && self.lag.len() == lag.len()
+            // No early exit: a hit compares everything anyway, and this vectorizes.
+            && self
+                .lag
+                .iter()
+                .zip(lag)
+                .fold(true, |same, (a, b)| same & (*a == b.to_bits()))
+    }
+
+    fn store(&mut self, scalars: [u64; 17], flags: (bool, u64), lag: &[f64], e: &Evaluation) {
+        self.scalars = scalars;
+        self.flags = flags;
+        self.lag.clear();
+        self.lag.extend(lag.iter().map(|x| x.to_bits()));
+        match &mut self.evaluation {
+            // Reuse the buffers.
+            Some(old) => old.clone_from(e),
+            None => self.evaluation = Some(e.clone()),
+        }
+    }
 }
 
 /// Cycle averages of the released vehicle's derivative with the body held at one state, over
@@ -466,6 +511,9 @@ pub struct FlightSim {
     /// computes them to check them, `outputs` then returns them (cleared by every change of
     /// the state).
     outputs: Option<([f64; 2], Outputs)>,
+    /// The last evaluation at a step start ([`EvaluationCache`]); interior mutability because
+    /// [`Self::outputs`] takes `&self`.
+    cache: std::cell::RefCell<EvaluationCache>,
 }
 
 impl FlightSim {
@@ -550,6 +598,7 @@ impl FlightSim {
             h0,
             unit_acceleration_added_mass: false,
             outputs: None,
+            cache: Default::default(),
         };
         if panel {
             sim.panel_warm_up();
@@ -732,6 +781,8 @@ impl FlightSim {
         }
         self.state = s;
         self.outputs = None;
+        // The panel state is keyed by its step count only: a foreign state may share it.
+        self.cache = Default::default();
         Ok(())
     }
     /// Sets the controls γ0 (featherAmplitude) and δ_H (tailDeflection) (rad), held until the
@@ -747,6 +798,7 @@ impl FlightSim {
     pub fn set_unit_acceleration_added_mass(&mut self, on: bool) {
         self.unit_acceleration_added_mass = on;
         self.outputs = None;
+        self.cache = Default::default();
         self.theory.set_mirror(!on);
     }
     /// The strip theory.
@@ -854,35 +906,34 @@ impl FlightSim {
     fn grid_step(&mut self, dt: f64) {
         self.outputs = None;
         let t = self.time();
-        let n = self.state.lag.len();
-        let pack = |b: &RigidBodyState<f64>, l: &[f64]| {
-            let mut y = b.to_vector().as_slice().to_vec();
-            y.extend_from_slice(l);
-            y
-        };
-        let y0 = pack(&self.state.body, &self.state.lag);
         let held = self.config.wind_tunnel;
-        let rhs = |tt: f64, y: &[f64]| -> Vec<f64> {
-            let body = RigidBodyState::from_vector(
-                &crate::dynamics::StateVector::from_column_slice(&y[..13]),
-            );
-            let e = self.evaluate(tt, &body, &y[13..], self.state.controls, held);
-            pack(&e.body, &e.lag)
+        let controls = self.state.controls;
+        // Body and lag parts of the RK4 stages kept apart: the body on the stack, the lag
+        // states in two reused buffers (no allocation per stage beyond the evaluation's own).
+        let (b0, lag0) = (self.state.body.to_vector(), &self.state.lag);
+        let e1 = self.evaluate_cached(t, &self.state.body, lag0, controls, held);
+        let (kb1, kl1) = (e1.body.to_vector(), e1.lag);
+        let mut lag = vec![0.0; lag0.len()];
+        let mut stage = |tt: f64, kb: &StateVector<f64>, kl: &[f64], f: f64| {
+            for ((y, a), k) in lag.iter_mut().zip(lag0).zip(kl) {
+                *y = a + f * k;
+            }
+            let body = RigidBodyState::from_vector(&(b0 + kb * f));
+            let e = self.evaluate(tt, &body, &lag, controls, held);
+            (e.body.to_vector(), e.lag)
         };
-        let axpy = |a: &[f64], k: &[f64], f: f64| -> Vec<f64> {
-            a.iter().zip(k).map(|(a, k)| a + f * k).collect()
+        let (kb2, kl2) = stage(t + 0.5 * dt, &kb1, &kl1, 0.5 * dt);
+        let (kb3, kl3) = stage(t + 0.5 * dt, &kb2, &kl2, 0.5 * dt);
+        let (kb4, kl4) = stage(t + dt, &kb3, &kl3, dt);
+        let rk4 = |y0: f64, k1: f64, k2: f64, k3: f64, k4: f64| {
+            y0 + dt / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
         };
-        let k1 = rhs(t, &y0);
-        let k2 = rhs(t + 0.5 * dt, &axpy(&y0, &k1, 0.5 * dt));
-        let k3 = rhs(t + 0.5 * dt, &axpy(&y0, &k2, 0.5 * dt));
-        let k4 = rhs(t + dt, &axpy(&y0, &k3, dt));
-        let y1: Vec<f64> = (0..13 + n)
-            .map(|i| y0[i] + dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
-            .collect();
-        self.state.body = RigidBodyState::from_vector(
-            &crate::dynamics::StateVector::from_column_slice(&y1[..13]),
-        );
-        self.state.lag = y1[13..].to_vec();
+        let b1 = StateVector::from_fn(|i, _| rk4(b0[i], kb1[i], kb2[i], kb3[i], kb4[i]));
+        for (i, y) in lag.iter_mut().enumerate() {
+            *y = rk4(lag0[i], kl1[i], kl2[i], kl3[i], kl4[i]);
+        }
+        self.state.body = RigidBodyState::from_vector(&b1);
+        self.state.lag = lag;
         // Advance the clock: a step ends on the next grid point or short of it.
         let end = self.state.offset + dt;
         if self.h0 - end <= 1e-9 * self.h0 {
@@ -912,7 +963,7 @@ impl FlightSim {
 
     /// Recomputes the wing coefficients at the current state (a grid point).
     fn refresh_grid_value(&mut self) {
-        let e = self.evaluate(
+        let e = self.evaluate_cached(
             self.time(),
             &self.state.body,
             &self.state.lag,
@@ -993,6 +1044,35 @@ impl FlightSim {
         (added, dpower, loads)
     }
 
+    /// [`Self::evaluate`] through the [`EvaluationCache`]: the stored result if it was computed
+    /// from bit-identical arguments and state, else a fresh one, stored.
+    fn evaluate_cached(
+        &self,
+        t: f64,
+        body: &RigidBodyState<f64>,
+        lag: &[f64],
+        controls: [f64; 2],
+        held: bool,
+    ) -> Evaluation {
+        let b = body.to_vector();
+        let mut scalars = [0u64; 17];
+        let head = [t, self.state.means.last[0], controls[0], controls[1]];
+        for (k, x) in scalars.iter_mut().zip(head.iter().chain(b.iter())) {
+            *k = x.to_bits();
+        }
+        let flags = (
+            held,
+            self.state.panel.as_ref().map_or(u64::MAX, |p| p.steps),
+        );
+        let mut cache = self.cache.borrow_mut();
+        if cache.holds(&scalars, flags, lag) {
+            return cache.evaluation.clone().expect("held");
+        }
+        let e = self.evaluate(t, body, lag, controls, held);
+        cache.store(scalars, flags, lag, &e);
+        e
+    }
+
     /// Right-hand side at time `t` for the body state `body`, lag states `lag`, controls; in
     /// the wind tunnel the body derivative is zero and the accelerations too.
     fn evaluate(
@@ -1005,6 +1085,8 @@ impl FlightSim {
     ) -> Evaluation {
         let p = &self.config.vehicle;
         let kin: WingKinematics<f64> = p.kinematics(controls[0]);
+        // Once for the strip theory and the mass model.
+        let poses = kin.poses(t);
         let motion = motion_of(body);
         let n = self.theory.n_states();
         let mut dlag = vec![0.0; n];
@@ -1023,7 +1105,9 @@ impl FlightSim {
                 (ps.loads.total(), None)
             }
             None if held => (
-                sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag)),
+                sum(self
+                    .theory
+                    .evaluate_at(&kin, &poses, &motion, lag, &mut dlag)),
                 None,
             ),
             None if self.unit_acceleration_added_mass => {
@@ -1036,7 +1120,7 @@ impl FlightSim {
             None => {
                 let (l, a) = self
                     .theory
-                    .evaluate_with_added_mass(t, &kin, &motion, lag, &mut dlag);
+                    .evaluate_with_added_mass_at(&kin, &poses, &motion, lag, &mut dlag);
                 (sum(l), Some(a))
             }
         };
@@ -1049,7 +1133,6 @@ impl FlightSim {
                 airframe,
                 acceleration: [0.0; 6],
                 inertial_power: 0.0,
-                cg: Vector3::zeros(),
             };
         }
         let (added, dpower, wings0) = match (panel, strip_added) {
@@ -1057,7 +1140,6 @@ impl FlightSim {
             (None, None) => unreachable!("the strip theory always gives its added mass"),
             (Some(ps), _) => self.panel_loads(t, &kin, &motion, ps, wings_held),
         };
-        let poses = kin.poses(t);
         let parts = p.mass_model().parts(&poses);
         let q = body.quaternion();
         let (v, w) = (body.velocity(), body.rates());
@@ -1086,7 +1168,6 @@ impl FlightSim {
             airframe,
             acceleration: [v_dot.x, v_dot.y, v_dot.z, w_dot.x, w_dot.y, w_dot.z],
             inertial_power,
-            cg: SystemMass::of(&parts).cg,
         }
     }
 
@@ -1101,7 +1182,7 @@ impl FlightSim {
     fn compute_outputs(&self) -> Outputs {
         let s = &self.state;
         let t = self.time();
-        let e = self.evaluate(t, &s.body, &s.lag, s.controls, self.config.wind_tunnel);
+        let e = self.evaluate_cached(t, &s.body, &s.lag, s.controls, self.config.wind_tunnel);
         let c = self.coefficients(&e.wings);
         let (speed, alpha, beta) = s.body.air_data();
         let eu = s.body.euler();
@@ -1153,6 +1234,7 @@ impl FlightSim {
         sim.config.wind_tunnel = true;
         // The cycle-averaged model is the strip theory's (the trim's), whatever drives the plant.
         sim.config.aero_model = AeroModel::Strip;
+        sim.cache = Default::default();
         let kin = sim.config.vehicle.kinematics(controls[0]);
         sim.state = FlightState {
             panel: None,
@@ -1170,13 +1252,17 @@ impl FlightSim {
         let mut power = 0.0;
         for _ in 0..n {
             let s = &sim.state;
-            let e = sim.evaluate(sim.time(), &s.body, &s.lag, controls, false);
+            let t = sim.time();
+            let e = sim.evaluate(t, &s.body, &s.lag, controls, false);
+            // Instantaneous system CG from O, body axes (m).
+            let v = &sim.config.vehicle;
+            let cg = SystemMass::of(&v.mass_model().parts(&kin.poses(t))).cg;
             for (a, b) in acc.iter_mut().zip(e.acceleration) {
                 *a += b;
             }
             let total = Wrench::from(&e.wings) + e.airframe;
             force += total.force;
-            moment += total.moment - e.cg.cross(&total.force);
+            moment += total.moment - cg.cross(&total.force);
             power += e.wings.power + e.inertial_power;
             sim.grid_step(sim.h0);
         }
