@@ -6,6 +6,10 @@
 //!        [--bound-core m] [--net-edges] [--csv out.csv]; GAP=<m> sets the root gap (default 1 mm).
 //!        `--convergence` prints the lattice × time-step convergence table of the
 //!        prescribed-wake case at V (4×12, 6×16, 8×24 panels; 40, 80, 160 steps per cycle).
+//!        `--ensemble M` runs M copies of the case with the free stream changed by k·10⁻¹²
+//!        relative (k = 0 … M − 1) and prints each one's last-cycle statistics and their
+//!        mean and spread (the free wake is chaotic: docs/panel-method.md); `--lattice CxS`
+//!        sets the panels per wing.
 //!
 //! PteraSoftware 5.1.0 takes 120 s for this case (4 × 12, 80 steps/cycle, 3 cycles, free
 //! wake, 8 m/s) on a quiet machine of this class (`shared/reference/README.md`).
@@ -25,6 +29,7 @@ fn main() {
     let mut csv = None;
     let mut flap = 20f64.to_radians();
     let mut convergence = false;
+    let mut ensemble = 0;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -60,6 +65,16 @@ fn main() {
                 i += 1;
                 cfg.bound_core = args[i].parse().unwrap();
             }
+            "--ensemble" => {
+                i += 1;
+                ensemble = args[i].parse().unwrap();
+            }
+            "--lattice" => {
+                i += 1;
+                let (c, s) = args[i].split_once('x').expect("CxS");
+                cfg.chordwise = c.parse().unwrap();
+                cfg.spanwise = s.parse().unwrap();
+            }
             "--csv" => {
                 i += 1;
                 csv = Some(args[i].clone());
@@ -81,6 +96,9 @@ fn main() {
     }
     // Ptera's default step: a wake row as long as a chordwise panel.
     cfg.steps_per_cycle = (kin.period() * v / (kin.chord / cfg.chordwise as f64)).round() as usize;
+    if ensemble > 0 {
+        return ensemble_table(cfg, kin, v, cycles, ensemble);
+    }
     let body = BodyMotion::wind_tunnel(v, 0.0);
     let mut s = PanelSolver::new(cfg, kin, 0.0);
     let n = cycles * cfg.steps_per_cycle + 1;
@@ -132,20 +150,32 @@ fn main() {
     }
 }
 
-/// Last-cycle statistics of a run of `cycles` cycles: mean CL (trapezoid, both end points),
-/// first-harmonic amplitude of CL, mean of the 5-point median-filtered CD (as
-/// `shared/reference/ptera/analyze_ptera.py`).
-fn run_stats(cfg: PanelConfig, kin: WingKinematics<f64>, v: f64, cycles: usize) -> [f64; 3] {
-    let body = BodyMotion::wind_tunnel(v, 0.0);
+/// Last-cycle statistics of a run of `cycles` cycles with the free stream `v (1 + eps)`:
+/// mean CL (trapezoid, both end points), first-harmonic amplitude of CL, mean of the 5-point
+/// median-filtered CD (as `shared/reference/ptera/analyze_ptera.py`), and the largest side
+/// force coefficient |CY| (coefficients with the dynamic pressure of `v`).
+fn run_stats(
+    cfg: PanelConfig,
+    kin: WingKinematics<f64>,
+    v: f64,
+    cycles: usize,
+    eps: f64,
+) -> [f64; 4] {
+    let body = BodyMotion::wind_tunnel(v * (1.0 + eps), 0.0);
+    let nominal = BodyMotion::wind_tunnel(v, 0.0);
     let mut s = PanelSolver::new(cfg, kin, 0.0);
     let n = cfg.steps_per_cycle;
-    let (mut t, mut cl, mut cd) = (vec![], vec![], vec![]);
-    for _ in 0..=cycles * n {
+    let qs = 0.5 * cfg.rho * v * v * s.s_ref();
+    let (mut t, mut cl, mut cd, mut cy) = (vec![], vec![], vec![], 0.0f64);
+    for k in 0..=cycles * n {
         let l = s.step(&body);
-        let c = s.coefficients(&l.total(), &body);
+        let c = s.coefficients(&l.total(), &nominal);
         t.push(l.time);
         cl.push(c.cl);
         cd.push(c.cd);
+        if k >= (cycles - 1) * n {
+            cy = cy.max((l.total().force.y / qs).abs());
+        }
     }
     let med: Vec<f64> = (0..cd.len())
         .map(|i| {
@@ -169,7 +199,55 @@ fn run_stats(cfg: PanelConfig, kin: WingKinematics<f64>, v: f64, cycles: usize) 
             / n as f64
     };
     let (_, (re, im)) = first_harmonic(&t[last..last + n], &cl[last..last + n], kin.omega());
-    [trap(&cl), re.hypot(im), trap(&med)]
+    [trap(&cl), re.hypot(im), trap(&med), cy]
+}
+
+/// Last-cycle statistics of `members` runs perturbed at round-off level, with their spread.
+fn ensemble_table(
+    cfg: PanelConfig,
+    kin: WingKinematics<f64>,
+    v: f64,
+    cycles: usize,
+    members: usize,
+) {
+    println!(
+        "V = {v} m/s, {}x{} panels, {} steps/cycle, {} wake ({} cycles kept), {}: free stream × (1 + k·1e-12)",
+        cfg.chordwise,
+        cfg.spanwise,
+        cfg.steps_per_cycle,
+        if cfg.free_wake { "free" } else { "prescribed" },
+        cfg.wake_cycles,
+        if cfg.mirror { "mirrored half" } else { "both wings" }
+    );
+    println!("   k  CL mean  CL h1   CD mean  |CY| max (last cycle)  wall (s)");
+    let mut all = vec![];
+    for k in 0..members {
+        let t0 = Instant::now();
+        let st = run_stats(cfg, kin, v, cycles, k as f64 * 1e-12);
+        println!(
+            "{k:4}  {:.4}   {:.4}  {:.4}   {:.3}                 {:.1}",
+            st[0],
+            st[1],
+            st[2],
+            st[3],
+            t0.elapsed().as_secs_f64()
+        );
+        all.push(st);
+    }
+    let m = members as f64;
+    for (q, name) in ["CL mean", "CL h1", "CD mean", "|CY| max"]
+        .iter()
+        .enumerate()
+    {
+        let mean = all.iter().map(|s| s[q]).sum::<f64>() / m;
+        let var = all.iter().map(|s| (s[q] - mean).powi(2)).sum::<f64>() / (m - 1.0).max(1.0);
+        let lo = all.iter().map(|s| s[q]).fold(f64::INFINITY, f64::min);
+        let hi = all.iter().map(|s| s[q]).fold(f64::NEG_INFINITY, f64::max);
+        println!(
+            "{name}: mean {mean:.4}, sd {:.4}, range {lo:.4} … {hi:.4}",
+            var.sqrt()
+        );
+    }
 }
 
 /// Convergence of the prescribed-wake case in lattice and time step.
@@ -192,7 +270,7 @@ fn convergence_table(base: PanelConfig, kin: WingKinematics<f64>, v: f64, cycles
                 ..base
             };
             let t0 = Instant::now();
-            let [m, a, d] = run_stats(cfg, kin, v, cycles);
+            let [m, a, d, _] = run_stats(cfg, kin, v, cycles, 0.0);
             println!(
                 "| {nc}×{ns} | {steps} | {m:.4} | {a:.4} | {d:.4} | {:.1} |",
                 t0.elapsed().as_secs_f64()

@@ -245,52 +245,182 @@ fn flapping_16ms_prescribed_wake_matches_ptera_1mm_root_gap() {
     );
 }
 
-// Free wake, 1 mm root gap. With the same model (the prescribed-wake histories agree to
-// four digits) the free wake follows PteraSoftware's to four digits up to step 46 of the
-// first cycle; from step 47, as the root wake vertices of the wing and of its mirror image
-// cross the plane of symmetry and pass within a core radius of the other wing's root
-// filaments, the two diverge — round-off amplified by a near-singular encounter, in
-// PteraSoftware's histories as spikes and here as larger excursions of the root rings'
-// circulation. The last-cycle statistics then depend on round-off: summing each wake
-// ring's four legs separately, 8 m/s with 2 cycles of wake passed (−0.1 %, +1.3 %, +0.0012)
-// and 16 m/s with 2 cycles passed; the same sum ordered by shared edges (the current
-// kernel) gives +2.5 %, −9.9 %, −0.0012 for 8 m/s with 2 cycles. 1 cycle: CD +0.0053;
-// whole wake: mean CL −7.7 %. An open discrepancy (ill-conditioned comparison), and minutes
-// to run: `--ignored`.
-#[test]
-#[ignore = "open discrepancy, minutes: free wake through the interpenetrating roots"]
-fn flapping_free_wake_2_cycles_matches_ptera_1mm_root_gap() {
-    let (cfg, kin) = flapping_case(8.0, 1e-3, true, 2);
-    compare_with_ptera(
-        "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc2.csv",
-        cfg,
-        kin,
-        8.0,
-    );
+/// Last-cycle statistics (as [`cycle_stats`]) of an ensemble of `members` runs whose free
+/// stream differs by k·10⁻¹² relative (k = 0 … members − 1), the members on up to two
+/// threads; returns each run's (mean CL, CL first harmonic, mean CD).
+fn ensemble(
+    cfg: PanelConfig,
+    kin: WingKinematics<f64>,
+    v: f64,
+    steps: usize,
+    members: usize,
+) -> Vec<(f64, f64, f64)> {
+    let member = |k: usize| {
+        let body = BodyMotion::wind_tunnel(v * (1.0 + k as f64 * 1e-12), 0.0);
+        let nominal = BodyMotion::wind_tunnel(v, 0.0);
+        let mut s = PanelSolver::new(cfg, kin, 0.0);
+        let (mut cl, mut cd) = (vec![], vec![]);
+        for _ in 0..steps {
+            let l = s.step(&body).total();
+            let c = s.coefficients(&l, &nominal);
+            cl.push(c.cl);
+            cd.push(c.cd);
+        }
+        cycle_stats(&cl, &cd, cfg.steps_per_cycle)
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(2));
+    std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let member = &member;
+                sc.spawn(move || {
+                    (t..members)
+                        .step_by(threads)
+                        .map(|k| (k, member(k)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        let mut all: Vec<_> = handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect();
+        all.sort_by_key(|(k, _)| *k);
+        all.into_iter().map(|(_, s)| s).collect()
+    })
 }
 
-#[test]
-#[ignore = "open discrepancy, minutes: free wake through the interpenetrating roots"]
-fn flapping_16ms_free_wake_matches_ptera_1mm_root_gap() {
-    let (cfg, kin) = flapping_case(16.0, 1e-3, true, 2);
-    compare_with_ptera(
-        "hist_V16_pitch0_inc10_clarky_free_c4s12_mwc2.csv",
-        cfg,
-        kin,
-        16.0,
-    );
+/// Mean and sample standard deviation.
+fn mean_sd(x: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+    let n = x.clone().count() as f64;
+    let m = x.clone().sum::<f64>() / n;
+    let v = x.map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (m, v.sqrt())
 }
 
-#[test]
-#[ignore = "open discrepancy: free wake through the interpenetrating roots (see comment)"]
-fn flapping_free_wake_1_cycle_and_whole_match_ptera_1mm_root_gap() {
-    for (wc, file) in [
-        (1, "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc1.csv"),
-        (0, "hist_V8_pitch0_inc10_clarky_free_c4s12.csv"),
-    ] {
-        let (cfg, kin) = flapping_case(8.0, 1e-3, true, wc);
-        compare_with_ptera(file, cfg, kin, 8.0);
+/// The free-wake comparison: the ensemble mean of `members` runs (see [`ensemble`])
+/// against PteraSoftware's history at the brief's tolerances, with the spread printed.
+fn compare_free_wake_with_ptera(
+    file: &str,
+    cfg: PanelConfig,
+    kin: WingKinematics<f64>,
+    v: f64,
+    members: usize,
+) {
+    let (head, rows) = read_csv(&format!("ptera/{file}"));
+    let (rcl, rcd) = (column(&head, &rows, "CL"), column(&head, &rows, "CD"));
+    let t = column(&head, &rows, "t_s");
+    let n = cfg.steps_per_cycle;
+    assert_eq!(n, (kin.period() / (t[1] - t[0])).round() as usize);
+    let (m0, a0, d0) = cycle_stats(&rcl, &rcd, n);
+    let runs = ensemble(cfg, kin, v, rcl.len(), members);
+    let (m1, sm) = mean_sd(runs.iter().map(|r| r.0));
+    let (a1, sa) = mean_sd(runs.iter().map(|r| r.1));
+    let (d1, sd) = mean_sd(runs.iter().map(|r| r.2));
+    for (k, r) in runs.iter().enumerate() {
+        println!(
+            "{file} member {k}: CL mean {:.4}, CL h1 {:.4}, CD {:.4}",
+            r.0, r.1, r.2
+        );
     }
+    println!(
+        "{file}: ensemble of {members}: CL mean {m1:.4} ± {sm:.4} (ref {m0:.4}), \
+         CL h1 {a1:.4} ± {sa:.4} (ref {a0:.4}), CD {d1:.4} ± {sd:.4} (ref {d0:.4})"
+    );
+    assert!((m1 / m0 - 1.0).abs() < 0.02, "mean CL {m1} vs {m0}");
+    assert!((a1 / a0 - 1.0).abs() < 0.03, "CL amplitude {a1} vs {a0}");
+    assert!((d1 - d0).abs() < 0.005, "mean CD {d1} vs {d0}");
+}
+
+// Free wake, 1 mm root gap: a chaotic flow, compared as one. The wing roots interpenetrate
+// at the bottom of the stroke (above) and the root wake vertices of the wing and of its
+// mirror image pass within a core radius of the other wing's root filaments; there any
+// difference at round-off level grows tenfold every two or three steps. PteraSoftware
+// itself, rerun with the free stream changed by 1e-12 relative (`run_ptera.py
+// 8.000000000008 --dt 0.0025 --max_wake_cycles 2`, 5 runs, docs/panel-method.md), departs
+// from its reference history by 1e-10 in CL at step 26, 1e-4 at step 47 and 1e-2 at step
+// 51, and its last-cycle mean CL moves by up to 1.6 %, its mean CD by 0.0027. A history,
+// or one run's last-cycle statistics, can agree with another implementation's only by
+// chance; what the model determines is their distribution over round-off, and the mean of
+// an ensemble of runs perturbed at round-off level estimates it.
+//
+// The flow also breaks the mirror symmetry: PteraSoftware's reference history (its wing and
+// "Reflected wing" are two wings solved together) has a side force |CY| up to 0.11 from
+// step 47 on (1e-15 with the prescribed wake). The mirrored half-solve
+// (`PanelConfig::mirror`) is confined to the symmetric flow, whose statistics differ (first
+// harmonic 0.427 ± 0.012 over 10 runs, against 0.449 ± 0.003 over PteraSoftware's 5), so
+// these comparisons solve both wings, as PteraSoftware does.
+//
+// Tolerances: the brief's, on the ensemble mean. The reference is a single draw with
+// PteraSoftware's own spread (standard deviation over its 5 runs: 0.7 % of mean CL, 0.7 %
+// of the first harmonic, 0.0011 in CD); our runs spread by 1.2 %, 1.6 % and 0.0021, which
+// six members bring to 0.5 %, 0.6 %, 0.0009 for the mean — the sum stays well inside
+// 2 %, 3 %, 0.005. The members are fixed (k = 0 … 5), so the test is deterministic; a
+// change anywhere in the sums reshuffles round-off and draws a new ensemble.
+//
+// Cost: the members with direct sums take 10–30 s each, so the tests use the Barnes–Hut far
+// wake (θ = 0.25: < 0.2 % on the loads, `barnes_hut_far_wake_changes_loads_by_less_than_0_2_percent`,
+// far below the spread over round-off; 4× faster); the direct-sum ensemble is the ignored
+// `..._direct_sums` test (it passes too, docs/panel-method.md).
+fn free_wake_case(v: f64, wake_cycles: usize, theta: f64) -> (PanelConfig, WingKinematics<f64>) {
+    let (mut cfg, kin) = flapping_case(v, 1e-3, true, wake_cycles);
+    cfg.mirror = false;
+    cfg.tree_theta = theta;
+    (cfg, kin)
+}
+
+const MWC2: &str = "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc2.csv";
+
+#[test]
+fn flapping_free_wake_2_cycles_matches_ptera_1mm_root_gap() {
+    let (cfg, kin) = free_wake_case(8.0, 2, 0.25);
+    compare_free_wake_with_ptera(MWC2, cfg, kin, 8.0, 8);
+}
+
+#[test]
+#[ignore = "minutes: the same ensemble with direct sums"]
+fn flapping_free_wake_2_cycles_matches_ptera_1mm_root_gap_direct_sums() {
+    let (cfg, kin) = free_wake_case(8.0, 2, 0.0);
+    compare_free_wake_with_ptera(MWC2, cfg, kin, 8.0, 6);
+}
+
+#[test]
+fn flapping_free_wake_1_cycle_matches_ptera_1mm_root_gap() {
+    let (cfg, kin) = free_wake_case(8.0, 1, 0.25);
+    let file = "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc1.csv";
+    compare_free_wake_with_ptera(file, cfg, kin, 8.0, 6);
+}
+
+#[test]
+fn flapping_free_wake_whole_matches_ptera_1mm_root_gap() {
+    let (cfg, kin) = free_wake_case(8.0, 0, 0.25);
+    let file = "hist_V8_pitch0_inc10_clarky_free_c4s12.csv";
+    compare_free_wake_with_ptera(file, cfg, kin, 8.0, 4);
+}
+
+#[test]
+#[ignore = "minutes: 16 m/s free wake (480 steps)"]
+fn flapping_16ms_free_wake_matches_ptera_1mm_root_gap() {
+    let (cfg, kin) = free_wake_case(16.0, 2, 0.25);
+    let file = "hist_V16_pitch0_inc10_clarky_free_c4s12_mwc2.csv";
+    compare_free_wake_with_ptera(file, cfg, kin, 16.0, 4);
+}
+
+#[test]
+#[ignore = "minutes: 6 x 16 lattice, free wake"]
+fn flapping_free_wake_6x16_matches_ptera_1mm_root_gap() {
+    let kin = ptera_wing(1e-3, 20.0, 10.0);
+    let mut cfg = PanelConfig {
+        chordwise: 6,
+        spanwise: 16,
+        wake_cycles: 2,
+        mirror: false,
+        tree_theta: 0.25,
+        ..PanelConfig::reference()
+    };
+    cfg.steps_per_cycle = steps_per_cycle(&kin, &cfg, 8.0);
+    let file = "hist_V8_pitch0_inc10_clarky_free_c6s16_mwc2.csv";
+    compare_free_wake_with_ptera(file, cfg, kin, 8.0, 4);
 }
 
 #[test]
