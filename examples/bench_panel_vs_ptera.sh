@@ -7,7 +7,8 @@
 #
 # Creates .venv-ptera (git-ignored) with `pip install pterasoftware==5.1.0` on first use,
 # times `python run_ptera.py V` (the whole process, and PteraSoftware's own solver time
-# from its summary), then times our `bench_panel` on the same case: Barnes-Hut tree
+# from its summary), then times our `bench_panel` on the same case: both wings solved
+# (as PteraSoftware), Barnes-Hut tree (theta = 0.25), 1 and 2 threads; mirrored: tree
 # (theta = 0.25) on 1 thread (ring-by-ring wake cores as PteraSoftware, and net edges), on
 # 2 threads, and direct sums on 1 thread (whose per-step cost against wake size it lists). Prints wall
 # times, the ratios, and the last-cycle statistics of both histories.
@@ -55,6 +56,10 @@ run_ours() { # label, args...
         "$label" "$w" "$(echo "$PT / $w" | bc -l)" "$(echo "$PS / $w" | bc -l)"
 }
 echo "== ours (bench_panel $V $PRESCRIBED), whole process"
+# Both wings solved (--full), as PteraSoftware: with the free wake the flow breaks the mirror
+# symmetry, and only this configuration has PteraSoftware's statistics (docs/panel-method.md).
+run_ours "both wings, tree 0.25, 1 thread" --full --threads 1 --theta 0.25
+run_ours "both wings, tree 0.25, 2 threads" --full --threads 2 --theta 0.25
 run_ours "tree 0.25, 1 thread" --threads 1 --theta 0.25
 run_ours "tree 0.25, net edges, 1 thread" --threads 1 --theta 0.25 --net-edges
 run_ours "tree 0.25, 2 threads" --threads 2 --theta 0.25

@@ -351,17 +351,22 @@ fn compare_free_wake_with_ptera(
 // harmonic 0.427 ± 0.012 over 10 runs, against 0.449 ± 0.003 over PteraSoftware's 5), so
 // these comparisons solve both wings, as PteraSoftware does.
 //
-// Tolerances: the brief's, on the ensemble mean. The reference is a single draw with
-// PteraSoftware's own spread (standard deviation over its 5 runs: 0.7 % of mean CL, 0.7 %
-// of the first harmonic, 0.0011 in CD); our runs spread by 1.2 %, 1.6 % and 0.0021, which
-// six members bring to 0.5 %, 0.6 %, 0.0009 for the mean — the sum stays well inside
-// 2 %, 3 %, 0.005. The members are fixed (k = 0 … 5), so the test is deterministic; a
-// change anywhere in the sums reshuffles round-off and draws a new ensemble.
+// Tolerances: the brief's, on the ensemble mean of M members against the reference, itself
+// a single draw. Its scatter (standard deviation over PteraSoftware's 5 runs: 0.7 % of mean
+// CL, 0.7 % of the first harmonic, 0.0011 in CD) and that of our mean (our runs' spread /
+// √M; 2-cycle case, 8 members: 1.8 %, 1.7 %, 0.0026 → 0.6 %, 0.6 %, 0.0009) add to about
+// 0.9 %, 0.9 %, 0.0014: the tolerances are 2.2, 3.3 and 3.5 of these standard deviations,
+// so a faithful model passes, and one off by a tolerance fails about every other time. The
+// members are fixed (k = 0 … M − 1), so the test is deterministic for a build; a change in
+// the order of any sum draws a new ensemble, which moves our mean by about σ/√M against
+// margins of 3σ or more from the present means (reference fixed: a spurious failure is
+// under 1 % likely), except for the 1-cycle case's mean CL (−1.0 %, σ/√6 = 0.7 %: about
+// 8 %).
 //
-// Cost: the members with direct sums take 10–30 s each, so the tests use the Barnes–Hut far
-// wake (θ = 0.25: < 0.2 % on the loads, `barnes_hut_far_wake_changes_loads_by_less_than_0_2_percent`,
-// far below the spread over round-off; 4× faster); the direct-sum ensemble is the ignored
-// `..._direct_sums` test (it passes too, docs/panel-method.md).
+// Cost: a member with direct sums takes 10–30 s, so the tests use the Barnes–Hut far wake
+// (θ = 0.25; θ = 0.2–0.3 moves the prescribed-wake loads by < 0.1 %, far below the spread
+// over round-off; 4× faster); the direct-sum ensemble is the ignored `..._direct_sums` test,
+// which passes too (docs/panel-method.md).
 fn free_wake_case(v: f64, wake_cycles: usize, theta: f64) -> (PanelConfig, WingKinematics<f64>) {
     let (mut cfg, kin) = flapping_case(v, 1e-3, true, wake_cycles);
     cfg.mirror = false;

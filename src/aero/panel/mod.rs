@@ -26,20 +26,24 @@
 //! Validation: steady wing against PteraSoftware's steady solver (0.7 %), static wing
 //! against its unsteady solver for root gaps 0.01–5 mm (prescribed wake: four digits),
 //! flapping wing with the prescribed wake, 1 mm root gap at 8 and 16 m/s and 5 mm gap: mean
-//! CL, first harmonic and mean CD to four digits; mid-span section of an aspect ratio 40
+//! CL, first harmonic and mean CD to four digits; with the free wake (below) as ensemble
+//! means within the brief's tolerances; mid-span section of an aspect ratio 40
 //! wing in plunge against Theodorsen (|L| −0.8 %, phase 0.05 deg), Kelvin's theorem and
 //! mirror symmetry to round-off. Details and the benchmark: `docs/panel-method.md`.
 //!
-//! Known limitation: with the 1 mm root gap the two wing roots (pitched 10 deg about the
-//! leading edge, flapped about the root leading edge) swing through the plane of symmetry
-//! near the trailing edge at the bottom of the stroke, so the wing and its mirror image
-//! interpenetrate there — in PteraSoftware too. The force-free wake follows
-//! PteraSoftware's to four digits until its root vertices cross the plane of symmetry (step
-//! 47 of the first cycle) and pass within a core radius of the other wing's root filaments;
-//! from there round-off is amplified and the two histories differ at the bottom of the
-//! stroke. The last-cycle statistics then depend on the floating-point order of the sums
-//! (8 m/s, 2 cycles of wake: mean CL −0.1 % or +2.5 % for two orders of the same sum), so
-//! the free-wake comparisons are left as ignored tests.
+//! The free wake with the 1 mm root gap is chaotic: the two wing roots (pitched 10 deg about
+//! the leading edge, flapped about the root leading edge) swing through the plane of
+//! symmetry near the trailing edge at the bottom of the stroke, the wing and its mirror
+//! image interpenetrate there (in PteraSoftware too), and their root wake vertices pass
+//! within a core radius of the other wing's root filaments. From step 47 any round-off
+//! difference grows tenfold every two or three steps — in PteraSoftware itself, whose
+//! reruns with the free stream changed by 1e-12 move its last-cycle mean CL by up to
+//! 1.6 % — and the flow breaks the mirror symmetry (PteraSoftware's side force reaches
+//! |CY| 0.11). The free-wake tests therefore solve both wings (`mirror = false`) and
+//! compare the mean of an ensemble of runs perturbed at round-off level: within 1 % in
+//! mean CL, 1.1 % in the first harmonic, 0.0006 in CD (2 cycles, 1 cycle and the whole
+//! wake). The mirrored half-solve gives the symmetric flow, whose first harmonic is 5 %
+//! lower.
 //!
 //! Cost: one step evaluates the wake's filaments (each ring's four legs, as PteraSoftware; or,
 //! with `PanelConfig::ring_cores = false`, each shared edge once with its net circulation —

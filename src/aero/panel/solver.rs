@@ -104,7 +104,11 @@ pub struct PanelConfig {
     pub tree_theta: f64,
     /// Threads for the Biot–Savart sums (1 = no thread spawned).
     pub threads: usize,
-    /// Solve symmetric flight with a mirror image of the right wing.
+    /// Solve symmetric flight with a mirror image of the right wing (half the cost). The
+    /// flow is then exactly symmetric; with a free wake through interpenetrating wing roots
+    /// (1 mm root gap) the two-wing flow breaks that symmetry by round-off growth, and its
+    /// loads differ from the mirrored ones (first harmonic of CL 5 % higher:
+    /// docs/panel-method.md).
     pub mirror: bool,
 }
 
