@@ -67,7 +67,10 @@ run_ours "direct, 1 thread" --threads 1
 echo "== cost of one step vs wake size (ours, direct, 1 thread)"
 tail -n +2 "$WORK/ours.log"
 
-echo "== last cycle (CD after a 5-point median filter)"
+# The statistics compared are those of a both-wing run (the mirrored flow has other
+# statistics with this free wake; one run of a chaotic flow: docs/panel-method.md).
+"$BENCH" "$V" $PRESCRIBED --full --theta 0.25 --csv "$WORK/ours.csv" > /dev/null
+echo "== last cycle (CD after a 5-point median filter; ours: both wings, tree 0.25, one run)"
 "$PY" - "$HIST" "$WORK/ours.csv" "$V" <<'PYEOF'
 import csv, sys
 import numpy as np
