@@ -8,8 +8,8 @@
 # Creates .venv-ptera (git-ignored) with `pip install pterasoftware==5.1.0` on first use,
 # times `python run_ptera.py V` (the whole process, and PteraSoftware's own solver time
 # from its summary), then times our `bench_panel` on the same case: both wings solved
-# (as PteraSoftware), Barnes-Hut tree (theta = 0.25), 1 and 2 threads; mirrored: tree
-# (theta = 0.25) on 1 thread (ring-by-ring wake cores as PteraSoftware, and net edges), on
+# (as PteraSoftware), Barnes-Hut tree (theta = 0.4), 1 and 2 threads; mirrored: tree
+# (theta = 0.4) on 1 thread (ring-by-ring wake cores as PteraSoftware, and net edges), on
 # 2 threads, and direct sums on 1 thread (whose per-step cost against wake size it lists). Prints wall
 # times, the ratios, and the last-cycle statistics of both histories.
 set -euo pipefail
@@ -58,19 +58,19 @@ run_ours() { # label, args...
 echo "== ours (bench_panel $V $PRESCRIBED), whole process"
 # Both wings solved (--full), as PteraSoftware: with the free wake the flow breaks the mirror
 # symmetry, and only this configuration has PteraSoftware's statistics (docs/panel-method.md).
-run_ours "both wings, tree 0.25, 1 thread" --full --threads 1 --theta 0.25
-run_ours "both wings, tree 0.25, 2 threads" --full --threads 2 --theta 0.25
-run_ours "tree 0.25, 1 thread" --threads 1 --theta 0.25
-run_ours "tree 0.25, net edges, 1 thread" --threads 1 --theta 0.25 --net-edges
-run_ours "tree 0.25, 2 threads" --threads 2 --theta 0.25
+run_ours "both wings, tree 0.4, 1 thread" --full --threads 1 --theta 0.4
+run_ours "both wings, tree 0.4, 2 threads" --full --threads 2 --theta 0.4
+run_ours "tree 0.4, 1 thread" --threads 1 --theta 0.4
+run_ours "tree 0.4, net edges, 1 thread" --threads 1 --theta 0.4 --net-edges
+run_ours "tree 0.4, 2 threads" --threads 2 --theta 0.4
 run_ours "direct, 1 thread" --threads 1
 echo "== cost of one step vs wake size (ours, direct, 1 thread)"
 tail -n +2 "$WORK/ours.log"
 
 # The statistics compared are those of a both-wing run (the mirrored flow has other
 # statistics with this free wake; one run of a chaotic flow: docs/panel-method.md).
-"$BENCH" "$V" $PRESCRIBED --full --theta 0.25 --csv "$WORK/ours.csv" > /dev/null
-echo "== last cycle (CD after a 5-point median filter; ours: both wings, tree 0.25, one run)"
+"$BENCH" "$V" $PRESCRIBED --full --theta 0.4 --csv "$WORK/ours.csv" > /dev/null
+echo "== last cycle (CD after a 5-point median filter; ours: both wings, tree 0.4, one run)"
 "$PY" - "$HIST" "$WORK/ours.csv" "$V" <<'PYEOF'
 import csv, sys
 import numpy as np

@@ -2,7 +2,7 @@
 //! histories of the same lattice (read from `shared/reference/ptera` at test time),
 //! Theodorsen's exact 2-D theory, Kelvin's theorem and mirror symmetry.
 
-use animalopter::aero::panel::{Camber, PanelConfig, PanelSolver};
+use animalopter::aero::panel::{Camber, PanelConfig, PanelSolver, TREE_THETA};
 use animalopter::aero::BodyMotion;
 use animalopter::kinematics::{Side, WingKinematics};
 use nalgebra::Vector3;
@@ -364,8 +364,9 @@ fn compare_free_wake_with_ptera(
 // 8 %).
 //
 // Cost: a member with direct sums takes 10–30 s, so the tests use the Barnes–Hut far wake
-// (θ = 0.25; θ = 0.2–0.3 moves the prescribed-wake loads by < 0.1 %, far below the spread
-// over round-off; 4× faster); the direct-sum ensemble is the ignored `..._direct_sums` test,
+// (θ = TREE_THETA = 0.4 with the second-moment expansion: it moves the prescribed-wake
+// loads by 0.01 %, far below the spread over round-off; 8× faster); the direct-sum ensemble
+// is the ignored `..._direct_sums` test,
 // which passes too (docs/panel-method.md).
 fn free_wake_case(v: f64, wake_cycles: usize, theta: f64) -> (PanelConfig, WingKinematics<f64>) {
     let (mut cfg, kin) = flapping_case(v, 1e-3, true, wake_cycles);
@@ -378,7 +379,7 @@ const MWC2: &str = "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc2.csv";
 
 #[test]
 fn flapping_free_wake_2_cycles_matches_ptera_1mm_root_gap() {
-    let (cfg, kin) = free_wake_case(8.0, 2, 0.25);
+    let (cfg, kin) = free_wake_case(8.0, 2, TREE_THETA);
     compare_free_wake_with_ptera(MWC2, cfg, kin, 8.0, 8);
 }
 
@@ -391,14 +392,14 @@ fn flapping_free_wake_2_cycles_matches_ptera_1mm_root_gap_direct_sums() {
 
 #[test]
 fn flapping_free_wake_1_cycle_matches_ptera_1mm_root_gap() {
-    let (cfg, kin) = free_wake_case(8.0, 1, 0.25);
+    let (cfg, kin) = free_wake_case(8.0, 1, TREE_THETA);
     let file = "hist_V8_pitch0_inc10_clarky_free_c4s12_mwc1.csv";
     compare_free_wake_with_ptera(file, cfg, kin, 8.0, 6);
 }
 
 #[test]
 fn flapping_free_wake_whole_matches_ptera_1mm_root_gap() {
-    let (cfg, kin) = free_wake_case(8.0, 0, 0.25);
+    let (cfg, kin) = free_wake_case(8.0, 0, TREE_THETA);
     let file = "hist_V8_pitch0_inc10_clarky_free_c4s12.csv";
     compare_free_wake_with_ptera(file, cfg, kin, 8.0, 4);
 }
@@ -406,7 +407,7 @@ fn flapping_free_wake_whole_matches_ptera_1mm_root_gap() {
 #[test]
 #[ignore = "minutes: 16 m/s free wake (480 steps)"]
 fn flapping_16ms_free_wake_matches_ptera_1mm_root_gap() {
-    let (cfg, kin) = free_wake_case(16.0, 2, 0.25);
+    let (cfg, kin) = free_wake_case(16.0, 2, TREE_THETA);
     let file = "hist_V16_pitch0_inc10_clarky_free_c4s12_mwc2.csv";
     compare_free_wake_with_ptera(file, cfg, kin, 16.0, 4);
 }
@@ -420,7 +421,7 @@ fn flapping_free_wake_6x16_matches_ptera_1mm_root_gap() {
         spanwise: 16,
         wake_cycles: 2,
         mirror: false,
-        tree_theta: 0.25,
+        tree_theta: TREE_THETA,
         ..PanelConfig::reference()
     };
     cfg.steps_per_cycle = steps_per_cycle(&kin, &cfg, 8.0);
@@ -671,12 +672,13 @@ fn high_aspect_ratio_plunge_approaches_theodorsen() {
 #[test]
 fn barnes_hut_far_wake_changes_loads_by_less_than_0_2_percent() {
     // Prescribed wake (deterministic, not chaotic), 3 cycles: the tree is used at every
-    // step once the wake exceeds 2000 filaments. θ = 0.2 with the first-moment correction.
+    // step once the wake exceeds 2000 filaments; θ as in the free-wake tests and the
+    // benchmark (second-moment expansion).
     let (cfg, kin) = flapping_case(8.0, 5e-3, false, 0);
     let n = 3 * cfg.steps_per_cycle + 1;
     let (cl0, cd0) = run(cfg, kin, 8.0, n);
     let mut tree = cfg;
-    tree.tree_theta = 0.2;
+    tree.tree_theta = TREE_THETA;
     let (cl1, cd1) = run(tree, kin, 8.0, n);
     let (m0, a0, d0) = cycle_stats(&cl0, &cd0, cfg.steps_per_cycle);
     let (m1, a1, d1) = cycle_stats(&cl1, &cd1, cfg.steps_per_cycle);

@@ -85,15 +85,19 @@ pub fn last_cycle(r: &WindTunnelResult, kin: &WingKinematics<f64>) -> Vec<[f64; 
 /// PteraSoftware's set-up of the reference case: its time step (a wake row as long as a
 /// chordwise panel, Δt = (c / n_c) / V: 80 steps per cycle at 8 m/s, 160 at 16 m/s), three
 /// cycles, force-free wake; above 100 steps per cycle only the last 2 cycles of wake are
-/// kept (as PteraSoftware's 16 m/s run), which bounds the cost. Barnes–Hut far wake
-/// (θ = 0.25, < 0.2 % on the loads) on 2 threads.
+/// kept (as PteraSoftware's 16 m/s run), which bounds the cost. Both wings solved, as
+/// PteraSoftware does: with the free wake the flow breaks the mirror symmetry, and only the
+/// two-wing solve has PteraSoftware's statistics (the mirrored one is the symmetric flow,
+/// first harmonic of CL ~5 % low: docs/panel-method.md). Barnes–Hut far wake
+/// ([`TREE_THETA`](animalopter::aero::panel::TREE_THETA), < 0.2 % on the loads) on 2 threads.
 pub fn panel_method(kin: &WingKinematics<f64>, v0: f64) -> Option<Vec<[f64; 3]>> {
-    use animalopter::aero::panel::{PanelConfig, PanelSolver};
+    use animalopter::aero::panel::{PanelConfig, PanelSolver, TREE_THETA};
     use animalopter::aero::BodyMotion;
     let mut cfg = PanelConfig::reference();
     cfg.steps_per_cycle = (v0 * cfg.chordwise as f64 / kin.chord / kin.frequency).round() as usize;
     cfg.wake_cycles = if cfg.steps_per_cycle > 100 { 2 } else { 0 };
-    cfg.tree_theta = 0.25;
+    cfg.tree_theta = TREE_THETA;
+    cfg.mirror = false;
     cfg.threads = 2;
     let n = cfg.steps_per_cycle;
     let body = BodyMotion::wind_tunnel(v0, ALPHA0);

@@ -48,8 +48,9 @@
 //! Cost: one step evaluates the wake's filaments (each ring's four legs, as PteraSoftware; or,
 //! with `PanelConfig::ring_cores = false`, each shared edge once with its net circulation —
 //! half as many; mirrored in symmetric flight) at every wake vertex: O(N²) directly, or
-//! O(N log N) with the Barnes–Hut tree (`PanelConfig::tree_theta`, θ = 0.2–0.3 changes the
-//! loads by < 0.1 %).
+//! O(N log N) with the Barnes–Hut tree (`PanelConfig::tree_theta`; multipoles to second
+//! order, so θ = [`TREE_THETA`] = 0.4 changes the prescribed-wake loads by 0.01 %), which
+//! also carries the bound rings' velocity to the far wake vertices.
 
 pub mod biot_savart;
 pub mod camber;
@@ -61,3 +62,4 @@ pub mod vtk;
 pub use biot_savart::CoreModel;
 pub use camber::Camber;
 pub use solver::{PanelConfig, PanelSolver, StepLoads};
+pub use tree::TREE_THETA;

@@ -35,6 +35,10 @@ use nalgebra::{DMatrix, DVector, Vector3};
 
 type V3 = Vector3<f64>;
 
+/// Wake vertices above which the bound rings' velocity at them is taken from a tree (a few
+/// hundred bound filaments: the tree pays off once most vertices are far downstream).
+const TREE_MIN_POINTS: usize = 1000;
+
 fn v3(p: [f64; 3]) -> V3 {
     V3::new(p[0], p[1], p[2])
 }
@@ -696,28 +700,35 @@ impl PanelSolver {
         }
         let bound_seg = self.bound_segments();
         // Velocities induced by the bound rings at the edges and wake vertices (the
-        // collocation points are not needed any more).
-        let mut rest = Field::default();
-        let mut rest_index = Vec::new();
-        for (wi, w) in self.wings.iter().enumerate() {
-            let (_, o_e, o_w) = offsets[wi];
-            let end = if wi + 1 < nw {
-                offsets[wi + 1].0
-            } else {
-                field.len()
-            };
-            let _ = w;
+        // collocation points are not needed any more). The edges (the loads) take the exact
+        // sum; the wake vertices, most of them far downstream of the wings, the tree when
+        // the wake uses it.
+        let (mut edges, mut verts) = (Field::default(), Field::default());
+        let (mut edge_index, mut vert_index) = (Vec::new(), Vec::new());
+        for (wi, &(_, o_e, o_w)) in offsets.iter().enumerate() {
+            let end = offsets.get(wi + 1).map_or(field.len(), |o| o.0);
             for i in o_e..end {
-                rest_index.push(i);
-                rest.push([field.x[i], field.y[i], field.z[i]]);
+                let (f, index) = if i < o_w {
+                    (&mut edges, &mut edge_index)
+                } else {
+                    (&mut verts, &mut vert_index)
+                };
+                index.push(i);
+                f.push([field.x[i], field.y[i], field.z[i]]);
             }
-            let _ = o_w;
         }
-        rest.add_induced(&bound_seg, threads);
-        for (k, &i) in rest_index.iter().enumerate() {
-            field.u[i] += rest.u[k];
-            field.v[i] += rest.v[k];
-            field.w[i] += rest.w[k];
+        edges.add_induced(&bound_seg, threads);
+        if self.cfg.tree_theta > 0.0 && verts.len() > TREE_MIN_POINTS {
+            SegmentTree::new(&bound_seg).add_induced(&mut verts, self.cfg.tree_theta, threads);
+        } else {
+            verts.add_induced(&bound_seg, threads);
+        }
+        for (f, index) in [(&edges, &edge_index), (&verts, &vert_index)] {
+            for (k, &i) in index.iter().enumerate() {
+                field.u[i] += f.u[k];
+                field.v[i] += f.v[k];
+                field.w[i] += f.w[k];
+            }
         }
 
         // Loads.
