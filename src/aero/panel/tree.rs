@@ -17,7 +17,7 @@ use super::biot_savart::{induce_block, Field, Segments};
 pub const TREE_THETA: f64 = 0.4;
 
 /// Filaments per leaf (8 and 16 target points per block: the fewest kernel evaluations
-/// on the reference case's free wake, 1.3× faster than 16 and 32).
+/// on the reference case's free wake, 1.1–1.2× faster than 16 and 32).
 const LEAF: usize = 8;
 
 /// Target points per block.
