@@ -27,7 +27,7 @@ use std::ptr::null_mut;
 const CYCLES: usize = 5_000;
 const WARM_UP: usize = 200;
 /// One controller lifecycle in this many plant lifecycles (see the loop).
-const CONTROLLER_EVERY: usize = 50;
+const CONTROLLER_EVERY: usize = 5;
 const THRESHOLD: usize = 2 << 20;
 
 fn resident_bytes() -> usize {
@@ -41,7 +41,14 @@ fn resident_bytes() -> usize {
 fn cycle<M: FmuModel>(resources: Option<&CString>, pins: &[(&str, f64)], h: f64) {
     let mut m = Master::<M>::new(resources.map(|r| r.as_c_str())).expect("instantiate");
     for (name, x) in pins {
-        let st = if *name == "strip.count" || *name == "wing.section" {
+        let st = if [
+            "strip.count",
+            "wing.section",
+            "model.stripCount",
+            "model.stepsPerCycle",
+        ]
+        .contains(name)
+        {
             m.set_integer(name, *x as i32)
         } else {
             m.set_real(name, *x)
@@ -85,10 +92,17 @@ fn lifecycles_do_not_grow_resident_memory() {
             } else {
                 cycle::<Plant>(None, &flat, 1e-3);
             }
-            // The controller's initialization builds its cycle-averaged strip-theory model
-            // (≈ 0.2 s), so it runs one lifecycle in CONTROLLER_EVERY.
+            // The controller's initialization builds its cycle-averaged strip-theory model:
+            // at the fuzz harness's coarse resolution (a few ms; ≈ 0.1 s at the default),
+            // one lifecycle in CONTROLLER_EVERY, and every tenth of those at the default.
             if k % CONTROLLER_EVERY == 0 {
-                cycle::<Controller>(Some(&ctrl_res), &[], 1e-3);
+                let coarse = [("model.stripCount", 1.0), ("model.stepsPerCycle", 20.0)];
+                let pins: &[_] = if k % (10 * CONTROLLER_EVERY) == 0 {
+                    &[]
+                } else {
+                    &coarse
+                };
+                cycle::<Controller>(Some(&ctrl_res), pins, 1e-3);
             }
         }
     };
