@@ -1197,9 +1197,9 @@ impl FlightSim {
 }
 
 /// (v, ω) of a motion as one array (m/s, rad/s).
-/// Real stability limit of classic RK4: |R(z)| ≤ 1 on the negative real axis for
-/// z ∈ [−2.7853, 0] (R(z) = 1 + z + z²/2 + z³/6 + z⁴/24).
-pub const RK4_REAL_STABILITY: f64 = 2.7853;
+/// Real stability limit of classic RK4, rounded inwards: |R(z)| ≤ 1 on the negative real
+/// axis for z ∈ [−2.78529…, 0] (R(z) = 1 + z + z²/2 + z³/6 + z⁴/24).
+pub const RK4_REAL_STABILITY: f64 = 2.785;
 
 /// Refuses an internal step `h0` on which RK4 is unstable for the strip theory's lag states
 /// (eigenvalues −(2U/c)·bᵢ, real; `StripTheory::n_states` on their stiffness) at the initial
@@ -1254,6 +1254,16 @@ mod tests {
     use super::*;
     use crate::aero::strip::BodyAcceleration;
     use crate::dynamics::eom::accelerations;
+
+    /// The limit against RK4's amplification factor for dy/dt = λy (what `grid_step` does to
+    /// a lag state, λ = −rate): one grid step at h·rate just inside the limit does not grow
+    /// a lag state, 1e-3 beyond it does.
+    #[test]
+    fn rk4_real_stability_limit_is_the_amplification_factors() {
+        let r = |z: f64| 1.0 + z + z * z / 2.0 + z.powi(3) / 6.0 + z.powi(4) / 24.0;
+        assert!(r(-RK4_REAL_STABILITY).abs() <= 1.0);
+        assert!(r(-RK4_REAL_STABILITY - 1e-3).abs() > 1.0);
+    }
 
     #[test]
     fn apparent_mass_loop_is_solved_consistently() {

@@ -826,6 +826,32 @@ mod tests {
     use super::*;
     use crate::aero::polar::SectionModel;
 
+    /// Still wings (no flapping, no feathering) in a uniform stream: every strip's chordwise
+    /// and normal air speed make up the stream speed V, so the fastest lag rate is
+    /// (2V/c)·b_max of the Theodorsen fit, to round-off; flapping only adds speed.
+    #[test]
+    fn fastest_lag_rate_of_still_wings_is_the_streams() {
+        let mut kin = WingKinematics::paper();
+        kin.flap_amplitude = 0.0;
+        kin.feather_amplitude = 0.0;
+        let theory = StripTheory::new(StripParams::new(&kin, SectionModel::flat_plate())).unwrap();
+        let v = 10.0;
+        let body = BodyMotion::wind_tunnel(v, 0.05);
+        let lag = IndicialLag::theodorsen_fit();
+        let b_max = lag.b[..lag.n].iter().fold(0.0_f64, |m, &b| m.max(b));
+        let still = theory.fastest_lag_rate(0.03, &kin, &body);
+        assert!(
+            (still / (2.0 * v / kin.chord * b_max) - 1.0).abs() < 1e-12,
+            "{still}"
+        );
+        let flapping = WingKinematics {
+            flap_amplitude: 0.5,
+            ..kin
+        };
+        // t = 0: mid-stroke, the fastest flapping.
+        assert!(theory.fastest_lag_rate(0.0, &flapping, &body) > 1.01 * still);
+    }
+
     #[test]
     fn mirrored_evaluation_is_bit_identical() {
         // Symmetric flight at the trim's feathering: the mirrored left wing against its full
