@@ -84,6 +84,19 @@ fn main() {
     let root = env!("CARGO_MANIFEST_DIR");
     let plant_res = file_uri(&Path::new(root).join("fmus/animalopter/resources"));
     let ctrl_res = file_uri(&Path::new(root).join("fmus/nid-controller/resources"));
+    // `fuzz_cost harness plant|controller`: only that harness run (for a profiler).
+    match (
+        std::env::args().nth(1).as_deref(),
+        std::env::args().nth(2).as_deref(),
+    ) {
+        (Some("harness"), Some("plant")) => {
+            return harness::<Plant>("plant", &fmi_calls::plant_target(root))
+        }
+        (Some("harness"), Some(_)) => {
+            return harness::<Controller>("controller", &fmi_calls::controller_target(root))
+        }
+        _ => {}
+    }
     // `fuzz_cost init N`: only N controller initializations (for a profiler).
     if let Some(n) = std::env::args()
         .nth(2)
