@@ -507,10 +507,6 @@ pub struct FlightSim {
     /// Reference path: the added mass from six more strip evaluations at unit accelerations
     /// instead of the one-pass analytic one (benchmark baseline, tests).
     unit_acceleration_added_mass: bool,
-    /// The outputs at the current state for the controls they were computed with: `advance`
-    /// computes them to check them, `outputs` then returns them (cleared by every change of
-    /// the state).
-    outputs: Option<([f64; 2], Outputs)>,
     /// The last evaluation at a step start ([`EvaluationCache`]); interior mutability because
     /// [`Self::outputs`] takes `&self`.
     cache: std::cell::RefCell<EvaluationCache>,
@@ -597,7 +593,6 @@ impl FlightSim {
             panel_substeps,
             h0,
             unit_acceleration_added_mass: false,
-            outputs: None,
             cache: Default::default(),
         };
         if panel {
@@ -698,7 +693,6 @@ impl FlightSim {
     /// Back to t = 0 at the body state `body`, keeping the lag states and the last cycle mean.
     fn rewind(&mut self, body: RigidBodyState<f64>) {
         self.state.body = body;
-        self.outputs = None;
         self.state.step = 0;
         self.state.offset = 0.0;
         self.state.means.integral = [0.0; 3];
@@ -780,7 +774,6 @@ impl FlightSim {
             }
         }
         self.state = s;
-        self.outputs = None;
         // The panel state is keyed by its step count only: a foreign state may share it.
         self.cache = Default::default();
         Ok(())
@@ -797,7 +790,6 @@ impl FlightSim {
     /// to round-off (≈1e-12 relative); not a model option.
     pub fn set_unit_acceleration_added_mass(&mut self, on: bool) {
         self.unit_acceleration_added_mass = on;
-        self.outputs = None;
         self.cache = Default::default();
         self.theory.set_mirror(!on);
     }
@@ -857,12 +849,12 @@ impl FlightSim {
             }
         }
         // A finite state can still give non-finite loads (an overflowing product): no step
-        // ends with an output a master cannot use. The outputs are kept for `outputs`.
-        let o = self.compute_outputs();
+        // ends with an output a master cannot use. The evaluation behind them stays in the
+        // cache, so the master's `outputs` after the step costs no second evaluation.
+        let o = self.outputs();
         if !o.is_finite() {
             return Err(FlightError::NonFiniteOutput { time: self.time() });
         }
-        self.outputs = Some((self.state.controls, o));
         Ok(())
     }
 
@@ -904,7 +896,6 @@ impl FlightSim {
     /// One RK4 step of length `dt` from the current time, ending at or before the next grid
     /// point; updates the grid position and the cycle means.
     fn grid_step(&mut self, dt: f64) {
-        self.outputs = None;
         let t = self.time();
         let held = self.config.wind_tunnel;
         let controls = self.state.controls;
@@ -1173,13 +1164,6 @@ impl FlightSim {
 
     /// The plant outputs at the current time (`interface.md`; module docs for Fx … Mz, power).
     pub fn outputs(&self) -> Outputs {
-        match self.outputs {
-            Some((controls, o)) if controls == self.state.controls => o,
-            _ => self.compute_outputs(),
-        }
-    }
-
-    fn compute_outputs(&self) -> Outputs {
         let s = &self.state;
         let t = self.time();
         let e = self.evaluate_cached(t, &s.body, &s.lag, s.controls, self.config.wind_tunnel);

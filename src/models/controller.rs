@@ -657,21 +657,26 @@ mod tests {
     use crate::fmi::{Causality, VarId};
     use crate::models::vehicle::VehicleParam;
 
-    /// Inconsistent limits are refused at the end of initialization, with the reason.
     /// The Clark Y polar of the FMUs' resources.
     fn test_resources() -> std::path::PathBuf {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/nid-controller/resources")
     }
 
-    #[test]
-    fn crossed_limits_are_refused() {
-        let log = Logger::memory("c", false);
+    /// A controller instantiated with the FMUs' resources, and its memory logger.
+    fn instantiated(debug: bool) -> (Controller, Logger) {
+        let log = Logger::memory("c", debug);
         let ctx = InstantiateContext {
             instance_name: "c",
             resources: Some(test_resources()),
             logger: &log,
         };
-        let mut c = Controller::instantiate(&ctx).unwrap();
+        (Controller::instantiate(&ctx).unwrap(), log)
+    }
+
+    /// Inconsistent limits are refused at the end of initialization, with the reason.
+    #[test]
+    fn crossed_limits_are_refused() {
+        let (mut c, log) = instantiated(false);
         let mut values = Controller::table().start_values();
         assert!(c.exit_initialization(0.0, &values, &log).is_ok());
         let max = values.real(ControllerVar::FeatherAmplitudeMax);
@@ -682,13 +687,7 @@ mod tests {
 
     /// A controller after initialization with the start values changed by `edit`.
     fn initialized(edit: impl FnOnce(&mut Values)) -> (Controller, Values, Logger) {
-        let log = Logger::memory("c", true);
-        let ctx = InstantiateContext {
-            instance_name: "c",
-            resources: Some(test_resources()),
-            logger: &log,
-        };
-        let mut c = Controller::instantiate(&ctx).unwrap();
+        let (mut c, log) = instantiated(true);
         let mut values = Controller::table().start_values();
         edit(&mut values);
         c.exit_initialization(0.0, &values, &log).unwrap();

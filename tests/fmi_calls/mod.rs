@@ -1582,15 +1582,8 @@ impl<M: FmuModel> Run<'_, M> {
 
 /// The GUID of `M` (computing it renders the whole model description: done once per model).
 pub fn cached_guid<M: FmuModel>() -> CString {
-    static GUIDS: std::sync::Mutex<Vec<(&'static str, CString)>> =
-        std::sync::Mutex::new(Vec::new());
-    let mut g = GUIDS.lock().unwrap();
-    if let Some((_, guid)) = g.iter().find(|(id, _)| *id == M::MODEL_IDENTIFIER) {
-        return guid.clone();
-    }
-    let guid = CString::new(animalopter::fmi::guid::<M>()).unwrap();
-    g.push((M::MODEL_IDENTIFIER, guid.clone()));
-    guid
+    // The models compute their GUID once (`FmuModel::guid`, `cached_guid!`).
+    CString::new(M::guid()).unwrap()
 }
 
 // ---------------------------------------------------------------------------------------------
