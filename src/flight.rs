@@ -61,11 +61,11 @@ use crate::aero::polar::SectionModel;
 use crate::aero::strip::{AddedMass, StripParams, StripTheory};
 use crate::aero::{BodyMotion, Coefficients, Loads};
 use crate::dynamics::eom::{
-    accelerations_with_added_mass, gravity_body, wing_inertial_power, Wrench,
+    accelerations_with_added_mass_of, gravity_body, mass_matrix_of, wing_inertial_power, Wrench,
 };
 use crate::dynamics::state::{dcm, quaternion_rate};
-use crate::dynamics::{RigidBodyState, StateVector, SystemMass, VehicleParams};
-use crate::kinematics::WingKinematics;
+use crate::dynamics::{PartMotion, RigidBodyState, StateVector, SystemMass, VehicleParams};
+use crate::kinematics::{WingKinematics, WingPose};
 use nalgebra::{Matrix6, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -413,13 +413,12 @@ impl Outputs {
     }
 }
 
-/// One evaluation of the right-hand side and what the outputs need from it.
-#[derive(Clone, Debug)]
+/// One evaluation of the right-hand side and what the outputs need from it (the lag-state
+/// derivatives go to a buffer the caller passes: no allocation per evaluation).
+#[derive(Clone, Copy, Debug)]
 struct Evaluation {
     /// Body-state derivative (zero in the wind tunnel).
     pub body: RigidBodyState<f64>,
-    /// Lag-state derivatives.
-    pub lag: Vec<f64>,
     /// Both wings' loads at the actual accelerations.
     pub wings: Loads,
     /// Tails and body drag.
@@ -446,6 +445,8 @@ struct EvaluationCache {
     flags: (bool, u64),
     lag: Vec<u64>,
     evaluation: Option<Evaluation>,
+    /// The evaluation's lag-state derivatives.
+    dlag: Vec<f64>,
 }
 
 impl EvaluationCache {
@@ -463,17 +464,51 @@ impl EvaluationCache {
                 .fold(true, |same, (a, b)| same & (*a == b.to_bits()))
     }
 
-    fn store(&mut self, scalars: [u64; 17], flags: (bool, u64), lag: &[f64], e: &Evaluation) {
+    /// Records the key of the evaluation about to be written into `evaluation`, `dlag`.
+    fn key(&mut self, scalars: [u64; 17], flags: (bool, u64), lag: &[f64]) {
         self.scalars = scalars;
         self.flags = flags;
         self.lag.clear();
         self.lag.extend(lag.iter().map(|x| x.to_bits()));
-        match &mut self.evaluation {
-            // Reuse the buffers.
-            Some(old) => old.clone_from(e),
-            None => self.evaluation = Some(e.clone()),
-        }
+        self.dlag.resize(lag.len(), 0.0);
     }
+}
+
+/// What depends on the time and the feathering amplitude γ0 only — the wings' poses (their
+/// sines and cosines) and the mass properties of the moving wings (paper, Eq. 1: `J_S`, `J_B`
+/// and their wing parts) — computed once per time point and shared by every evaluation there:
+/// RK4's second and third stages share t + h/2, its fourth stage and the grid point's
+/// cycle-mean sample share t + h. Keyed by the bit patterns of (t, γ0) (the configuration is
+/// fixed), so results are bit-identical to computing them afresh.
+#[derive(Clone, Debug)]
+struct TimePoint {
+    key: [u64; 2],
+    kin: WingKinematics<f64>,
+    poses: [WingPose<f64>; 2],
+    parts: [PartMotion<f64>; 3],
+    sys: SystemMass<f64>,
+    /// [`crate::dynamics::eom::mass_matrix_of`] `sys`.
+    mass_matrix: Matrix6<f64>,
+}
+
+/// The last two [`TimePoint`]s (an RK4 step visits t, t + h/2 twice, t + h twice).
+#[derive(Clone, Debug, Default)]
+struct TimePoints {
+    slots: [Option<TimePoint>; 2],
+    /// Slot the next new time point replaces (the older one).
+    next: usize,
+}
+
+/// Reused buffers of an RK4 step: no allocation per step. Not state: their contents between
+/// steps mean nothing.
+#[derive(Clone, Debug, Default)]
+struct RkWork {
+    /// Lag states of the current stage, then of the step's end.
+    stage: Vec<f64>,
+    /// Lag-state derivatives of the four stages.
+    k: [Vec<f64>; 4],
+    /// The state before the step (restored on a divergence).
+    saved: Option<FlightState>,
 }
 
 /// Cycle averages of the released vehicle's derivative with the body held at one state, over
@@ -510,6 +545,10 @@ pub struct FlightSim {
     /// The last evaluation at a step start ([`EvaluationCache`]); interior mutability because
     /// [`Self::outputs`] takes `&self`.
     cache: std::cell::RefCell<EvaluationCache>,
+    /// The mass properties and poses of the last time points ([`TimePoints`]).
+    times: std::cell::RefCell<TimePoints>,
+    /// RK4 buffers ([`RkWork`]).
+    work: RkWork,
 }
 
 impl FlightSim {
@@ -594,6 +633,8 @@ impl FlightSim {
             h0,
             unit_acceleration_added_mass: false,
             cache: Default::default(),
+            times: Default::default(),
+            work: Default::default(),
         };
         if panel {
             sim.panel_warm_up();
@@ -841,12 +882,26 @@ impl FlightSim {
             } else {
                 off_end - self.state.offset
             };
-            let saved = self.state.clone();
+            let mut saved = self.work.saved.take();
+            match (&mut saved, &self.state.panel) {
+                // Reuse the lag buffer (the panel state has no cheap copy).
+                (Some(s), None) => {
+                    s.body = self.state.body;
+                    s.lag.clone_from(&self.state.lag);
+                    s.panel = None;
+                    s.step = self.state.step;
+                    s.offset = self.state.offset;
+                    s.controls = self.state.controls;
+                    s.means = self.state.means;
+                }
+                _ => saved = Some(self.state.clone()),
+            }
             self.grid_step(dt);
             if let Err(e) = self.check() {
-                self.state = saved;
+                self.state = saved.expect("saved above");
                 return Err(e);
             }
+            self.work.saved = saved;
         }
         // A finite state can still give non-finite loads (an overflowing product): no step
         // ends with an output a master cannot use. The evaluation behind them stays in the
@@ -881,7 +936,8 @@ impl FlightSim {
         let s = &self.state;
         let time = self.time();
         let finite = s.body.to_vector().iter().all(|x| x.is_finite())
-            && s.lag.iter().all(|x| x.is_finite())
+            // No early exit: it vectorizes.
+            && s.lag.iter().fold(true, |ok, x| ok & x.is_finite())
             && s.means.grid.iter().all(|x| x.is_finite())
             && s.panel.as_ref().is_none_or(|p| {
                 let l = p.loads.total();
@@ -900,31 +956,41 @@ impl FlightSim {
         let held = self.config.wind_tunnel;
         let controls = self.state.controls;
         // Body and lag parts of the RK4 stages kept apart: the body on the stack, the lag
-        // states in two reused buffers (no allocation per stage beyond the evaluation's own).
+        // states and their derivatives in buffers kept between steps (`RkWork`).
+        let mut w = std::mem::take(&mut self.work);
+        let n = self.state.lag.len();
+        w.stage.resize(n, 0.0);
+        for k in &mut w.k {
+            k.resize(n, 0.0);
+        }
         let (b0, lag0) = (self.state.body.to_vector(), &self.state.lag);
-        let e1 = self.evaluate_cached(t, &self.state.body, lag0, controls, held);
-        let (kb1, kl1) = (e1.body.to_vector(), e1.lag);
-        let mut lag = vec![0.0; lag0.len()];
-        let mut stage = |tt: f64, kb: &StateVector<f64>, kl: &[f64], f: f64| {
-            for ((y, a), k) in lag.iter_mut().zip(lag0).zip(kl) {
+        let [kl1, kl2, kl3, kl4] = &mut w.k;
+        let e1 = self.evaluate_cached(t, &self.state.body, lag0, controls, held, Some(kl1));
+        let kb1 = e1.body.to_vector();
+        let stage_lag = &mut w.stage;
+        let mut stage = |tt: f64, kb: &StateVector<f64>, kl: &[f64], f: f64, out: &mut [f64]| {
+            for ((y, a), k) in stage_lag.iter_mut().zip(lag0).zip(kl) {
                 *y = a + f * k;
             }
             let body = RigidBodyState::from_vector(&(b0 + kb * f));
-            let e = self.evaluate(tt, &body, &lag, controls, held);
-            (e.body.to_vector(), e.lag)
+            self.evaluate(tt, &body, stage_lag, controls, held, out)
+                .body
+                .to_vector()
         };
-        let (kb2, kl2) = stage(t + 0.5 * dt, &kb1, &kl1, 0.5 * dt);
-        let (kb3, kl3) = stage(t + 0.5 * dt, &kb2, &kl2, 0.5 * dt);
-        let (kb4, kl4) = stage(t + dt, &kb3, &kl3, dt);
+        let kb2 = stage(t + 0.5 * dt, &kb1, kl1, 0.5 * dt, kl2);
+        let kb3 = stage(t + 0.5 * dt, &kb2, kl2, 0.5 * dt, kl3);
+        let kb4 = stage(t + dt, &kb3, kl3, dt, kl4);
         let rk4 = |y0: f64, k1: f64, k2: f64, k3: f64, k4: f64| {
             y0 + dt / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
         };
         let b1 = StateVector::from_fn(|i, _| rk4(b0[i], kb1[i], kb2[i], kb3[i], kb4[i]));
-        for (i, y) in lag.iter_mut().enumerate() {
+        for (i, y) in w.stage.iter_mut().enumerate() {
             *y = rk4(lag0[i], kl1[i], kl2[i], kl3[i], kl4[i]);
         }
         self.state.body = RigidBodyState::from_vector(&b1);
-        self.state.lag = lag;
+        // The new lag states into the state, the old buffer back to the work space.
+        std::mem::swap(&mut self.state.lag, &mut w.stage);
+        self.work = w;
         // Advance the clock: a step ends on the next grid point or short of it.
         let end = self.state.offset + dt;
         if self.h0 - end <= 1e-9 * self.h0 {
@@ -960,6 +1026,7 @@ impl FlightSim {
             &self.state.lag,
             self.state.controls,
             self.config.wind_tunnel,
+            None,
         );
         let c = self.coefficients(&e.wings);
         self.state.means.grid = [c.cl, c.cd, c.cm];
@@ -1036,7 +1103,8 @@ impl FlightSim {
     }
 
     /// [`Self::evaluate`] through the [`EvaluationCache`]: the stored result if it was computed
-    /// from bit-identical arguments and state, else a fresh one, stored.
+    /// from bit-identical arguments and state, else a fresh one, stored; the lag-state
+    /// derivatives copied to `dlag` if given.
     fn evaluate_cached(
         &self,
         t: f64,
@@ -1044,6 +1112,7 @@ impl FlightSim {
         lag: &[f64],
         controls: [f64; 2],
         held: bool,
+        dlag: Option<&mut [f64]>,
     ) -> Evaluation {
         let b = body.to_vector();
         let mut scalars = [0u64; 17];
@@ -1056,16 +1125,54 @@ impl FlightSim {
             self.state.panel.as_ref().map_or(u64::MAX, |p| p.steps),
         );
         let mut cache = self.cache.borrow_mut();
-        if cache.holds(&scalars, flags, lag) {
-            return cache.evaluation.clone().expect("held");
+        if !cache.holds(&scalars, flags, lag) {
+            cache.key(scalars, flags, lag);
+            let e = self.evaluate(t, body, lag, controls, held, &mut cache.dlag);
+            cache.evaluation = Some(e);
         }
-        let e = self.evaluate(t, body, lag, controls, held);
-        cache.store(scalars, flags, lag, &e);
-        e
+        if let Some(d) = dlag {
+            d.copy_from_slice(&cache.dlag);
+        }
+        cache.evaluation.expect("stored above")
+    }
+
+    /// The [`TimePoint`] at time `t` and feathering amplitude `gamma0`, from the last two or
+    /// computed (replacing the older).
+    fn time_point(&self, t: f64, gamma0: f64) -> std::cell::Ref<'_, TimePoint> {
+        let key = [t.to_bits(), gamma0.to_bits()];
+        let find = |c: &TimePoints| c.slots.iter().position(|s| s.as_ref().is_some_and(|s| s.key == key));
+        let slot = {
+            let mut c = self.times.borrow_mut();
+            match find(&c) {
+                Some(i) => i,
+                None => {
+                    let p = &self.config.vehicle;
+                    let kin: WingKinematics<f64> = p.kinematics(gamma0);
+                    let poses = kin.poses(t);
+                    let parts = p.mass_model().parts(&poses);
+                    let sys = SystemMass::of(&parts);
+                    let i = c.next;
+                    c.slots[i] = Some(TimePoint {
+                        key,
+                        kin,
+                        poses,
+                        parts,
+                        sys,
+                        mass_matrix: mass_matrix_of(&sys),
+                    });
+                    c.next = 1 - i;
+                    i
+                }
+            }
+        };
+        std::cell::Ref::map(self.times.borrow(), |c| {
+            c.slots[slot].as_ref().expect("filled above")
+        })
     }
 
     /// Right-hand side at time `t` for the body state `body`, lag states `lag`, controls; in
-    /// the wind tunnel the body derivative is zero and the accelerations too.
+    /// the wind tunnel the body derivative is zero and the accelerations too. The lag-state
+    /// derivatives go to `dlag` (length of `lag`).
     fn evaluate(
         &self,
         t: f64,
@@ -1073,14 +1180,13 @@ impl FlightSim {
         lag: &[f64],
         controls: [f64; 2],
         held: bool,
+        dlag: &mut [f64],
     ) -> Evaluation {
         let p = &self.config.vehicle;
-        let kin: WingKinematics<f64> = p.kinematics(controls[0]);
-        // Once for the strip theory and the mass model.
-        let poses = kin.poses(t);
+        // Poses and mass properties, shared with the other evaluations at this time.
+        let tp = self.time_point(t, controls[0]);
+        let (kin, poses) = (&tp.kin, &tp.poses);
         let motion = motion_of(body);
-        let n = self.theory.n_states();
-        let mut dlag = vec![0.0; n];
         let sum = |l: [Loads; 2]| l[0] + l[1];
         let panel = self
             .state
@@ -1091,27 +1197,22 @@ impl FlightSim {
         // pass (or by the unit-acceleration reference construction). Panel method: the loads
         // held over the panel step, no lag states.
         let (wings_held, strip_added) = match panel {
-            Some(ps) => {
-                dlag.clear();
-                (ps.loads.total(), None)
-            }
+            Some(ps) => (ps.loads.total(), None),
             None if held => (
-                sum(self
-                    .theory
-                    .evaluate_at(&kin, &poses, &motion, lag, &mut dlag)),
+                sum(self.theory.evaluate_at(kin, poses, &motion, lag, dlag)),
                 None,
             ),
             None if self.unit_acceleration_added_mass => {
-                let w = sum(self.theory.evaluate(t, &kin, &motion, lag, &mut dlag));
+                let w = sum(self.theory.evaluate(t, kin, &motion, lag, dlag));
                 let a = self
                     .theory
-                    .added_mass_by_unit_accelerations(t, &kin, &motion, lag, &w);
+                    .added_mass_by_unit_accelerations(t, kin, &motion, lag, &w);
                 (w, Some(a))
             }
             None => {
                 let (l, a) = self
                     .theory
-                    .evaluate_with_added_mass_at(&kin, &poses, &motion, lag, &mut dlag);
+                    .evaluate_with_added_mass_at(kin, poses, &motion, lag, dlag);
                 (sum(l), Some(a))
             }
         };
@@ -1119,7 +1220,6 @@ impl FlightSim {
         if held {
             return Evaluation {
                 body: RigidBodyState::from_vector(&crate::dynamics::StateVector::zeros()),
-                lag: dlag,
                 wings: wings_held,
                 airframe,
                 acceleration: [0.0; 6],
@@ -1129,14 +1229,23 @@ impl FlightSim {
         let (added, dpower, wings0) = match (panel, strip_added) {
             (None, Some(AddedMass { matrix, power })) => (matrix, power, wings_held),
             (None, None) => unreachable!("the strip theory always gives its added mass"),
-            (Some(ps), _) => self.panel_loads(t, &kin, &motion, ps, wings_held),
+            (Some(ps), _) => self.panel_loads(t, kin, &motion, ps, wings_held),
         };
-        let parts = p.mass_model().parts(&poses);
+        let parts = &tp.parts;
         let q = body.quaternion();
         let (v, w) = (body.velocity(), body.rates());
         let g = gravity_body(&q, p.gravity);
         let ext = Wrench::from(&wings0) + airframe;
-        let (v_dot, w_dot) = accelerations_with_added_mass(&parts, &v, &w, &g, &ext, &added);
+        let (v_dot, w_dot) = accelerations_with_added_mass_of(
+            parts,
+            &tp.sys,
+            &tp.mass_matrix,
+            &v,
+            &w,
+            &g,
+            &ext,
+            &added,
+        );
         let a6 = nalgebra::Vector6::new(v_dot.x, v_dot.y, v_dot.z, w_dot.x, w_dot.y, w_dot.z);
         let extra = -(added * a6);
         let wings = Loads {
@@ -1144,7 +1253,7 @@ impl FlightSim {
             moment: wings0.moment + Vector3::new(extra[3], extra[4], extra[5]),
             power: wings0.power + dpower.dot(&a6),
         };
-        let inertial_power = wing_inertial_power(&parts, &v, &w, &v_dot, &w_dot, &g);
+        let inertial_power = wing_inertial_power(parts, &v, &w, &v_dot, &w_dot, &g);
         let x_dot = dcm(&q) * v;
         let q_dot = quaternion_rate(&q, &w);
         Evaluation {
@@ -1154,7 +1263,6 @@ impl FlightSim {
                 velocity: v_dot.into(),
                 rates: w_dot.into(),
             },
-            lag: dlag,
             wings,
             airframe,
             acceleration: [v_dot.x, v_dot.y, v_dot.z, w_dot.x, w_dot.y, w_dot.z],
@@ -1166,7 +1274,14 @@ impl FlightSim {
     pub fn outputs(&self) -> Outputs {
         let s = &self.state;
         let t = self.time();
-        let e = self.evaluate_cached(t, &s.body, &s.lag, s.controls, self.config.wind_tunnel);
+        let e = self.evaluate_cached(
+            t,
+            &s.body,
+            &s.lag,
+            s.controls,
+            self.config.wind_tunnel,
+            None,
+        );
         let c = self.coefficients(&e.wings);
         let (speed, alpha, beta) = s.body.air_data();
         let eu = s.body.euler();
@@ -1219,6 +1334,7 @@ impl FlightSim {
         // The cycle-averaged model is the strip theory's (the trim's), whatever drives the plant.
         sim.config.aero_model = AeroModel::Strip;
         sim.cache = Default::default();
+        sim.times = Default::default();
         let kin = sim.config.vehicle.kinematics(controls[0]);
         sim.state = FlightState {
             panel: None,
@@ -1234,13 +1350,13 @@ impl FlightSim {
         let mut acc = [0.0; 6];
         let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
         let mut power = 0.0;
+        let mut dlag = vec![0.0; sim.state.lag.len()];
         for _ in 0..n {
             let s = &sim.state;
             let t = sim.time();
-            let e = sim.evaluate(t, &s.body, &s.lag, controls, false);
+            let e = sim.evaluate(t, &s.body, &s.lag, controls, false, &mut dlag);
             // Instantaneous system CG from O, body axes (m).
-            let v = &sim.config.vehicle;
-            let cg = SystemMass::of(&v.mass_model().parts(&kin.poses(t))).cg;
+            let cg = sim.time_point(t, controls[0]).sys.cg;
             for (a, b) in acc.iter_mut().zip(e.acceleration) {
                 *a += b;
             }
@@ -1348,7 +1464,8 @@ mod tests {
         body.velocity[1] = 0.8;
         for &t in &[0.013, 0.047, 0.081] {
             let s = sim.state();
-            let e = sim.evaluate(t, &body, &s.lag, s.controls, false);
+            let mut dlag = vec![0.0; s.lag.len()];
+            let e = sim.evaluate(t, &body, &s.lag, s.controls, false, &mut dlag);
             let [ax, ay, az, px, py, pz] = e.acceleration;
             let acc = BodyAcceleration {
                 linear: Vector3::new(ax, ay, az),

@@ -92,8 +92,20 @@ pub fn generalized_forces<T: RealField + Copy>(
     gravity: &Vector3<T>,
     ext: &Wrench<T>,
 ) -> (Vector3<T>, Vector3<T>) {
+    generalized_forces_of(parts, &SystemMass::of(parts), v, omega, gravity, ext)
+}
+
+/// [`generalized_forces`] with the parts' [`SystemMass`] already summed (it depends on time
+/// only, so the plant computes it once per time point).
+pub fn generalized_forces_of<T: RealField + Copy>(
+    parts: &[PartMotion<T>],
+    sys: &SystemMass<T>,
+    v: &Vector3<T>,
+    omega: &Vector3<T>,
+    gravity: &Vector3<T>,
+    ext: &Wrench<T>,
+) -> (Vector3<T>, Vector3<T>) {
     let two = T::one() + T::one();
-    let sys = SystemMass::of(parts);
     let mut f = ext.force + gravity * sys.mass;
     let mut m = ext.moment + sys.static_moment.cross(gravity);
     let w_v = omega.cross(v);
@@ -115,7 +127,11 @@ pub fn generalized_forces<T: RealField + Copy>(
 
 /// The 6×6 mass matrix `[[m E, −[S]×], [[S]×, I_O]]` of the unknowns `[v̇; ω̇]`.
 pub fn mass_matrix<T: RealField + Copy>(parts: &[PartMotion<T>]) -> Matrix6<T> {
-    let sys = SystemMass::of(parts);
+    mass_matrix_of(&SystemMass::of(parts))
+}
+
+/// [`mass_matrix`] from the summed [`SystemMass`].
+pub fn mass_matrix_of<T: RealField + Copy>(sys: &SystemMass<T>) -> Matrix6<T> {
     let s = sys.static_moment.cross_matrix();
     let mut mm = Matrix6::zeros();
     mm.fixed_view_mut::<3, 3>(0, 0)
@@ -159,9 +175,27 @@ pub fn accelerations_with_added_mass<T: RealField + Copy>(
     ext: &Wrench<T>,
     added_mass: &Matrix6<T>,
 ) -> (Vector3<T>, Vector3<T>) {
-    let (f, m) = generalized_forces(parts, v, omega, gravity, ext);
+    let sys = SystemMass::of(parts);
+    let mm = mass_matrix_of(&sys);
+    accelerations_with_added_mass_of(parts, &sys, &mm, v, omega, gravity, ext, added_mass)
+}
+
+/// [`accelerations_with_added_mass`] with the time-dependent mass properties already at hand:
+/// the parts' [`SystemMass`] and its [`mass_matrix_of`] (bit-identical results).
+#[allow(clippy::too_many_arguments)]
+pub fn accelerations_with_added_mass_of<T: RealField + Copy>(
+    parts: &[PartMotion<T>],
+    sys: &SystemMass<T>,
+    mass_matrix: &Matrix6<T>,
+    v: &Vector3<T>,
+    omega: &Vector3<T>,
+    gravity: &Vector3<T>,
+    ext: &Wrench<T>,
+    added_mass: &Matrix6<T>,
+) -> (Vector3<T>, Vector3<T>) {
+    let (f, m) = generalized_forces_of(parts, sys, v, omega, gravity, ext);
     let rhs = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
-    let x = (mass_matrix(parts) + added_mass)
+    let x = (mass_matrix + added_mass)
         .lu()
         .solve(&rhs)
         .unwrap_or_else(|| Vector6::repeat(T::zero() / T::zero()));
