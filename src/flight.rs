@@ -984,8 +984,10 @@ impl FlightSim {
             y0 + dt / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
         };
         let b1 = StateVector::from_fn(|i, _| rk4(b0[i], kb1[i], kb2[i], kb3[i], kb4[i]));
-        for (i, y) in w.stage.iter_mut().enumerate() {
-            *y = rk4(lag0[i], kl1[i], kl2[i], kl3[i], kl4[i]);
+        // Zipped, not indexed: no bounds checks, so it vectorizes.
+        let ks = kl1.iter().zip(kl2.iter()).zip(kl3.iter().zip(kl4.iter()));
+        for ((y, y0), ((k1, k2), (k3, k4))) in w.stage.iter_mut().zip(lag0).zip(ks) {
+            *y = rk4(*y0, *k1, *k2, *k3, *k4);
         }
         self.state.body = RigidBodyState::from_vector(&b1);
         // The new lag states into the state, the old buffer back to the work space.
@@ -1140,7 +1142,11 @@ impl FlightSim {
     /// computed (replacing the older).
     fn time_point(&self, t: f64, gamma0: f64) -> std::cell::Ref<'_, TimePoint> {
         let key = [t.to_bits(), gamma0.to_bits()];
-        let find = |c: &TimePoints| c.slots.iter().position(|s| s.as_ref().is_some_and(|s| s.key == key));
+        let find = |c: &TimePoints| {
+            c.slots
+                .iter()
+                .position(|s| s.as_ref().is_some_and(|s| s.key == key))
+        };
         let slot = {
             let mut c = self.times.borrow_mut();
             match find(&c) {

@@ -101,8 +101,15 @@ impl IndicialLag {
     /// State derivatives in physical time: dxᵢ/dt = (2U/c) bᵢ (Aᵢ y − xᵢ); `rate` = 2U/c.
     #[inline]
     pub fn derivatives(&self, y: f64, rate: f64, x: &[f64], dx: &mut [f64]) {
-        for i in 0..self.n {
-            dx[i] = rate * self.b[i] * (self.a[i] * y - x[i]);
+        // Zipped slices: no bounds check per term (the plant's innermost loop).
+        let n = self.n;
+        for (((d, xi), ai), bi) in dx[..n]
+            .iter_mut()
+            .zip(&x[..n])
+            .zip(&self.a[..n])
+            .zip(&self.b[..n])
+        {
+            *d = rate * bi * (ai * y - xi);
         }
     }
 
