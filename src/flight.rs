@@ -485,6 +485,13 @@ struct TimePoint {
     key: [u64; 2],
     kin: WingKinematics<f64>,
     poses: [WingPose<f64>; 2],
+    /// The mass properties, computed when first needed (the held body needs none).
+    mass: Option<TimeMass>,
+}
+
+/// The mass properties of a [`TimePoint`].
+#[derive(Clone, Copy, Debug)]
+struct TimeMass {
     parts: [PartMotion<f64>; 3],
     sys: SystemMass<f64>,
     /// [`crate::dynamics::eom::mass_matrix_of`] `sys`.
@@ -1139,8 +1146,8 @@ impl FlightSim {
     }
 
     /// The [`TimePoint`] at time `t` and feathering amplitude `gamma0`, from the last two or
-    /// computed (replacing the older).
-    fn time_point(&self, t: f64, gamma0: f64) -> std::cell::Ref<'_, TimePoint> {
+    /// computed (replacing the older); with its mass properties if `mass`.
+    fn time_point(&self, t: f64, gamma0: f64, mass: bool) -> std::cell::Ref<'_, TimePoint> {
         let key = [t.to_bits(), gamma0.to_bits()];
         let find = |c: &TimePoints| {
             c.slots
@@ -1149,27 +1156,33 @@ impl FlightSim {
         };
         let slot = {
             let mut c = self.times.borrow_mut();
-            match find(&c) {
+            let slot = match find(&c) {
                 Some(i) => i,
                 None => {
-                    let p = &self.config.vehicle;
-                    let kin: WingKinematics<f64> = p.kinematics(gamma0);
+                    let kin: WingKinematics<f64> = self.config.vehicle.kinematics(gamma0);
                     let poses = kin.poses(t);
-                    let parts = p.mass_model().parts(&poses);
-                    let sys = SystemMass::of(&parts);
                     let i = c.next;
                     c.slots[i] = Some(TimePoint {
                         key,
                         kin,
                         poses,
-                        parts,
-                        sys,
-                        mass_matrix: mass_matrix_of(&sys),
+                        mass: None,
                     });
                     c.next = 1 - i;
                     i
                 }
+            };
+            let tp = c.slots[slot].as_mut().expect("filled above");
+            if mass && tp.mass.is_none() {
+                let parts = self.config.vehicle.mass_model().parts(&tp.poses);
+                let sys = SystemMass::of(&parts);
+                tp.mass = Some(TimeMass {
+                    parts,
+                    sys,
+                    mass_matrix: mass_matrix_of(&sys),
+                });
             }
+            slot
         };
         std::cell::Ref::map(self.times.borrow(), |c| {
             c.slots[slot].as_ref().expect("filled above")
@@ -1190,7 +1203,7 @@ impl FlightSim {
     ) -> Evaluation {
         let p = &self.config.vehicle;
         // Poses and mass properties, shared with the other evaluations at this time.
-        let tp = self.time_point(t, controls[0]);
+        let tp = self.time_point(t, controls[0], !held);
         let (kin, poses) = (&tp.kin, &tp.poses);
         let motion = motion_of(body);
         let sum = |l: [Loads; 2]| l[0] + l[1];
@@ -1237,15 +1250,16 @@ impl FlightSim {
             (None, None) => unreachable!("the strip theory always gives its added mass"),
             (Some(ps), _) => self.panel_loads(t, kin, &motion, ps, wings_held),
         };
-        let parts = &tp.parts;
+        let mass = tp.mass.as_ref().expect("requested when not held");
+        let parts = &mass.parts;
         let q = body.quaternion();
         let (v, w) = (body.velocity(), body.rates());
         let g = gravity_body(&q, p.gravity);
         let ext = Wrench::from(&wings0) + airframe;
         let (v_dot, w_dot) = accelerations_with_added_mass_of(
             parts,
-            &tp.sys,
-            &tp.mass_matrix,
+            &mass.sys,
+            &mass.mass_matrix,
             &v,
             &w,
             &g,
@@ -1362,7 +1376,12 @@ impl FlightSim {
             let t = sim.time();
             let e = sim.evaluate(t, &s.body, &s.lag, controls, false, &mut dlag);
             // Instantaneous system CG from O, body axes (m).
-            let cg = sim.time_point(t, controls[0]).sys.cg;
+            let cg = sim
+                .time_point(t, controls[0], true)
+                .mass
+                .expect("requested")
+                .sys
+                .cg;
             for (a, b) in acc.iter_mut().zip(e.acceleration) {
                 *a += b;
             }
