@@ -339,11 +339,15 @@ pub(crate) fn induce_block(
     let (y, z) = (&y[..m], &z[..m]);
     let (u, v, w) = (&mut u[..m], &mut v[..m], &mut w[..m]);
     for &(s, e) in ranges {
-        for e in s..e {
-            let (ax, ay, az) = (seg.ax[e], seg.ay[e], seg.az[e]);
-            let (bx, by, bz) = (seg.bx[e], seg.by[e], seg.bz[e]);
-            let (g, c2) = (seg.g[e], seg.c2[e]);
-            let (g2, c2b) = (seg.g2[e], seg.c2b[e]);
+        // The range's arrays sliced once: no bounds check per segment.
+        let (ax, ay, az) = (&seg.ax[s..e], &seg.ay[s..e], &seg.az[s..e]);
+        let (bx, by, bz) = (&seg.bx[s..e], &seg.by[s..e], &seg.bz[s..e]);
+        let (gs, c2s, g2s, c2bs) = (&seg.g[s..e], &seg.c2[s..e], &seg.g2[s..e], &seg.c2b[s..e]);
+        for e in 0..ax.len() {
+            let (ax, ay, az) = (ax[e], ay[e], az[e]);
+            let (bx, by, bz) = (bx[e], by[e], bz[e]);
+            let (g, c2) = (gs[e], c2s[e]);
+            let (g2, c2b) = (g2s[e], c2bs[e]);
             for k in 0..m {
                 let (r1x, r1y, r1z) = (x[k] - ax, y[k] - ay, z[k] - az);
                 let (r2x, r2y, r2z) = (x[k] - bx, y[k] - by, z[k] - bz);

@@ -27,22 +27,88 @@ const TARGETS: usize = 16;
 struct Node {
     center: [f64; 3],
     radius: f64,
+    /// The far field's coefficients, each divided by 4π (see `far_field`): α, the first
+    /// moment's antisymmetric part t, 3 M, the second moment's linear term C and 7.5 Q in
+    /// the basis of the symmetric monomials of r.
     alpha: [f64; 3],
-    /// First moment M_jk = Σ Γ_i l_ij (m_i − c)_k (l the filament vector, m its midpoint).
-    moment: [[f64; 3]; 3],
-    /// Second moment Q_jkl = Σ Γ_i l_ij ∫ δ_k δ_l du over the filament (δ = point − c,
-    /// u ∈ [−½, ½]) = Σ Γ_i l_ij (d_k d_l + l_k l_l / 12), d the midpoint offset m_i − c.
-    second: [[[f64; 3]; 3]; 3],
+    t: [f64; 3],
+    m3: [[f64; 3]; 3],
+    c: [[f64; 3]; 3],
+    s: [[f64; 6]; 3],
     start: usize,
     end: usize,
     /// Index of the first child (the second is `child + 1`), 0 for a leaf.
     child: usize,
 }
 
+/// Raw moments of a box about its centre: α = Σ Γ_i l_i; first moment
+/// M_jk = Σ Γ_i l_ij (m_i − c)_k (l the filament vector, m its midpoint); second moment
+/// Q_jkl = Σ Γ_i l_ij ∫ δ_k δ_l du over the filament (δ = point − c, u ∈ [−½, ½])
+/// = Σ Γ_i l_ij (d_k d_l + l_k l_l / 12), d the midpoint offset m_i − c.
+#[derive(Clone, Copy, Default)]
+struct Moments {
+    alpha: [f64; 3],
+    m: [[f64; 3]; 3],
+    q: [[[f64; 3]; 3]; 3],
+}
+
+impl Moments {
+    /// Of the filaments (midpoint, vector, Γ) about `c`.
+    fn of(fil: &[([f64; 3], [f64; 3], f64)], c: [f64; 3]) -> Self {
+        let mut o = Self::default();
+        for &(mid, l, g) in fil {
+            let d = [mid[0] - c[0], mid[1] - c[1], mid[2] - c[2]];
+            for j in 0..3 {
+                let gl = g * l[j];
+                o.alpha[j] += gl;
+                for k in 0..3 {
+                    o.m[j][k] += gl * d[k];
+                    for n in k..3 {
+                        o.q[j][k][n] += gl * (d[k] * d[n] + l[k] * l[n] / 12.0);
+                    }
+                }
+            }
+        }
+        o.symmetrize();
+        o
+    }
+
+    /// Add a child's moments, taken about its centre, shifted to this box's centre: with
+    /// s = c_child − c, d = d_child + s, so M += α ⊗ s and
+    /// Q_jkl += M_jk s_l + M_jl s_k + α_j s_k s_l (the parallel-axis theorem of the moments).
+    fn add_shifted(&mut self, ch: &Moments, s: [f64; 3]) {
+        for j in 0..3 {
+            self.alpha[j] += ch.alpha[j];
+            for k in 0..3 {
+                self.m[j][k] += ch.m[j][k] + ch.alpha[j] * s[k];
+                for n in k..3 {
+                    self.q[j][k][n] += ch.q[j][k][n]
+                        + ch.m[j][k] * s[n]
+                        + ch.m[j][n] * s[k]
+                        + ch.alpha[j] * s[k] * s[n];
+                }
+            }
+        }
+        self.symmetrize();
+    }
+
+    /// Q_jkl is symmetric in k, l: fill the lower part from the upper.
+    fn symmetrize(&mut self) {
+        for j in 0..3 {
+            for k in 0..3 {
+                for n in 0..k {
+                    self.q[j][k][n] = self.q[j][n][k];
+                }
+            }
+        }
+    }
+}
+
 /// Binary k-d split of `pts`: boxes halved at the median of their longest side until they
-/// hold at most `leaf` points. Returns the permutation that makes every box a contiguous
+/// hold at most `leaf` points (with `even`, at an even index: the target blocks then hold
+/// an even number of points, two per vector register in the kernel, but the last). Returns the permutation that makes every box a contiguous
 /// range, and the boxes as (start, end, first child or 0 for a leaf), root first.
-fn kd_split(pts: &[[f64; 3]], leaf: usize) -> (Vec<usize>, Vec<(usize, usize, usize)>) {
+fn kd_split(pts: &[[f64; 3]], leaf: usize, even: bool) -> (Vec<usize>, Vec<(usize, usize, usize)>) {
     let n = pts.len();
     let mut order: Vec<usize> = (0..n).collect();
     let mut boxes = vec![];
@@ -65,7 +131,11 @@ fn kd_split(pts: &[[f64; 3]], leaf: usize) -> (Vec<usize>, Vec<(usize, usize, us
             let axis = (0..3)
                 .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
                 .unwrap();
-            let m = idx.len() / 2;
+            let m = if even {
+                (idx.len() / 2) & !1
+            } else {
+                idx.len() / 2
+            };
             idx.select_nth_unstable_by(m, |&a, &b| pts[a][axis].total_cmp(&pts[b][axis]));
             boxes[k].2 = boxes.len();
             boxes.push((s, s + m, 0));
@@ -74,6 +144,67 @@ fn kd_split(pts: &[[f64; 3]], leaf: usize) -> (Vec<usize>, Vec<(usize, usize, us
         k += 1;
     }
     (order, boxes)
+}
+
+/// The node of a box with centre `c`, radius `radius`, moments `mo` and index range and
+/// child `(start, end, child)`: the far-field coefficients, precomputed once per box. The
+/// velocity at r = x − c, ρ = |r|, is
+///
+/// ```text
+/// 4π v = (α × r − t) / ρ³ + [3 (M r) × r + C r] / ρ⁵ + 7.5 (s × r) / ρ⁷,
+/// ```
+///
+/// the kernel r/ρ³ expanded to first order in the filaments' offsets δ (t_n = ε_njm M_jm),
+/// and the second-order term ½ Q_jkl ∂k∂l (r_i/ρ³) crossed with the filaments:
+/// [−3 τ(P) − (3/2) (τr × r) + (15/2) (s × r) / ρ²] / ρ⁵ with P_ji = Q_jil r_l,
+/// τ(P)_n = ε_nji P_ji = T_nl r_l, τr_j = Q_jkk, s_j = r·P_j = r·Q_j r; so
+/// C r = −3 T r − (3/2) τr × r.
+fn far_field(
+    mo: &Moments,
+    c: [f64; 3],
+    radius: f64,
+    (start, end, child): (usize, usize, usize),
+) -> Node {
+    let k = 1.0 / (4.0 * std::f64::consts::PI);
+    let (a, m, q) = (mo.alpha, &mo.m, &mo.q);
+    let tm: [[f64; 3]; 3] = [
+        std::array::from_fn(|l| q[1][2][l] - q[2][1][l]),
+        std::array::from_fn(|l| q[2][0][l] - q[0][2][l]),
+        std::array::from_fn(|l| q[0][1][l] - q[1][0][l]),
+    ];
+    let tr: [f64; 3] = std::array::from_fn(|j| q[j][0][0] + q[j][1][1] + q[j][2][2]);
+    let x = [
+        [0.0, -tr[2], tr[1]],
+        [tr[2], 0.0, -tr[0]],
+        [-tr[1], tr[0], 0.0],
+    ];
+    Node {
+        center: c,
+        radius,
+        alpha: a.map(|v| k * v),
+        t: [
+            k * (m[1][2] - m[2][1]),
+            k * (m[2][0] - m[0][2]),
+            k * (m[0][1] - m[1][0]),
+        ],
+        m3: m.map(|row| row.map(|v| 3.0 * k * v)),
+        c: std::array::from_fn(|i| std::array::from_fn(|l| k * (-3.0 * tm[i][l] - 1.5 * x[i][l]))),
+        s: std::array::from_fn(|j| {
+            let qj = &q[j];
+            let w = 7.5 * k;
+            [
+                w * qj[0][0],
+                w * qj[1][1],
+                w * qj[2][2],
+                2.0 * w * qj[0][1],
+                2.0 * w * qj[0][2],
+                2.0 * w * qj[1][2],
+            ]
+        }),
+        start,
+        end,
+        child,
+    }
 }
 
 /// A tree over a set of filaments.
@@ -97,69 +228,74 @@ impl SegmentTree {
                 ]
             })
             .collect();
-        let (order, boxes) = kd_split(&mid, LEAF);
-        let mut nodes: Vec<Node> = boxes
-            .into_iter()
-            .map(|(start, end, child)| Node {
-                center: [0.0; 3],
-                radius: 0.0,
-                alpha: [0.0; 3],
-                moment: [[0.0; 3]; 3],
-                second: [[[0.0; 3]; 3]; 3],
-                start,
-                end,
-                child,
+        let (order, boxes) = kd_split(&mid, LEAF, false);
+        let seg = seg.permuted(&order);
+        let fil: Vec<([f64; 3], [f64; 3], f64)> = (0..n)
+            .map(|i| {
+                let (a, b) = seg.ends(i);
+                (
+                    [
+                        0.5 * (a[0] + b[0]),
+                        0.5 * (a[1] + b[1]),
+                        0.5 * (a[2] + b[2]),
+                    ],
+                    [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+                    seg.circulation(i),
+                )
             })
             .collect();
-        let seg = seg.permuted(&order);
-        // Moments: centre of the midpoints, radius enclosing every end point, α.
-        for node in nodes.iter_mut() {
-            let mut c = [0.0; 3];
-            let mut alpha = [0.0; 3];
-            for i in node.start..node.end {
-                let (a, b) = seg.ends(i);
-                let g = seg.circulation(i);
-                for d in 0..3 {
-                    c[d] += 0.5 * (a[d] + b[d]);
-                    alpha[d] += g * (b[d] - a[d]);
+        // Centres (of the midpoints) and moments bottom up: the children follow their parent
+        // in `boxes`, so a reverse sweep meets every child before its parent. A leaf's
+        // moments come from its filaments, a parent's from its children's, shifted.
+        let nb = boxes.len();
+        let mut center = vec![[0.0; 3]; nb];
+        let mut mom = vec![Moments::default(); nb];
+        for k in (0..nb).rev() {
+            let (s, e, child) = boxes[k];
+            if child == 0 {
+                let mut c = [0.0; 3];
+                for f in &fil[s..e] {
+                    c.iter_mut().zip(f.0).for_each(|(c, m)| *c += m);
                 }
-            }
-            let cnt = (node.end - node.start) as f64;
-            c.iter_mut().for_each(|x| *x /= cnt);
-            let mut r: f64 = 0.0;
-            for i in node.start..node.end {
-                let (a, b) = seg.ends(i);
-                for p in [a, b] {
-                    let d2 = (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2);
-                    r = r.max(d2.sqrt());
+                let cnt = (e - s) as f64;
+                c.iter_mut().for_each(|x| *x /= cnt);
+                center[k] = c;
+                mom[k] = Moments::of(&fil[s..e], c);
+            } else {
+                let (c1, c2) = (child, child + 1);
+                let (n1, n2) = (
+                    (boxes[c1].1 - boxes[c1].0) as f64,
+                    (boxes[c2].1 - boxes[c2].0) as f64,
+                );
+                let c: [f64; 3] =
+                    std::array::from_fn(|d| (n1 * center[c1][d] + n2 * center[c2][d]) / (n1 + n2));
+                let mut m = Moments::default();
+                for ch in [c1, c2] {
+                    let sh = std::array::from_fn(|d| center[ch][d] - c[d]);
+                    m.add_shifted(&mom[ch], sh);
                 }
+                center[k] = c;
+                mom[k] = m;
             }
-            let mut m = [[0.0; 3]; 3];
-            let mut q = [[[0.0; 3]; 3]; 3];
-            for i in node.start..node.end {
-                let (a, b) = seg.ends(i);
-                let g = seg.circulation(i);
-                let l = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-                let d = [
-                    0.5 * (a[0] + b[0]) - c[0],
-                    0.5 * (a[1] + b[1]) - c[1],
-                    0.5 * (a[2] + b[2]) - c[2],
-                ];
-                for j in 0..3 {
-                    for k in 0..3 {
-                        m[j][k] += g * l[j] * d[k];
-                        for n in 0..3 {
-                            q[j][k][n] += g * l[j] * (d[k] * d[n] + l[k] * l[n] / 12.0);
-                        }
+        }
+        let nodes = boxes
+            .iter()
+            .enumerate()
+            .map(|(k, &(start, end, child))| {
+                let c = center[k];
+                // Radius enclosing every end point (the largest squared distance, one root).
+                let mut r2: f64 = 0.0;
+                for i in start..end {
+                    let (a, b) = seg.ends(i);
+                    for p in [a, b] {
+                        r2 = r2.max(
+                            (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2),
+                        );
                     }
                 }
-            }
-            node.center = c;
-            node.radius = r;
-            node.alpha = alpha;
-            node.moment = m;
-            node.second = q;
-        }
+                far_field(&mom[k], c, r2.sqrt(), (start, end, child))
+            })
+            .collect();
         Self { seg, nodes }
     }
 
@@ -177,7 +313,7 @@ impl SegmentTree {
         let pts: Vec<[f64; 3]> = (0..n)
             .map(|i| [field.x[i], field.y[i], field.z[i]])
             .collect();
-        let (order, boxes) = kd_split(&pts, TARGETS);
+        let (order, boxes) = kd_split(&pts, TARGETS, true);
         let mut blocks: Vec<(usize, usize)> = boxes
             .into_iter()
             .filter(|b| b.2 == 0)
@@ -263,70 +399,40 @@ impl SegmentTree {
                 + (cb[2] - nd.center[2]).powi(2))
             .sqrt();
             if (d - rb) * theta > nd.radius {
-                // v = [α × r − t + 3 (q × r) / ρ²] / (4π ρ³), q = M r, t_n = ε_njm M_jm:
-                // the kernel r/ρ³ expanded to first order in the filaments' offsets δ;
-                // the second-order term ½ Q_jkl ∂k∂l (r_i/ρ³) crossed with the filaments
-                // gives [−3 τ(P) − (3/2) (τr × r) + (15/2) (s × r) / ρ²] / (4π ρ⁵), with
-                // P_ji = Q_jil r_l, τ(P)_n = ε_nji P_ji, τr_j = Q_jkk, s_j = r·P_j.
-                let (a, mm, qq) = (nd.alpha, &nd.moment, &nd.second);
-                let t = [
-                    mm[1][2] - mm[2][1],
-                    mm[2][0] - mm[0][2],
-                    mm[0][1] - mm[1][0],
-                ];
-                let tr = [
-                    qq[0][0][0] + qq[0][1][1] + qq[0][2][2],
-                    qq[1][0][0] + qq[1][1][1] + qq[1][2][2],
-                    qq[2][0][0] + qq[2][1][1] + qq[2][2][2],
-                ];
-                let c = nd.center;
+                // The far field (`far_field`), 4π folded into the coefficients.
+                let (al, t, m3, cm, sq, c) = (nd.alpha, nd.t, &nd.m3, &nd.c, &nd.s, nd.center);
+                let dot = |a: &[f64; 3], r: &[f64; 3]| a[0] * r[0] + a[1] * r[1] + a[2] * r[2];
+                let cross = |a: [f64; 3], r: [f64; 3]| {
+                    [
+                        a[1] * r[2] - a[2] * r[1],
+                        a[2] * r[0] - a[0] * r[2],
+                        a[0] * r[1] - a[1] * r[0],
+                    ]
+                };
                 for k in 0..m {
                     let r = [x[k] - c[0], y[k] - c[1], z[k] - c[2]];
-                    let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-                    let f = 1.0 / (4.0 * std::f64::consts::PI * d2 * d2.sqrt());
-                    let q = [
-                        mm[0][0] * r[0] + mm[0][1] * r[1] + mm[0][2] * r[2],
-                        mm[1][0] * r[0] + mm[1][1] * r[1] + mm[1][2] * r[2],
-                        mm[2][0] * r[0] + mm[2][1] * r[1] + mm[2][2] * r[2],
+                    let d2 = dot(&r, &r);
+                    let ir = 1.0 / d2.sqrt();
+                    let i2 = ir * ir;
+                    let f3 = i2 * ir;
+                    let ar = cross(al, r);
+                    let mr = cross([dot(&m3[0], &r), dot(&m3[1], &r), dot(&m3[2], &r)], r);
+                    let mono = [
+                        r[0] * r[0],
+                        r[1] * r[1],
+                        r[2] * r[2],
+                        r[0] * r[1],
+                        r[0] * r[2],
+                        r[1] * r[2],
                     ];
-                    let h = 3.0 / d2;
-                    // P_j = Q_j r (Q_j symmetric), s_j = r·P_j.
-                    let pm = |j: usize| {
-                        let qj = &qq[j];
-                        [
-                            qj[0][0] * r[0] + qj[0][1] * r[1] + qj[0][2] * r[2],
-                            qj[1][0] * r[0] + qj[1][1] * r[1] + qj[1][2] * r[2],
-                            qj[2][0] * r[0] + qj[2][1] * r[1] + qj[2][2] * r[2],
-                        ]
-                    };
-                    let (p0, p1, p2) = (pm(0), pm(1), pm(2));
-                    let s0 = p0[0] * r[0] + p0[1] * r[1] + p0[2] * r[2];
-                    let s1 = p1[0] * r[0] + p1[1] * r[1] + p1[2] * r[2];
-                    let s2 = p2[0] * r[0] + p2[1] * r[1] + p2[2] * r[2];
-                    // Second-order vector, to be divided by ρ²: e = −3 τ(P) − (3/2) τr × r
-                    // + (15/2) (s × r) / ρ².
-                    let g = 7.5 / d2;
-                    let e = [
-                        -3.0 * (p1[2] - p2[1]) - 1.5 * (tr[1] * r[2] - tr[2] * r[1])
-                            + g * (s1 * r[2] - s2 * r[1]),
-                        -3.0 * (p2[0] - p0[2]) - 1.5 * (tr[2] * r[0] - tr[0] * r[2])
-                            + g * (s2 * r[0] - s0 * r[2]),
-                        -3.0 * (p0[1] - p1[0]) - 1.5 * (tr[0] * r[1] - tr[1] * r[0])
-                            + g * (s0 * r[1] - s1 * r[0]),
-                    ];
-                    let o = 1.0 / d2;
-                    u[k] += f
-                        * (a[1] * r[2] - a[2] * r[1] - t[0]
-                            + h * (q[1] * r[2] - q[2] * r[1])
-                            + o * e[0]);
-                    v[k] += f
-                        * (a[2] * r[0] - a[0] * r[2] - t[1]
-                            + h * (q[2] * r[0] - q[0] * r[2])
-                            + o * e[1]);
-                    w[k] += f
-                        * (a[0] * r[1] - a[1] * r[0] - t[2]
-                            + h * (q[0] * r[1] - q[1] * r[0])
-                            + o * e[2]);
+                    let sj = |j: usize| -> f64 { (0..6).map(|i| sq[j][i] * mono[i]).sum() };
+                    let e = cross([sj(0), sj(1), sj(2)], r);
+                    let vel: [f64; 3] = std::array::from_fn(|i| {
+                        f3 * (ar[i] - t[i] + i2 * (mr[i] + dot(&cm[i], &r) + i2 * e[i]))
+                    });
+                    u[k] += vel[0];
+                    v[k] += vel[1];
+                    w[k] += vel[2];
                 }
             } else if nd.child == 0 {
                 near.push((nd.start, nd.end));
@@ -335,6 +441,18 @@ impl SegmentTree {
                 stack.push(nd.child + 1);
             }
         }
+        // Adjacent leaves (siblings, mostly) as one range.
+        near.sort_unstable();
+        let mut merged = 0;
+        for k in 1..near.len() {
+            if near[k].0 == near[merged].1 {
+                near[merged].1 = near[k].1;
+            } else {
+                merged += 1;
+                near[merged] = near[k];
+            }
+        }
+        near.truncate(merged + 1);
         induce_block(&self.seg, near, (x, y, z), (u, v, w));
     }
 }
