@@ -116,6 +116,7 @@ fn kd_split(pts: &[[f64; 3]], leaf: usize, even: bool) -> (Vec<usize>, Vec<(usiz
         return (order, boxes);
     }
     boxes.push((0, n, 0));
+    let coord: [Vec<f64>; 3] = std::array::from_fn(|d| pts.iter().map(|p| p[d]).collect());
     let mut k = 0;
     while k < boxes.len() {
         let (s, e, _) = boxes[k];
@@ -124,8 +125,9 @@ fn kd_split(pts: &[[f64; 3]], leaf: usize, even: bool) -> (Vec<usize>, Vec<(usiz
             let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
             for &i in idx.iter() {
                 for d in 0..3 {
-                    lo[d] = lo[d].min(pts[i][d]);
-                    hi[d] = hi[d].max(pts[i][d]);
+                    let x = coord[d][i];
+                    lo[d] = if x < lo[d] { x } else { lo[d] };
+                    hi[d] = if x > hi[d] { x } else { hi[d] };
                 }
             }
             let axis = (0..3)
@@ -136,7 +138,19 @@ fn kd_split(pts: &[[f64; 3]], leaf: usize, even: bool) -> (Vec<usize>, Vec<(usiz
             } else {
                 idx.len() / 2
             };
-            idx.select_nth_unstable_by(m, |&a, &b| pts[a][axis].total_cmp(&pts[b][axis]));
+            // The order of `total_cmp` (the comparisons decide the permutation), with the
+            // plain comparison first: it settles every pair but equal values.
+            let key = &coord[axis];
+            idx.select_nth_unstable_by(m, |&a, &b| {
+                let (x, y) = (key[a], key[b]);
+                if x < y {
+                    std::cmp::Ordering::Less
+                } else if x > y {
+                    std::cmp::Ordering::Greater
+                } else {
+                    x.total_cmp(&y)
+                }
+            });
             boxes[k].2 = boxes.len();
             boxes.push((s, s + m, 0));
             boxes.push((s + m, e, 0));
