@@ -359,10 +359,10 @@ fn compare_free_wake_with_ptera(
 // so a faithful model passes, and one off by a tolerance fails about every other time. The
 // members are fixed (k = 0 … M − 1), so the test is deterministic for a build; a change in
 // the order of any sum draws a new ensemble, which moves our mean by about σ/√M against
-// margins of 3σ or more from the present means, except the 1-cycle case's mean CL (−1.4 %,
-// σ/√6 = 0.9 %: a failure about one draw in four) and the whole-wake first harmonic
-// (−2.8 %; 8-member ensembles give −2.8 % at θ = 0.4 and −3.2 % at θ = 0.25, so about
-// every other draw fails: docs/panel-method.md).
+// the margins from the present means. The whole-wake case is the weak one: its draws
+// have given first harmonics 1.2 % and 2.8 % low, and mean CL 2.0 % low when one of its
+// 4 members made a large asymmetric excursion (θ = 0.45, not adopted), so a new draw fails
+// it now and then: docs/panel-method.md.
 //
 // Cost: a member with direct sums takes 10–30 s, so the tests use the Barnes–Hut far wake
 // (θ = TREE_THETA = 0.4 with the second-moment expansion: it moves the prescribed-wake
