@@ -23,10 +23,11 @@
 //! deserialize, a NULL instance for valid arguments or a non-NULL one for invalid arguments.
 //!
 //! Cost bounds (so that one input runs in milliseconds): at most [`MAX_CALLS`] calls per input;
-//! the parameters in [`Target::pins`] (the plant's strip count and internal step) are set to
-//! cheap values right after instantiation and never changed by the fuzzer; a communication step
-//! longer than [`MAX_STEP`] is only sent when the layer must refuse it (wrong state, wrong time,
-//! past the stop time), else it is shortened to `MAX_STEP`.
+//! the parameters in [`Target::pins`] (the plant's strip count, internal step and panel lattice,
+//! the controller's model resolution) are set to cheap values right after instantiation and
+//! never changed by the fuzzer; a communication step longer than [`MAX_STEP`] is only sent
+//! when the layer must refuse it (wrong state, wrong time, past the stop time), else it is
+//! shortened to `MAX_STEP`.
 
 #![allow(dead_code)] // each user uses a different part
 
@@ -179,6 +180,10 @@ pub struct Target {
 /// near the default trim (limit ≈ 15 ms at 10 m/s) and the plant refuses every
 /// initialization (`tests/fmi_divergence.rs`); 12.5 ms initializes up to V0 ≈ 12 m/s, and
 /// faster starts are refused with fmi2Error, which the harness counts as refused calls.
+/// The panel method (`aeroModel` = panel, which the fuzzer sets often) is pinned to a 1 × 2
+/// lattice per wing, 8 steps per cycle and one cycle of free wake: its initialization grows
+/// the wake over warm-up cycles, which at the default 4 × 12 lattice and 80 steps costs
+/// seconds under AddressSanitizer (a slow unit of the 2026-12-12 campaign) and here a few ms.
 pub fn plant_target(manifest_dir: &str) -> Target {
     Target {
         resources: CString::new(format!("file://{manifest_dir}/fmus/animalopter/resources"))
@@ -186,6 +191,10 @@ pub fn plant_target(manifest_dir: &str) -> Target {
         pins: vec![
             ("strip.count", Value::Integer(1)),
             ("integrator.maxStepFraction", Value::Real(0.125)),
+            ("panel.chordwise", Value::Integer(1)),
+            ("panel.spanwise", Value::Integer(2)),
+            ("panel.stepsPerCycle", Value::Integer(8)),
+            ("panel.wakeCycles", Value::Integer(1)),
         ],
     }
 }
