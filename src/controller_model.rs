@@ -52,14 +52,27 @@ pub fn controller_model_at(
     speeds: &[f64],
     steps_per_cycle: usize,
 ) -> Result<LongitudinalModel, String> {
+    controller_model_with(plant, speeds, steps_per_cycle, WARM_CYCLES)
+}
+
+/// Warm cycles of every cycle average (module docs).
+pub const WARM_CYCLES: usize = 3;
+
+/// [`controller_model_at`] with `warm_cycles` warm cycles before each cycle average.
+pub fn controller_model_with(
+    plant: &FlightSim,
+    speeds: &[f64],
+    steps_per_cycle: usize,
+    warm_cycles: usize,
+) -> Result<LongitudinalModel, String> {
     let mut cfg = plant.config().clone();
     cfg.step_fraction = 1.0 / steps_per_cycle.max(1) as f64;
     cfg.warm_cycles = 0;
     cfg.wind_tunnel = true;
     // Every cycle average sets its own state and warms it up 3 cycles: the construction's
     // warm-up would be discarded.
-    let sim =
-        FlightSim::new(cfg.clone(), plant.theory().params().section.clone())?.with_warm_cycles(3);
+    let sim = FlightSim::new(cfg.clone(), plant.theory().params().section.clone())?
+        .with_warm_cycles(warm_cycles);
     let p = &cfg.vehicle;
     let s_ref = 2.0 * p.wing.span * p.wing.chord;
     let c = p.wing.chord;

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{ef756b48-2291-842b-96f1-9fde7575520b}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{14282a1b-e155-bff6-7d67-882d87d0e797}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -229,171 +229,175 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="model.stripCount" valueReference="36" description="Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant&apos;s default); fewer build it faster and coarser" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="500" start="20"/>
+    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control (prediction, NID law, altitude loop, integrators) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter takes every communication point. A communication step of Ts or longer updates at every point; 0: update at every communication point" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0.005"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="model.stepsPerCycle" valueReference="37" description="Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states&apos; stability make initialization fail with the reason" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="8" max="5000" start="100"/>
+    <ScalarVariable name="model.stripCount" valueReference="37" description="Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant&apos;s default); fewer build it faster and coarser" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="500" start="20"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="wing.span" valueReference="38" description="Length of one wing, root to tip" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.01" max="2" start="0.2"/>
+    <ScalarVariable name="model.stepsPerCycle" valueReference="38" description="Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states&apos; stability make initialization fail with the reason" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="8" max="5000" start="100"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="wing.chord" valueReference="39" description="Wing chord (also the reference length of Cm)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.005" max="1" start="0.08"/>
+    <ScalarVariable name="wing.span" valueReference="39" description="Length of one wing, root to tip" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="2" start="0.2"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="wing.thickness" valueReference="40" description="Relative thickness of the wing section; the shipped Clark Y polar is for 12 % only" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.12" max="0.12" start="0.12"/>
+    <ScalarVariable name="wing.chord" valueReference="40" description="Wing chord (also the reference length of Cm)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.005" max="1" start="0.08"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="wing.mass" valueReference="41" description="Mass of one wing (a uniform thin plate over the planform)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" max="1" start="0.00025"/>
+    <ScalarVariable name="wing.thickness" valueReference="41" description="Relative thickness of the wing section; the shipped Clark Y polar is for 12 % only" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.12" max="0.12" start="0.12"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="wing.rootOffset" valueReference="42" description="Distance from the plane of symmetry to each wing root; the flapping hinge is the body-x line through the root leading edge" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="0.5" start="0.001"/>
+    <ScalarVariable name="wing.mass" valueReference="42" description="Mass of one wing (a uniform thin plate over the planform)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" max="1" start="0.00025"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="wing.section" valueReference="43" description="Wing section: sets the mean surface and the section polar" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="WingSection" start="1"/>
+    <ScalarVariable name="wing.rootOffset" valueReference="43" description="Distance from the plane of symmetry to each wing root; the flapping hinge is the body-x line through the root leading edge" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="0.5" start="0.001"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="flap.frequency" valueReference="44" description="Flapping frequency f = omega/(2 pi); the paper&apos;s wind-tunnel value is 5 Hz, the free-flight default 10 Hz" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0.1" max="100" start="10"/>
+    <ScalarVariable name="wing.section" valueReference="44" description="Wing section: sets the mean surface and the section polar" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="WingSection" start="1"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="flap.amplitude" valueReference="45" description="Flapping amplitude delta0: the wing flaps through +-delta0 (paper: 20 deg; free-flight default 30 deg)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.5235987755982988"/>
+    <ScalarVariable name="flap.frequency" valueReference="45" description="Flapping frequency f = omega/(2 pi); the paper&apos;s wind-tunnel value is 5 Hz, the free-flight default 10 Hz" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.1" max="100" start="10"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="feather.mean" valueReference="46" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-0.7853981633974483" max="0.7853981633974483" start="0.17453292519943295"/>
+    <ScalarVariable name="flap.amplitude" valueReference="46" description="Flapping amplitude delta0: the wing flaps through +-delta0 (paper: 20 deg; free-flight default 30 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.5235987755982988"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="feather.phase" valueReference="47" description="Phase lambda of feathering ahead of flapping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="1.5707963267948966"/>
+    <ScalarVariable name="feather.mean" valueReference="47" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.7853981633974483" max="0.7853981633974483" start="0.17453292519943295"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="feather.axis" valueReference="48" description="Chordwise position of the feathering (pitch) axis, fraction of chord behind the leading edge" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="0.25"/>
+    <ScalarVariable name="feather.phase" valueReference="48" description="Phase lambda of feathering ahead of flapping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-6.283185307179586" max="6.283185307179586" start="1.5707963267948966"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="air.density" valueReference="49" description="Air density rho (0 for vacuum)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" min="0" max="10" start="1.225"/>
+    <ScalarVariable name="feather.axis" valueReference="49" description="Chordwise position of the feathering (pitch) axis, fraction of chord behind the leading edge" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.25"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="gravity" valueReference="50" description="Gravitational acceleration g (0 switches gravity off)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0" max="100" start="9.80665"/>
+    <ScalarVariable name="air.density" valueReference="50" description="Air density rho (0 for vacuum)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="0" max="10" start="1.225"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="body.mass" valueReference="51" description="Mass of the body without the wings" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0001" max="10" start="0.055"/>
+    <ScalarVariable name="gravity" valueReference="51" description="Gravitational acceleration g (0 switches gravity off)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" max="100" start="9.80665"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="body.Ixx" valueReference="52" description="Body moment of inertia about body x through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00002"/>
+    <ScalarVariable name="body.mass" valueReference="52" description="Mass of the body without the wings" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0001" max="10" start="0.055"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="body.Iyy" valueReference="53" description="Body moment of inertia about body y through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.0004"/>
+    <ScalarVariable name="body.Ixx" valueReference="53" description="Body moment of inertia about body x through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.00002"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="body.Izz" valueReference="54" description="Body moment of inertia about body z through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" max="10" start="0.00041"/>
+    <ScalarVariable name="body.Iyy" valueReference="54" description="Body moment of inertia about body y through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.0004"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="body.Ixz" valueReference="55" description="Body product of inertia Ixz through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="-10" max="10" start="0"/>
+    <ScalarVariable name="body.Izz" valueReference="55" description="Body moment of inertia about body z through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" max="10" start="0.00041"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="body.xcg" valueReference="56" description="Body CG position along body x from O (positive forward)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="-0.025"/>
+    <ScalarVariable name="body.Ixz" valueReference="56" description="Body product of inertia Ixz through the body CG, wings excluded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="-10" max="10" start="0"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="body.zcg" valueReference="57" description="Body CG position along body z from O (positive down)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="0.01"/>
+    <ScalarVariable name="body.xcg" valueReference="57" description="Body CG position along body x from O (positive forward)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.025"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="body.dragArea" valueReference="58" description="Body (fuselage) drag area CD*S, acting at the body CG" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" max="1" start="0.0003"/>
+    <ScalarVariable name="body.zcg" valueReference="58" description="Body CG position along body z from O (positive down)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="0.01"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="tail.area" valueReference="59" description="Horizontal tail area" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" max="1" start="0.006"/>
+    <ScalarVariable name="body.dragArea" valueReference="59" description="Body (fuselage) drag area CD*S, acting at the body CG" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.0003"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="tail.aspectRatio" valueReference="60" description="Horizontal tail aspect ratio (induced drag)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.1" max="50" start="3"/>
+    <ScalarVariable name="tail.area" valueReference="60" description="Horizontal tail area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.006"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="tail.x" valueReference="61" description="Horizontal tail aerodynamic centre along body x from O (negative: behind O; the tail arm is -tail.x)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-2" max="2" start="-0.27"/>
+    <ScalarVariable name="tail.aspectRatio" valueReference="61" description="Horizontal tail aspect ratio (induced drag)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="50" start="3"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="tail.z" valueReference="62" description="Horizontal tail aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="-0.01"/>
-    </ScalarVariable>
-    <!-- index 64 -->
-    <ScalarVariable name="tail.liftSlope" valueReference="63" description="Lift-curve slope of the horizontal tail (finite span)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
-    </ScalarVariable>
-    <!-- index 65 -->
-    <ScalarVariable name="tail.incidence" valueReference="64" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0.10471975511965978"/>
-    </ScalarVariable>
-    <!-- index 66 -->
-    <ScalarVariable name="tail.elevatorEffectiveness" valueReference="65" description="Elevator effectiveness d(alpha_t)/d(delta_H); 1 for an all-moving tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="1"/>
-    </ScalarVariable>
-    <!-- index 67 -->
-    <ScalarVariable name="tail.downwashPerCL" valueReference="66" description="Downwash angle at the tail per unit cycle-mean wing CL" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1" start="0.12732395447351627"/>
-    </ScalarVariable>
-    <!-- index 68 -->
-    <ScalarVariable name="tail.CLmax" valueReference="67" description="Largest tail lift coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.01" max="3" start="0.9"/>
-    </ScalarVariable>
-    <!-- index 69 -->
-    <ScalarVariable name="tail.CD0" valueReference="68" description="Horizontal tail profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="0.02"/>
-    </ScalarVariable>
-    <!-- index 70 -->
-    <ScalarVariable name="tail.oswald" valueReference="69" description="Horizontal tail Oswald factor (induced drag)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.1" max="1" start="0.8"/>
-    </ScalarVariable>
-    <!-- index 71 -->
-    <ScalarVariable name="tail.efficiency" valueReference="70" description="Dynamic-pressure ratio at the horizontal tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="2" start="0.9"/>
-    </ScalarVariable>
-    <!-- index 72 -->
-    <ScalarVariable name="fin.area" valueReference="71" description="Vertical tail (fin) area" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" max="1" start="0.003"/>
-    </ScalarVariable>
-    <!-- index 73 -->
-    <ScalarVariable name="fin.x" valueReference="72" description="Fin aerodynamic centre along body x from O (negative: behind O)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tail.x" valueReference="62" description="Horizontal tail aerodynamic centre along body x from O (negative: behind O; the tail arm is -tail.x)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-2" max="2" start="-0.27"/>
     </ScalarVariable>
-    <!-- index 74 -->
-    <ScalarVariable name="fin.z" valueReference="73" description="Fin aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="-1" max="1" start="-0.03"/>
+    <!-- index 64 -->
+    <ScalarVariable name="tail.z" valueReference="63" description="Horizontal tail aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.01"/>
     </ScalarVariable>
-    <!-- index 75 -->
-    <ScalarVariable name="fin.liftSlope" valueReference="74" description="Side-force slope of the fin with respect to its sideslip" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/rad" min="0" max="6.3" start="2.5"/>
+    <!-- index 65 -->
+    <ScalarVariable name="tail.liftSlope" valueReference="64" description="Lift-curve slope of the horizontal tail (finite span)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
     </ScalarVariable>
-    <!-- index 76 -->
-    <ScalarVariable name="fin.CYmax" valueReference="75" description="Largest fin side-force coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.01" max="3" start="0.8"/>
+    <!-- index 66 -->
+    <ScalarVariable name="tail.incidence" valueReference="65" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0.10471975511965978"/>
     </ScalarVariable>
-    <!-- index 77 -->
-    <ScalarVariable name="fin.CD0" valueReference="76" description="Fin profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 67 -->
+    <ScalarVariable name="tail.elevatorEffectiveness" valueReference="66" description="Elevator effectiveness d(alpha_t)/d(delta_H); 1 for an all-moving tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="tail.downwashPerCL" valueReference="67" description="Downwash angle at the tail per unit cycle-mean wing CL" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1" start="0.12732395447351627"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="tail.CLmax" valueReference="68" description="Largest tail lift coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="3" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="tail.CD0" valueReference="69" description="Horizontal tail profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" max="1" start="0.02"/>
     </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="tail.oswald" valueReference="70" description="Horizontal tail Oswald factor (induced drag)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.1" max="1" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="tail.efficiency" valueReference="71" description="Dynamic-pressure ratio at the horizontal tail" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="2" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="fin.area" valueReference="72" description="Vertical tail (fin) area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1" start="0.003"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="fin.x" valueReference="73" description="Fin aerodynamic centre along body x from O (negative: behind O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-2" max="2" start="-0.27"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="fin.z" valueReference="74" description="Fin aerodynamic centre along body z from O (negative: above O)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1" max="1" start="-0.03"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="fin.liftSlope" valueReference="75" description="Side-force slope of the fin with respect to its sideslip" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0" max="6.3" start="2.5"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="fin.CYmax" valueReference="76" description="Largest fin side-force coefficient (smooth saturation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="3" start="0.8"/>
+    </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="fin.efficiency" valueReference="77" description="Dynamic-pressure ratio at the fin" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fin.CD0" valueReference="77" description="Fin profile drag coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="fin.efficiency" valueReference="78" description="Dynamic-pressure ratio at the fin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" max="2" start="0.9"/>
     </ScalarVariable>
   </ModelVariables>

@@ -65,6 +65,11 @@ pub struct AutopilotParams {
     pub guard: SingularityGuard,
     /// Threshold of the relative-degree test at initialization.
     pub relative_degree_threshold: f64,
+    /// Control update period T_s (s); 0 updates at every call. The ripple filter takes every
+    /// sample; the control (and with it the prediction, the NID law, the altitude loop and the
+    /// integrators) is updated at the sample instants k·T_s after the first call and held
+    /// between them (zero-order hold): see [`LongitudinalAutopilot::step`].
+    pub sample_period: f64,
 }
 
 impl AutopilotParams {
@@ -104,9 +109,22 @@ impl AutopilotParams {
             predict_filter_delay: true,
             guard: SingularityGuard::default(),
             relative_degree_threshold: 1e-9,
+            // 200 Hz: the fastest designed dynamics (pitch, ω_θ = 6 rad/s) and the short
+            // period (≈ 22 rad/s for the placeholder) are far below its Nyquist frequency
+            // (630 rad/s), and the prediction's RK4 step is as long.
+            sample_period: DEFAULT_SAMPLE_PERIOD,
         }
     }
 }
+
+/// Default control update period (s): 5 ms, 200 Hz ([`AutopilotParams::sample_period`]).
+pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.005;
+
+/// Relative tolerance on the sample instants: a call within `SAMPLE_TOLERANCE · T_s` before an
+/// instant counts as at it, so that communication points computed as k·h (rounded) hit the
+/// instants they should (the clock is a running sum of the dt's: its rounding after 10⁶
+/// calls is ~1e-10 of the time, far below this).
+const SAMPLE_TOLERANCE: f64 = 1e-6;
 
 /// The measured plant outputs (SI, rad), named as the FMU inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -133,7 +151,7 @@ pub struct Reference {
 }
 
 /// One step's result.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AutopilotOutput {
     /// γ0 (rad), the FMU output `featherAmplitude`.
     pub feather_amplitude: f64,
@@ -165,6 +183,14 @@ pub struct AutopilotState {
     pub last_control: [f64; 2],
     /// Controls applied over the filter's delay, for the prediction.
     pub history: ControlHistory,
+    /// Time since the first call (s): the sum of the dt's.
+    pub clock: f64,
+    /// Clock of the last control update (s).
+    pub last_update: f64,
+    /// Clock of the next control update (s), a multiple of the sample period.
+    pub next_update: f64,
+    /// The output of the last control update, held until the next (`None` before the first).
+    pub held: Option<AutopilotOutput>,
 }
 
 /// Why the autopilot could not be built.
@@ -240,6 +266,10 @@ impl LongitudinalAutopilot {
             pitch_integral: 0.0,
             last_control: [u_trim[FEATHER], u_trim[TAIL]],
             history: ControlHistory::default(),
+            clock: 0.0,
+            last_update: 0.0,
+            next_update: 0.0,
+            held: None,
         };
         Ok(Self {
             law,
@@ -277,9 +307,15 @@ impl LongitudinalAutopilot {
         std::mem::replace(&mut self.state, state)
     }
 
-    /// One control update with the measurement `m` that holds for the `dt` seconds since the
-    /// previous one (0 at the first call). A non-finite measurement leaves the state untouched
-    /// and holds the previous control (reported as [`Inversion::NonFinite`]).
+    /// One sample: the measurement `m` that holds for the `dt` seconds since the previous call
+    /// (0 at the first). The ripple filter takes every sample. The control is updated at the
+    /// first call and then at the first call at or after each sample instant k·T_s of the clock
+    /// (the sum of the dt's; T_s = [`AutopilotParams::sample_period`], 0: every call), and
+    /// held in between: the output of the last update is returned. So a caller sampling faster
+    /// than T_s gets the control of a T_s-sampled controller (updates at the calls that fall on
+    /// or first pass the instants), and one sampling at T_s or slower updates at every call.
+    /// A non-finite measurement leaves the state untouched and holds the previous control
+    /// (reported as [`Inversion::NonFinite`]).
     pub fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> AutopilotOutput {
         let raw = [m.v, m.alpha, m.theta, m.q, m.altitude];
         if !raw
@@ -297,7 +333,29 @@ impl LongitudinalAutopilot {
                 pitch_limited: false,
             };
         }
-        let (x_avg, x) = self.estimate(raw, dt);
+        let x_avg = self.filter(raw, dt);
+        self.state.clock += dt;
+        let ts = self.params.sample_period;
+        if let Some(held) = self.state.held {
+            if ts > 0.0 && self.state.clock < self.state.next_update - SAMPLE_TOLERANCE * ts {
+                return held;
+            }
+        }
+        if ts > 0.0 {
+            // The first instant after this one.
+            self.state.next_update =
+                ((self.state.clock / ts + SAMPLE_TOLERANCE).floor() + 1.0) * ts;
+        }
+        let out = self.update(x_avg, r, self.state.clock - self.state.last_update);
+        self.state.last_update = self.state.clock;
+        self.state.held = Some(out);
+        out
+    }
+
+    /// The control update at a sample instant with the filtered state `x_avg`, `dt` seconds
+    /// after the previous update (0 at the first).
+    fn update(&mut self, x_avg: SVector<f64, 5>, r: &Reference, dt: f64) -> AutopilotOutput {
+        let x = self.predict(&x_avg);
 
         // Outer loop on x̄, with the speed protection acting on the limited command, so that
         // it overrides a saturated altitude loop.
@@ -355,31 +413,32 @@ impl LongitudinalAutopilot {
         }
     }
 
-    /// The filtered state x̄ and the prediction x of the present state.
+    /// The filtered state x̄ after the sample `raw` that held for `dt`; records the control
+    /// applied over that `dt` for the prediction.
+    fn filter(&mut self, mut raw: [f64; 5], dt: f64) -> SVector<f64, 5> {
+        self.state.filter.update(&mut raw, dt);
+        if self.params.predict_filter_delay {
+            let delay = self.state.filter.delay();
+            let last = self.state.last_control;
+            self.state.history.push(dt, &last, delay);
+        }
+        SVector::<f64, 5>::from(raw)
+    }
+
+    /// The prediction x of the present state from the filtered x̄.
     ///
     /// The slow loops (altitude, speed protection, integrators) use x̄: delayed by T/2,
     /// which they do not notice, but unbiased in steady state. The NID law, which cancels fast
     /// dynamics, uses x (biased by the model error over T/2, which the integrators then see
     /// through x̄ and remove).
-    fn estimate(&mut self, mut raw: [f64; 5], dt: f64) -> (SVector<f64, 5>, SVector<f64, 5>) {
-        self.state.filter.update(&mut raw, dt);
-        let x_avg = SVector::<f64, 5>::from(raw);
-        if !self.params.predict_filter_delay {
-            return (x_avg, x_avg);
-        }
+    fn predict(&self, x_avg: &SVector<f64, 5>) -> SVector<f64, 5> {
         let delay = self.state.filter.delay();
-        let last = self.state.last_control;
-        self.state.history.push(dt, &last, delay);
-        if delay <= 0.0 {
-            return (x_avg, x_avg);
+        if !self.params.predict_filter_delay || delay <= 0.0 {
+            return *x_avg;
         }
-        let x = self.state.history.predict::<_, 5, 2, 2>(
-            self.law.system(),
-            &x_avg,
-            delay,
-            PREDICTION_STEP,
-        );
-        (x_avg, x)
+        self.state
+            .history
+            .predict::<_, 5, 2, 2>(self.law.system(), x_avg, delay, PREDICTION_STEP)
     }
 
     /// Whether control `j` sits at the limit that raises its output (`sign` > 0: the upper
@@ -731,6 +790,46 @@ mod tests {
             twin.state().last_control
         );
         assert_eq!(ap.step(&m, &r, 0.01), twin.step(&m, &r, 0.01));
+    }
+
+    /// With the sample period T_s = 5 ms and calls every h, the control changes only at the
+    /// first call at or after each instant k·T_s (h = 1 ms: every fifth call, whose clock is a
+    /// rounded running sum; h = 0.7 ms, which does not divide T_s: at the calls that first
+    /// pass an instant), and between updates the output is the held one, bit for bit. With
+    /// T_s = 0 every call updates.
+    #[test]
+    fn control_updates_at_the_sample_instants_and_holds_between() {
+        for (h, ts) in [(1e-3, 5e-3), (7e-4, 5e-3), (1e-3, 0.0)] {
+            let (mut ap, x0, r) = averaging_autopilot();
+            ap.params.sample_period = ts;
+            let mut prev: Option<AutopilotOutput> = None;
+            let mut expected_updates = 0;
+            let mut updates = 0;
+            for k in 0..400 {
+                let t = k as f64 * h;
+                let m = Measurement {
+                    q: 0.02 * (30.0 * t).sin(),
+                    v: x0[V] + 0.1 * t,
+                    ..SAMPLE
+                };
+                let before = ap.state().last_update;
+                let out = ap.step(&m, &r, if k == 0 { 0.0 } else { h });
+                let updated = k == 0 || ap.state().last_update != before;
+                // An update is due at the first call at or after an instant in (t − h, t].
+                let due =
+                    k == 0 || ts == 0.0 || (t / ts + 1e-9).floor() > ((t - h) / ts + 1e-9).floor();
+                assert_eq!(updated, due, "h = {h}, T_s = {ts}, k = {k}");
+                if updated {
+                    updates += 1;
+                } else {
+                    assert_eq!(Some(out), prev, "held between updates");
+                }
+                expected_updates += due as usize;
+                prev = Some(out);
+            }
+            assert_eq!(updates, expected_updates);
+            println!("h = {h} s, T_s = {ts} s: {updates} updates in 400 calls");
+        }
     }
 
     /// The complete state round-trips through postcard: a restored copy continues exactly.

@@ -22,7 +22,12 @@ impl ControlHistory {
     /// Record that `u` was applied for the last `duration` seconds, keeping `horizon` seconds.
     pub fn push(&mut self, duration: f64, u: &[f64], horizon: f64) {
         if duration > 0.0 {
-            self.samples.push_front(inline_sample(duration, u));
+            // A held control (the autopilot's zero-order hold between updates) extends its
+            // sample: the history then has one entry per control update, not per call.
+            match self.samples.front_mut() {
+                Some(front) if front.1[..u.len()] == *u => front.0 += duration,
+                _ => self.samples.push_front(inline_sample(duration, u)),
+            }
         }
         let mut total: f64 = self.samples.iter().map(|s| s.0).sum();
         while let Some(oldest) = self.samples.back() {

@@ -50,6 +50,13 @@ pub struct RippleFilter {
     output: Vec<f64>,
     /// Cycle average: (duration, values) of the samples in the window, newest first.
     window: VecDeque<(f64, [f64; MAX_CHANNELS])>,
+    /// Cycle average: Σ duration · values and Σ duration over `window`, kept as running sums
+    /// (O(1) per sample instead of O(window)) and recomputed exactly once per window length
+    /// of samples, so that their rounding cannot accumulate.
+    sum: [f64; MAX_CHANNELS],
+    total: f64,
+    /// Samples since the exact recomputation.
+    since_exact: usize,
     initialized: bool,
 }
 
@@ -64,6 +71,9 @@ impl RippleFilter {
             kind,
             output: vec![0.0; channels],
             window: VecDeque::new(),
+            sum: [0.0; MAX_CHANNELS],
+            total: 0.0,
+            since_exact: 0,
             initialized: false,
         }
     }
@@ -77,9 +87,7 @@ impl RippleFilter {
     /// average (exact for ramps), 0 for the others (the first-order lag is not a delay).
     pub fn delay(&self) -> f64 {
         match self.kind {
-            RippleFilterKind::CycleAverage { period } => {
-                0.5 * self.window.iter().map(|s| s.0).sum::<f64>().min(period)
-            }
+            RippleFilterKind::CycleAverage { period } => 0.5 * self.total.min(period),
             _ => 0.0,
         }
     }
@@ -87,7 +95,21 @@ impl RippleFilter {
     /// Forget the past: the next sample initializes the filter (no start-up transient).
     pub fn reset(&mut self) {
         self.window.clear();
+        self.resum();
         self.initialized = false;
+    }
+
+    /// The window's sums recomputed from its samples.
+    fn resum(&mut self) {
+        self.sum = [0.0; MAX_CHANNELS];
+        self.total = 0.0;
+        for (w, v) in &self.window {
+            self.total += w;
+            for (a, b) in self.sum.iter_mut().zip(v) {
+                *a += w * b;
+            }
+        }
+        self.since_exact = 0;
     }
 
     /// Feed the sample `x` that holds for the `dt` seconds up to now; returns the filtered
@@ -116,30 +138,40 @@ impl RippleFilter {
                 if !self.initialized {
                     self.initialized = true;
                     self.window.clear();
+                    self.resum();
                 }
-                self.window.push_front(inline_sample(dt.max(0.0), x));
-                let mut total: f64 = self.window.iter().map(|s| s.0).sum();
-                while let Some(oldest) = self.window.back() {
-                    if self.window.len() > 1 && total - oldest.0 >= period {
-                        total -= oldest.0;
+                let n = x.len();
+                let sample = inline_sample(dt.max(0.0), x);
+                self.total += sample.0;
+                for (a, b) in self.sum[..n].iter_mut().zip(&sample.1) {
+                    *a += sample.0 * b;
+                }
+                self.window.push_front(sample);
+                while let Some(&(w, v)) = self.window.back() {
+                    if self.window.len() > 1 && self.total - w >= period {
+                        self.total -= w;
+                        for (a, b) in self.sum[..n].iter_mut().zip(&v) {
+                            *a -= w * b;
+                        }
                         self.window.pop_back();
                     } else {
                         break;
                     }
                 }
+                self.since_exact += 1;
+                if self.since_exact >= self.window.len() {
+                    self.resum();
+                }
+                let total = self.total;
                 if total <= 0.0 {
                     return; // only zero-length samples: nothing to average yet
                 }
                 // The oldest sample counts only for the part inside the window.
                 let span = total.min(period);
                 let excess = total - span;
-                x.iter_mut().for_each(|xi| *xi = 0.0);
-                let last = self.window.len() - 1;
-                for (k, (w, s)) in self.window.iter().enumerate() {
-                    let w = if k == last { w - excess } else { *w };
-                    for (xi, si) in x.iter_mut().zip(s) {
-                        *xi += w * si / span;
-                    }
+                let oldest = self.window.back().expect("a sample was pushed").1;
+                for ((xi, si), oi) in x.iter_mut().zip(&self.sum).zip(&oldest) {
+                    *xi = (si - excess * oi) / span;
                 }
             }
         }

@@ -10,7 +10,11 @@
 //! master must read them after setting the inputs — and `fmi2DoStep(t, h)` commits that sample
 //! (filter, integrators, control history) as the one that holds over [t, t + h]. The outputs
 //! are computed on a copy of the committed state, so reading them any number of times, with
-//! any inputs, changes nothing until the step.
+//! any inputs, changes nothing until the step. The ripple filter takes every sample; the
+//! control itself is updated only at the samples at or first after the instants k·Ts
+//! (`control.samplePeriod`, default 5 ms) and held in between, as a digital flight controller
+//! would run ([`LongitudinalAutopilot::step`]); the held output and the update clock are part
+//! of the FMU state.
 
 use super::vehicle::WingSection;
 use super::vehicle::{
@@ -144,6 +148,9 @@ vehicle_param_list!(model_variables! {
         FilterKind => Variable::enumeration("filter.kind", "FilterKind", "Measurement filter against the flapping ripple").parameter(3),
         FilterTimeConstant => r("filter.timeConstant", "Time constant of the firstOrder filter").parameter(0.05).unit("s").range(1e-4, 10.0),
         FilterPredict => Variable::boolean("filter.predictDelay", "Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)").parameter(true),
+
+        // Sampling of the control law.
+        SamplePeriod => r("control.samplePeriod", "Control update period Ts: the control (prediction, NID law, altitude loop, integrators) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter takes every communication point. A communication step of Ts or longer updates at every point; 0: update at every communication point").parameter(crate::control::autopilot::DEFAULT_SAMPLE_PERIOD).unit("s").range(0.0, 1.0),
 
         // Resolution of the internal model's strip-theory cycle averages (built at initialization).
         ModelStripCount => Variable::integer("model.stripCount", "Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant's default); fewer build it faster and coarser").parameter(DEFAULT_MODEL_RESOLUTION.strips as i32).range(1.0, 500.0),
@@ -331,6 +338,7 @@ impl Design {
             },
         };
         params.predict_filter_delay = values.boolean(FilterPredict);
+        params.sample_period = values.real(SamplePeriod);
         let trim_airspeed = match values.real(TrimV) {
             v if v > 0.0 => v,
             _ => values.real(VRef),
@@ -508,7 +516,9 @@ controller whose model differs from the plant can be studied. Connect <code>V</c
 <code>q</code>, <code>altitude</code> to the <code>Animalopter</code> outputs of the same names, and \
 <code>featherAmplitude</code>, <code>tailDeflection</code> to its inputs.</p>\n<p>Timing: the outputs at a communication point \
 are the control for the inputs set at that point (direct feedthrough: set the inputs, then read the outputs); \
-<code>fmi2DoStep</code> commits that sample, which holds over the step. D(x) warnings are logged in \
+<code>fmi2DoStep</code> commits that sample, which holds over the step. The measurement filter takes every communication point; \
+the control is recomputed at the first communication point and then at the first point at or after each instant k \
+<code>control.samplePeriod</code> (default 5 ms, 200 Hz) after it, and held in between (zero-order hold). D(x) warnings are logged in \
 <code>logStatusWarning</code> when they begin and end.</p>";
 
     fn variables() -> &'static VariableTable {
