@@ -15,9 +15,13 @@
 //! CL0 = CLw − CLα α_b,  CD0 = CD − k CLw² + CT_γ0 γ0_b,  Cm0 = Cm − Cmα α_b − Cm_γ0 γ0_b − Cm_δH δ_b
 //! ```
 //!
-//! Cost: 5 cycle averages per airspeed. The model plant runs at T/100 with 3 warm cycles
-//! (against T/200 and 6 in the plant): the means change by < 1e-4 in CL (see the test), well
-//! inside what an affine model of a flapping wing can represent anyway.
+//! Cost: 5 cycle averages per airspeed, each `WARM_CYCLES` = 3 warm cycles from the lag
+//! states' equilibrium and one sampled cycle, at T/`STEPS_PER_CYCLE` = T/50 (the plant runs at
+//! T/200), half the former T/100. Measured (`docs/nid-controller.md`, "Cost of the internal
+//! model"): the model's level trim at 10 m/s is within 0.03° (α), 0.24° (γ0), 0.06° (δ_H) of
+//! the plant's cycle-averaged trim (the test in `tests/flight.rs` asks 0.1°, 0.3°, 0.1°; the
+//! former T/100: 0.015°, 0.13°, 0.03°); the trim and the slopes depend irregularly on the step
+//! (the table there), and the closed-loop tests decide among the steps that pass that test.
 
 use crate::control::longitudinal::{AeroCoefficients, LongitudinalModel};
 use crate::control::spline::Spline;
@@ -36,7 +40,35 @@ pub fn base_point(v: f64) -> [f64; 3] {
 }
 
 /// Internal steps per flapping cycle of the model plant (module docs).
-pub const STEPS_PER_CYCLE: usize = 100;
+pub const STEPS_PER_CYCLE: usize = 50;
+
+/// The plant's refusal of an internal step, `e`, in the controller's terms: the step is
+/// `1/model.stepsPerCycle` of the period, not the plant's `integrator.maxStepFraction` (which
+/// the controller does not have). Other errors pass unchanged.
+fn own_step_names(e: &str, steps_per_cycle: usize) -> String {
+    const PLANT: &str = "integrator.maxStepFraction";
+    if !e.contains(PLANT) {
+        return e.to_owned();
+    }
+    // "<PLANT> = f gives <why>; lower <PLANT> below x (...)" (FlightSim's stability check).
+    let why = e.split_once(" gives ").map_or(e, |(_, rest)| {
+        rest.split(&format!("; lower {PLANT}"))
+            .next()
+            .unwrap_or(rest)
+    });
+    let needed = e
+        .split_once(&format!("{PLANT} below "))
+        .and_then(|(_, rest)| rest.split_whitespace().next()?.parse::<f64>().ok())
+        .filter(|x| *x > 0.0)
+        .map_or(String::new(), |x| {
+            format!(" to at least {}", (1.0 / x).ceil())
+        });
+    format!(
+        "the controller's internal model: model.stepsPerCycle = {steps_per_cycle} gives {}; raise \
+         model.stepsPerCycle{needed}",
+        why.replace(PLANT, "1/model.stepsPerCycle")
+    )
+}
 
 /// Builds the controller model from `plant` on the airspeed grid `speeds` (m/s, increasing):
 /// cheaper model plant (module docs), base points from [`base_point`].
@@ -69,9 +101,10 @@ pub fn controller_model_with(
     cfg.step_fraction = 1.0 / steps_per_cycle.max(1) as f64;
     cfg.warm_cycles = 0;
     cfg.wind_tunnel = true;
-    // Every cycle average sets its own state and warms it up 3 cycles: the construction's
-    // warm-up would be discarded.
-    let sim = FlightSim::new(cfg.clone(), plant.theory().params().section.clone())?
+    // Every cycle average sets its own state and warms it up `warm_cycles` cycles: the
+    // construction's warm-up would be discarded.
+    let sim = FlightSim::new(cfg.clone(), plant.theory().params().section.clone())
+        .map_err(|e| own_step_names(&e, steps_per_cycle))?
         .with_warm_cycles(warm_cycles);
     let p = &cfg.vehicle;
     let s_ref = 2.0 * p.wing.span * p.wing.chord;

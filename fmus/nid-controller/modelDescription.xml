@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{14282a1b-e155-bff6-7d67-882d87d0e797}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{850b8540-d122-339d-a21c-031588b77b59}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -238,7 +238,7 @@
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="model.stepsPerCycle" valueReference="38" description="Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states&apos; stability make initialization fail with the reason" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="8" max="5000" start="100"/>
+      <Integer min="8" max="5000" start="50"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="wing.span" valueReference="39" description="Length of one wing, root to tip" causality="parameter" variability="fixed" initial="exact">

@@ -131,4 +131,37 @@ mod tests {
         let pred = hist.predict::<_, 5, 2, 2>(&m, &states[30], 0.1, 0.01);
         assert!((pred - x).amax() < 1e-12, "{}", pred - x);
     }
+
+    /// The prediction's step against a fine one (0.1 ms RK4, exact zero-order hold) over the
+    /// autopilot's horizon (half a 10 Hz cycle) with controls held for 5 ms each, from a state
+    /// off the trim with the placeholder's fast pitch dynamics (short period ≈ 22 rad/s, pitch
+    /// damping ≈ 40 1/s): the error of the prediction step, relative to the state's change over
+    /// the horizon (what the prediction adds to x̄), printed for 5 and 10 ms. The autopilot's
+    /// 5 ms must stay below 1 % (seen 1.6e-3); 10 ms, which would halve the cost, merges two
+    /// held controls into their mean and is off by more than the change itself (seen 1.2), so
+    /// it is printed, not used.
+    #[test]
+    fn prediction_step_error() {
+        let m = LongitudinalModel::placeholder();
+        let (x_trim, u_trim) = m.trim(8.0, 10.0).unwrap();
+        let mut x0 = x_trim;
+        x0[3] = 0.3;
+        x0[1] += 0.02;
+        let mut hist = ControlHistory::default();
+        for k in 0..10 {
+            let u = u_trim
+                + SVector::from([0.03 * (k as f64 * 0.7).sin(), 0.02 * (k as f64 * 0.9).cos()]);
+            hist.push(0.005, u.as_slice(), 0.05);
+        }
+        let fine = hist.predict::<_, 5, 2, 2>(&m, &x0, 0.05, 1e-4);
+        let change = (fine - x0).abs();
+        for step in [0.005, 0.01] {
+            let p = hist.predict::<_, 5, 2, 2>(&m, &x0, 0.05, step);
+            let rel = (p - fine).abs().component_div(&change).max();
+            println!("prediction step {step} s: largest error / change {rel:.2e}");
+            if step == 0.005 {
+                assert!(rel < 1e-2, "{step}: {rel}");
+            }
+        }
+    }
 }

@@ -695,6 +695,26 @@ mod tests {
         assert!(err.contains("limit.featherAmplitudeMin"), "{err}");
     }
 
+    /// Too few model.stepsPerCycle for the lag states' stability are refused with a message
+    /// that names the controller's own parameter and how many it needs, not the plant's
+    /// integrator.maxStepFraction.
+    #[test]
+    fn unstable_model_steps_name_the_controllers_parameter() {
+        let (mut c, log) = instantiated(false);
+        let mut values = Controller::table().start_values();
+        // Half the default chord doubles the lag states' fastest rate (2U/c): T/8 is then
+        // above their RK4 stability limit (it is just below it with the default chord).
+        values.set(ControllerVar::ModelStepsPerCycle.vr(), Value::Integer(8));
+        values.set(ControllerVar::WingChord.vr(), Value::Real(0.04));
+        let err = c.exit_initialization(0.0, &values, &log).unwrap_err();
+        println!("{err}");
+        assert!(
+            err.contains("raise model.stepsPerCycle to at least "),
+            "{err}"
+        );
+        assert!(!err.contains("maxStepFraction"), "{err}");
+    }
+
     /// A controller after initialization with the start values changed by `edit`.
     fn initialized(edit: impl FnOnce(&mut Values)) -> (Controller, Values, Logger) {
         let (mut c, log) = instantiated(true);
