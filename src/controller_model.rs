@@ -16,12 +16,11 @@
 //! ```
 //!
 //! Cost: 5 cycle averages per airspeed, each `WARM_CYCLES` = 3 warm cycles from the lag
-//! states' equilibrium and one sampled cycle, at T/`STEPS_PER_CYCLE` = T/50 (the plant runs at
-//! T/200), half the former T/100. Measured (`docs/nid-controller.md`, "Cost of the internal
-//! model"): the model's level trim at 10 m/s is within 0.03° (α), 0.24° (γ0), 0.06° (δ_H) of
-//! the plant's cycle-averaged trim (the test in `tests/flight.rs` asks 0.1°, 0.3°, 0.1°; the
-//! former T/100: 0.015°, 0.13°, 0.03°); the trim and the slopes depend irregularly on the step
-//! (the table there), and the closed-loop tests decide among the steps that pass that test.
+//! states' equilibrium and one sampled cycle, at T/`STEPS_PER_CYCLE` = T/100 (the plant runs at
+//! T/200). Coarser steps were measured (`docs/nid-controller.md`, "Cost of the internal
+//! model"): T/50 passes the trim test of `tests/flight.rs` and the Rust closed-loop tests but
+//! makes the fmpy SSP master's agreement with the Rust master fail its first-order test
+//! (altitude, ∫γ0), so the default stays T/100.
 
 use crate::control::longitudinal::{AeroCoefficients, LongitudinalModel};
 use crate::control::spline::Spline;
@@ -40,7 +39,7 @@ pub fn base_point(v: f64) -> [f64; 3] {
 }
 
 /// Internal steps per flapping cycle of the model plant (module docs).
-pub const STEPS_PER_CYCLE: usize = 50;
+pub const STEPS_PER_CYCLE: usize = 100;
 
 /// The plant's refusal of an internal step, `e`, in the controller's terms: the step is
 /// `1/model.stepsPerCycle` of the period, not the plant's `integrator.maxStepFraction` (which

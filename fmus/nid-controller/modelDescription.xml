@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{850b8540-d122-339d-a21c-031588b77b59}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{9c9b2cd3-f178-b5fd-84b9-a95470d372ff}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -229,8 +229,8 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control (prediction, NID law, altitude loop, integrators) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter takes every communication point. A communication step of Ts or longer updates at every point; 0: update at every communication point" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" max="1" start="0.005"/>
+    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control (prediction, NID law, altitude loop, integrators) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter takes every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0 (default): update at every communication point; 0.005 (200 Hz) makes the controller about 5 times cheaper at 1 ms steps" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="model.stripCount" valueReference="37" description="Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant&apos;s default); fewer build it faster and coarser" causality="parameter" variability="fixed" initial="exact">
@@ -238,7 +238,7 @@
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="model.stepsPerCycle" valueReference="38" description="Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states&apos; stability make initialization fail with the reason" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="8" max="5000" start="50"/>
+      <Integer min="8" max="5000" start="100"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="wing.span" valueReference="39" description="Length of one wing, root to tip" causality="parameter" variability="fixed" initial="exact">

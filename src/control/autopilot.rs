@@ -109,16 +109,18 @@ impl AutopilotParams {
             predict_filter_delay: true,
             guard: SingularityGuard::default(),
             relative_degree_threshold: 1e-9,
-            // 200 Hz: the fastest designed dynamics (pitch, ω_θ = 6 rad/s) and the short
-            // period (≈ 22 rad/s for the placeholder) are far below its Nyquist frequency
-            // (630 rad/s), and the prediction's RK4 step is as long.
             sample_period: DEFAULT_SAMPLE_PERIOD,
         }
     }
 }
 
-/// Default control update period (s): 5 ms, 200 Hz ([`AutopilotParams::sample_period`]).
-pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.005;
+/// Default control update period (s): 0, an update at every call (the former behaviour).
+///
+/// 5 ms (200 Hz) cuts the controller's cost per 1 ms step by 5 and passes the Rust closed-loop
+/// tests, but the fmpy SSP master's agreement with the Rust master then no longer halves with
+/// the communication step (`docs/nid-controller.md`, "Sampling"), so it is not the default
+/// until that is understood.
+pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.0;
 
 /// Relative tolerance on the sample instants: a call within `SAMPLE_TOLERANCE · T_s` before an
 /// instant counts as at it, so that communication points computed as k·h (rounded) hit the
@@ -191,6 +193,8 @@ pub struct AutopilotState {
     pub next_update: f64,
     /// The output of the last control update, held until the next (`None` before the first).
     pub held: Option<AutopilotOutput>,
+    /// The commands (V_ref, altitude_ref) of the last control update.
+    pub held_reference: [f64; 2],
 }
 
 /// Why the autopilot could not be built.
@@ -270,6 +274,7 @@ impl LongitudinalAutopilot {
             last_update: 0.0,
             next_update: 0.0,
             held: None,
+            held_reference: [f64::NAN; 2],
         };
         Ok(Self {
             law,
@@ -311,7 +316,9 @@ impl LongitudinalAutopilot {
     /// (0 at the first). The ripple filter takes every sample. The control is updated at the
     /// first call and then at the first call at or after each sample instant k·T_s of the clock
     /// (the sum of the dt's; T_s = [`AutopilotParams::sample_period`], 0: every call), and
-    /// held in between: the output of the last update is returned. So a caller sampling faster
+    /// held in between: the output of the last update is returned. A change of the commands
+    /// `r` updates at once, and so does the call after an update without a control
+    /// ([`Inversion::NonFinite`]); the instants stay on the grid. So a caller sampling faster
     /// than T_s gets the control of a T_s-sampled controller (updates at the calls that fall on
     /// or first pass the instants), and one sampling at T_s or slower updates at every call.
     /// A non-finite measurement leaves the state untouched and holds the previous control
@@ -337,7 +344,16 @@ impl LongitudinalAutopilot {
         self.state.clock += dt;
         let ts = self.params.sample_period;
         if let Some(held) = self.state.held {
-            if ts > 0.0 && self.state.clock < self.state.next_update - SAMPLE_TOLERANCE * ts {
+            // Held unless an instant is due, the commands changed (a new setpoint is an event,
+            // not held back by up to T_s: so the response to a command step does not depend on
+            // where in the period the master delivers it), or the held update had no control
+            // (a non-finite model, e.g. a master's zero first sample: retried at once).
+            let same_commands = self.state.held_reference == [r.airspeed, r.altitude];
+            if ts > 0.0
+                && self.state.clock < self.state.next_update - SAMPLE_TOLERANCE * ts
+                && same_commands
+                && held.inversion != Inversion::NonFinite
+            {
                 return held;
             }
         }
@@ -349,6 +365,7 @@ impl LongitudinalAutopilot {
         let out = self.update(x_avg, r, self.state.clock - self.state.last_update);
         self.state.last_update = self.state.clock;
         self.state.held = Some(out);
+        self.state.held_reference = [r.airspeed, r.altitude];
         out
     }
 
@@ -796,7 +813,7 @@ mod tests {
     /// first call at or after each instant k·T_s (h = 1 ms: every fifth call, whose clock is a
     /// rounded running sum; h = 0.7 ms, which does not divide T_s: at the calls that first
     /// pass an instant), and between updates the output is the held one, bit for bit. With
-    /// T_s = 0 every call updates.
+    /// T_s = 0 every call updates. A change of the commands updates at the next call.
     #[test]
     fn control_updates_at_the_sample_instants_and_holds_between() {
         for (h, ts) in [(1e-3, 5e-3), (7e-4, 5e-3), (1e-3, 0.0)] {
@@ -829,6 +846,18 @@ mod tests {
             }
             assert_eq!(updates, expected_updates);
             println!("h = {h} s, T_s = {ts} s: {updates} updates in 400 calls");
+            // A new command updates at once, between the instants too.
+            let before = ap.state().last_update;
+            let stepped = Reference {
+                airspeed: r.airspeed + 0.5,
+                ..r
+            };
+            ap.step(&SAMPLE, &stepped, h);
+            assert_ne!(ap.state().last_update, before, "command change");
+            assert_eq!(
+                ap.state().held_reference,
+                [stepped.airspeed, stepped.altitude]
+            );
         }
     }
 
