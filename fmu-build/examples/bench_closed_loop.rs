@@ -13,9 +13,10 @@
 //! also timed alone (a run of zero steps) and the stepping cost per step given without it.
 //!
 //! `cargo run --release -p fmu-build --example bench_closed_loop [-- --t-end 20 --step 0.001
-//! --repeat 3 --plant name=value ...]`; e.g. `--plant aeroModel=2 --plant panel.wakeCycles=2`
-//! for the panel-method closed loop (`--plant` sets a Real, Integer or Enumeration parameter
-//! of the plant before initialization).
+//! --repeat 3 --plant name=value ... --controller name=value ...]`; e.g. `--plant aeroModel=2
+//! --plant panel.wakeCycles=2` for the panel-method closed loop, `--controller
+//! control.samplePeriod=0.005` for the controller sampled at 200 Hz (`--plant`, `--controller`
+//! set a Real, Integer or Enumeration parameter before initialization).
 
 #[path = "support/master.rs"]
 mod master;
@@ -32,12 +33,15 @@ fn main() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let v = args.next().ok_or(format!("{a} needs a value"))?;
-        if a == "--plant" {
-            let (name, value) = v
-                .split_once('=')
-                .ok_or(format!("--plant {v}: name=value"))?;
+        if a == "--plant" || a == "--controller" {
+            let (name, value) = v.split_once('=').ok_or(format!("{a} {v}: name=value"))?;
             let x: f64 = value.parse().map_err(|e| format!("{value}: {e}"))?;
-            sc.plant_params.push((name.to_owned(), x));
+            let params = if a == "--plant" {
+                &mut sc.plant_params
+            } else {
+                &mut sc.controller_params
+            };
+            params.push((name.to_owned(), x));
             continue;
         }
         let x: f64 = v.parse().map_err(|e| format!("{v}: {e}"))?;
