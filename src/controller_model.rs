@@ -15,9 +15,12 @@
 //! CL0 = CLw − CLα α_b,  CD0 = CD − k CLw² + CT_γ0 γ0_b,  Cm0 = Cm − Cmα α_b − Cm_γ0 γ0_b − Cm_δH δ_b
 //! ```
 //!
-//! Cost: 5 cycle averages per airspeed. The model plant runs at T/100 with 3 warm cycles
-//! (against T/200 and 6 in the plant): the means change by < 1e-4 in CL (see the test), well
-//! inside what an affine model of a flapping wing can represent anyway.
+//! Cost: 5 cycle averages per airspeed, each `WARM_CYCLES` = 3 warm cycles from the lag
+//! states' equilibrium and one sampled cycle, at T/`STEPS_PER_CYCLE` = T/100 (the plant runs at
+//! T/200). Coarser steps were measured (`docs/nid-controller.md`, "Cost of the internal
+//! model"): T/50 passes the trim test of `tests/flight.rs` and the Rust closed-loop tests but
+//! makes the fmpy SSP master's agreement with the Rust master fail its first-order test
+//! (altitude, ∫γ0), so the default stays T/100.
 
 use crate::control::longitudinal::{AeroCoefficients, LongitudinalModel};
 use crate::control::spline::Spline;
@@ -38,6 +41,34 @@ pub fn base_point(v: f64) -> [f64; 3] {
 /// Internal steps per flapping cycle of the model plant (module docs).
 pub const STEPS_PER_CYCLE: usize = 100;
 
+/// The plant's refusal of an internal step, `e`, in the controller's terms: the step is
+/// `1/model.stepsPerCycle` of the period, not the plant's `integrator.maxStepFraction` (which
+/// the controller does not have). Other errors pass unchanged.
+fn own_step_names(e: &str, steps_per_cycle: usize) -> String {
+    const PLANT: &str = "integrator.maxStepFraction";
+    if !e.contains(PLANT) {
+        return e.to_owned();
+    }
+    // "<PLANT> = f gives <why>; lower <PLANT> below x (...)" (FlightSim's stability check).
+    let why = e.split_once(" gives ").map_or(e, |(_, rest)| {
+        rest.split(&format!("; lower {PLANT}"))
+            .next()
+            .unwrap_or(rest)
+    });
+    let needed = e
+        .split_once(&format!("{PLANT} below "))
+        .and_then(|(_, rest)| rest.split_whitespace().next()?.parse::<f64>().ok())
+        .filter(|x| *x > 0.0)
+        .map_or(String::new(), |x| {
+            format!(" to at least {}", (1.0 / x).ceil())
+        });
+    format!(
+        "the controller's internal model: model.stepsPerCycle = {steps_per_cycle} gives {}; raise \
+         model.stepsPerCycle{needed}",
+        why.replace(PLANT, "1/model.stepsPerCycle")
+    )
+}
+
 /// Builds the controller model from `plant` on the airspeed grid `speeds` (m/s, increasing):
 /// cheaper model plant (module docs), base points from [`base_point`].
 pub fn controller_model(plant: &FlightSim, speeds: &[f64]) -> Result<LongitudinalModel, String> {
@@ -52,14 +83,28 @@ pub fn controller_model_at(
     speeds: &[f64],
     steps_per_cycle: usize,
 ) -> Result<LongitudinalModel, String> {
+    controller_model_with(plant, speeds, steps_per_cycle, WARM_CYCLES)
+}
+
+/// Warm cycles of every cycle average (module docs).
+pub const WARM_CYCLES: usize = 3;
+
+/// [`controller_model_at`] with `warm_cycles` warm cycles before each cycle average.
+pub fn controller_model_with(
+    plant: &FlightSim,
+    speeds: &[f64],
+    steps_per_cycle: usize,
+    warm_cycles: usize,
+) -> Result<LongitudinalModel, String> {
     let mut cfg = plant.config().clone();
     cfg.step_fraction = 1.0 / steps_per_cycle.max(1) as f64;
     cfg.warm_cycles = 0;
     cfg.wind_tunnel = true;
-    // Every cycle average sets its own state and warms it up 3 cycles: the construction's
-    // warm-up would be discarded.
-    let sim =
-        FlightSim::new(cfg.clone(), plant.theory().params().section.clone())?.with_warm_cycles(3);
+    // Every cycle average sets its own state and warms it up `warm_cycles` cycles: the
+    // construction's warm-up would be discarded.
+    let sim = FlightSim::new(cfg.clone(), plant.theory().params().section.clone())
+        .map_err(|e| own_step_names(&e, steps_per_cycle))?
+        .with_warm_cycles(warm_cycles);
     let p = &cfg.vehicle;
     let s_ref = 2.0 * p.wing.span * p.wing.chord;
     let c = p.wing.chord;

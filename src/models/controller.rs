@@ -10,7 +10,11 @@
 //! master must read them after setting the inputs — and `fmi2DoStep(t, h)` commits that sample
 //! (filter, integrators, control history) as the one that holds over [t, t + h]. The outputs
 //! are computed on a copy of the committed state, so reading them any number of times, with
-//! any inputs, changes nothing until the step.
+//! any inputs, changes nothing until the step. The ripple filter takes every sample; the
+//! control itself is updated only at the samples at or first after the instants k·Ts
+//! (`control.samplePeriod`; default 0: every sample) and held in between, as a digital flight controller
+//! would run ([`LongitudinalAutopilot::step`]); the held output and the update clock are part
+//! of the FMU state.
 
 use super::vehicle::WingSection;
 use super::vehicle::{
@@ -144,6 +148,9 @@ vehicle_param_list!(model_variables! {
         FilterKind => Variable::enumeration("filter.kind", "FilterKind", "Measurement filter against the flapping ripple").parameter(3),
         FilterTimeConstant => r("filter.timeConstant", "Time constant of the firstOrder filter").parameter(0.05).unit("s").range(1e-4, 10.0),
         FilterPredict => Variable::boolean("filter.predictDelay", "Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)").parameter(true),
+
+        // Sampling of the control law.
+        SamplePeriod => r("control.samplePeriod", "Control update period Ts: the control (prediction, NID law, altitude loop, integrators) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter takes every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0 (default): update at every communication point; 0.005 (200 Hz) makes the controller about 5 times cheaper at 1 ms steps").parameter(crate::control::autopilot::DEFAULT_SAMPLE_PERIOD).unit("s").range(0.0, 1.0),
 
         // Resolution of the internal model's strip-theory cycle averages (built at initialization).
         ModelStripCount => Variable::integer("model.stripCount", "Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant's default); fewer build it faster and coarser").parameter(DEFAULT_MODEL_RESOLUTION.strips as i32).range(1.0, 500.0),
@@ -331,6 +338,7 @@ impl Design {
             },
         };
         params.predict_filter_delay = values.boolean(FilterPredict);
+        params.sample_period = values.real(SamplePeriod);
         let trim_airspeed = match values.real(TrimV) {
             v if v > 0.0 => v,
             _ => values.real(VRef),
@@ -508,7 +516,10 @@ controller whose model differs from the plant can be studied. Connect <code>V</c
 <code>q</code>, <code>altitude</code> to the <code>Animalopter</code> outputs of the same names, and \
 <code>featherAmplitude</code>, <code>tailDeflection</code> to its inputs.</p>\n<p>Timing: the outputs at a communication point \
 are the control for the inputs set at that point (direct feedthrough: set the inputs, then read the outputs); \
-<code>fmi2DoStep</code> commits that sample, which holds over the step. D(x) warnings are logged in \
+<code>fmi2DoStep</code> commits that sample, which holds over the step. The measurement filter takes every communication point; \
+the control is recomputed at the first communication point and then at the first point at or after each instant k \
+<code>control.samplePeriod</code> after it (default 0: at every point), and held in between (zero-order hold); a change of \
+the commands updates at once. D(x) warnings are logged in \
 <code>logStatusWarning</code> when they begin and end.</p>";
 
     fn variables() -> &'static VariableTable {
@@ -683,6 +694,26 @@ mod tests {
         values.set(ControllerVar::FeatherAmplitudeMin.vr(), (max + 0.01).into());
         let err = c.exit_initialization(0.0, &values, &log).unwrap_err();
         assert!(err.contains("limit.featherAmplitudeMin"), "{err}");
+    }
+
+    /// Too few model.stepsPerCycle for the lag states' stability are refused with a message
+    /// that names the controller's own parameter and how many it needs, not the plant's
+    /// integrator.maxStepFraction.
+    #[test]
+    fn unstable_model_steps_name_the_controllers_parameter() {
+        let (mut c, log) = instantiated(false);
+        let mut values = Controller::table().start_values();
+        // Half the default chord doubles the lag states' fastest rate (2U/c): T/8 is then
+        // above their RK4 stability limit (it is just below it with the default chord).
+        values.set(ControllerVar::ModelStepsPerCycle.vr(), Value::Integer(8));
+        values.set(ControllerVar::WingChord.vr(), Value::Real(0.04));
+        let err = c.exit_initialization(0.0, &values, &log).unwrap_err();
+        println!("{err}");
+        assert!(
+            err.contains("raise model.stepsPerCycle to at least "),
+            "{err}"
+        );
+        assert!(!err.contains("maxStepFraction"), "{err}");
     }
 
     /// A controller after initialization with the start values changed by `edit`.
