@@ -200,9 +200,12 @@ pub fn plant_target(manifest_dir: &str) -> Target {
 }
 
 /// The controller's resources and its cost pins: the internal model's cycle averages with 1
-/// strip per wing and 20 steps per flapping cycle (initialization then builds the model in a
-/// few ms instead of ~0.15 s at the default 20 strips and 100 steps; `docs/reliability.md`).
-/// The model is coarser, the code paths are the same.
+/// strip per wing and 10 steps per flapping cycle (initialization then builds the model in a
+/// few ms instead of ~0.1 s at the default 20 strips and 100 steps; `docs/reliability.md`).
+/// The model is coarser, the code paths are the same. 10, not the parameter's minimum 8: the
+/// default vehicle's model is stable at 8 (RK4 on the lag states at 14 m/s, the grid's top),
+/// and 10 leaves a margin for the vehicle parameters the fuzzer sets; the model build was 57 %
+/// of an input's time at 20.
 pub fn controller_target(manifest_dir: &str) -> Target {
     Target {
         resources: CString::new(format!(
@@ -211,7 +214,7 @@ pub fn controller_target(manifest_dir: &str) -> Target {
         .unwrap(),
         pins: vec![
             ("model.stripCount", Value::Integer(1)),
-            ("model.stepsPerCycle", Value::Integer(20)),
+            ("model.stepsPerCycle", Value::Integer(10)),
         ],
     }
 }
