@@ -4,7 +4,12 @@
 #   fuzz/run.sh [RUNS] [TARGET...]      default: 1000000 runs of each of plant, controller
 #   FUZZ_SECONDS=N fuzz/run.sh ...      also stop each target after N seconds
 #   FUZZ_CARGO_FLAGS="--no-trace-compares" fuzz/run.sh ...   extra cargo-fuzz flags (comparison
-#                                        tracing is ~35 % of an input's time; a rebuild follows)
+#                                        tracing is ~35 % of an input's time; a rebuild follows;
+#                                        the 2026-12-12 campaigns ran with it)
+#   FUZZ_ASAN_OPTIONS=...               AddressSanitizer options (default below:
+#                                        malloc_context_size=0 records no allocation stacks, which
+#                                        halves ASan's malloc/free cost; errors are still detected,
+#                                        replay a finding with the default options for its stacks)
 # Needs `cargo install cargo-fuzz`. New corpus entries go to fuzz/corpus/<target>/ (not
 # committed); the committed seeds are fuzz/seeds/<target>/ (regenerate: fuzz/make_seeds.py).
 # A finding stops the run and leaves fuzz/artifacts/<target>/crash-*; replay it with
@@ -19,7 +24,7 @@ export RUSTC_BOOTSTRAP=1
 for t in "${targets[@]}"; do
     mkdir -p "fuzz/corpus/$t"
     # -detect_leaks=1: LeakSanitizer checks each input frees what it allocates.
-    ASAN_OPTIONS=detect_leaks=1 cargo fuzz run ${FUZZ_CARGO_FLAGS:-} --sanitizer address "$t" "fuzz/corpus/$t" "fuzz/seeds/$t" -- \
+    ASAN_OPTIONS=${FUZZ_ASAN_OPTIONS:-detect_leaks=1:malloc_context_size=0} cargo fuzz run ${FUZZ_CARGO_FLAGS:-} --sanitizer address "$t" "fuzz/corpus/$t" "fuzz/seeds/$t" -- \
         -runs="$runs" ${FUZZ_SECONDS:+-max_total_time=$FUZZ_SECONDS} -max_len=2048 -timeout=10 -print_final_stats=1 2>&1 | tee "fuzz/last-$t.log" | grep -E "^(#[0-9]+ +(DONE|pulse|INITED)|Done|stat::|==[0-9]+==ERROR|SUMMARY)" || true
     grep -qE "^Done [0-9]+ runs" "fuzz/last-$t.log" || { echo "fuzz target $t did not finish cleanly (see fuzz/last-$t.log)"; exit 1; }
 done
