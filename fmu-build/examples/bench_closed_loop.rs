@@ -3,9 +3,12 @@
 //! `aeroModel`), the FMUs loaded from `.fmu` files. Reports the real-time factor (simulated
 //! seconds per wall-clock second) of
 //!   1. the plant FMU alone (same step, its start inputs) — the baseline,
-//!   2. the closed loop (plant + NID controller),
+//!   2. the closed loop (plant + NID controller), ordered coupling,
+//!   3. the closed loop with Jacobi coupling, serial,
+//!   4. the same Jacobi loop with the plant on a thread of its own (`Coupling::Parallel`: bit
+//!      for bit the trajectory of 3, in the wall time of the slower FMU per step),
 //!
-//! so the controller's and the coupling's share is the difference. Each is timed `--repeat`
+//! so the controller's and the coupling's share is the difference of 2 and 1. Each is timed `--repeat`
 //! times (default 3) and the best run reported, as the machine is shared.
 //!
 //! Initialization (instantiation to the end of ExitInitializationMode: the plant's warm-up, the
@@ -21,7 +24,7 @@
 #[path = "support/master.rs"]
 mod master;
 
-use master::{Fmu, Scenario};
+use master::{Coupling, Fmu, Scenario};
 use std::time::Instant;
 
 fn main() -> Result<(), String> {
@@ -70,14 +73,23 @@ fn main() -> Result<(), String> {
     let steps = (sc.t_end / sc.h).round();
     let params = sc.plant_params.clone();
     let alone = best(&mut || master::plant_alone(&plant, &params, sc.t_end, sc.h))?;
-    let closed = best(&mut || master::fly(&plant, &ctrl, &sc, &mut |_| {}).map(|_| ()))?;
-    // Initialization alone: the same runs with no step.
-    let init_alone = best(&mut || master::plant_alone(&plant, &params, 0.0, sc.h))?;
-    let no_steps = Scenario {
-        t_end: 0.0,
-        ..sc.clone()
+    let (plant, ctrl) = (&plant, &ctrl);
+    let fly = |coupling: Coupling, t_end: f64| {
+        let sc = Scenario {
+            t_end,
+            coupling,
+            ..sc.clone()
+        };
+        move || master::fly(plant, ctrl, &sc, &mut |_| {}).map(|_| ())
     };
-    let init_closed = best(&mut || master::fly(&plant, &ctrl, &no_steps, &mut |_| {}).map(|_| ()))?;
+    let closed = best(&mut fly(Coupling::Ordered, sc.t_end))?;
+    let jacobi = best(&mut fly(Coupling::Jacobi, sc.t_end))?;
+    let parallel = best(&mut fly(Coupling::Parallel, sc.t_end))?;
+    // Initialization alone: the same runs with no step.
+    let init_alone = best(&mut || master::plant_alone(plant, &params, 0.0, sc.h))?;
+    let init_closed = best(&mut fly(Coupling::Ordered, 0.0))?;
+    let init_jacobi = best(&mut fly(Coupling::Jacobi, 0.0))?;
+    let init_parallel = best(&mut fly(Coupling::Parallel, 0.0))?;
     println!(
         "{} s of flight, communication step {} s ({steps} steps), best of {repeat}{}:",
         sc.t_end,
@@ -95,6 +107,8 @@ fn main() -> Result<(), String> {
     for (what, wall, init) in [
         ("plant alone (baseline)", alone, init_alone),
         ("closed loop", closed, init_closed),
+        ("closed loop, Jacobi", jacobi, init_jacobi),
+        ("  on 2 threads", parallel, init_parallel),
     ] {
         println!(
             "  {what:24} {wall:7.3} s  {:13.2}x  {:12.2} µs  {init:7.3} s  {:14.2} µs",

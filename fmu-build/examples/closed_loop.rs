@@ -18,7 +18,8 @@
 //!   --dalpha0 DEG      initial angle of attack and pitch minus the trim (default 2)
 //!   --v-step T,DV      time and size of the V_ref step (default 5,0.5)
 //!   --altitude-step T,DH  time and size of the altitude_ref step (default 12,2)
-//!   --coupling ordered|jacobi  (default ordered)
+//!   --coupling ordered|jacobi|parallel  (default ordered; parallel: Jacobi with the plant on a
+//!                              thread of its own, the same trajectory as jacobi)
 //!   --plant NAME=VALUE     set a plant parameter (repeatable), e.g. body.mass=0.06
 //!   --plant-int NAME=VALUE  set an Integer or Enumeration plant parameter (repeatable),
 //!                          e.g. aeroModel=2 (panel), panel.stepsPerCycle=20
@@ -84,6 +85,7 @@ fn parse() -> Result<Options, String> {
                 sc.coupling = match value()?.as_str() {
                     "ordered" => Coupling::Ordered,
                     "jacobi" => Coupling::Jacobi,
+                    "parallel" => Coupling::Parallel,
                     other => return Err(format!("unknown coupling {other}")),
                 }
             }

@@ -170,6 +170,60 @@ fn the_couplings_agree_to_first_order_in_the_step() {
     }
 }
 
+/// The two-thread master (`Coupling::Parallel`) computes what the serial Jacobi master does:
+/// the same FMU calls per instance in the same order, only the two instances on two threads.
+/// Anything a thread could change (a shared cache, a race, the controller's model built
+/// before its first measurements) would show as a difference in some digit: the trajectories
+/// must be equal bit for bit, through both commands' steps and every column (plant outputs,
+/// the held controls, theta_ref, the commands).
+#[test]
+fn parallel_master_is_bit_identical_to_the_serial_jacobi_master() {
+    let (plant, ctrl) = fmus();
+    let run = |coupling| {
+        let sc = Scenario {
+            t_end: 3.0,
+            v_step: (1.0, 0.5),
+            altitude_step: (2.0, 2.0),
+            coupling,
+            ..Scenario::default()
+        };
+        master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap()
+    };
+    let (serial, parallel) = (run(Coupling::Jacobi), run(Coupling::Parallel));
+    assert_eq!(serial.columns, parallel.columns);
+    assert_eq!(serial.rows.len(), 3001);
+    assert_eq!(serial.rows.len(), parallel.rows.len());
+    for (k, (a, b)) in serial.rows.iter().zip(&parallel.rows).enumerate() {
+        for (j, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                x.to_bits() == y.to_bits(),
+                "row {k}, {}: serial {x:e}, parallel {y:e}",
+                serial.columns[j]
+            );
+        }
+    }
+    // Not a trivially equal pair: the loop moved the controls.
+    let u = serial.col("tailDeflection");
+    assert!(span(&u) > 1e-3, "tail deflection span {}", span(&u));
+}
+
+/// A failing plant stops the two-thread master with the plant's error, not a hang or a
+/// panic: an absurd parameter value refused at initialization.
+#[test]
+fn parallel_master_reports_the_plant_s_error() {
+    let (plant, ctrl) = fmus();
+    let sc = Scenario {
+        t_end: 0.1,
+        coupling: Coupling::Parallel,
+        plant_params: vec![("V0".to_owned(), f64::NAN)],
+        ..Scenario::default()
+    };
+    let err = master::fly(&plant, &ctrl, &sc, &mut |_| {})
+        .err()
+        .expect("must fail");
+    assert!(err.contains("V0"), "{err}");
+}
+
 /// The span max − min of `x`.
 fn span(x: &[f64]) -> f64 {
     let (lo, hi) = x

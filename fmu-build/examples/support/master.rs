@@ -15,6 +15,10 @@
 //! - `Jacobi`: what generic masters do (fmpy's SSP simulator, FMU containers): each FMU is given
 //!   the other's outputs from the previous communication point, steps, and its outputs are read
 //!   after its step. In this loop that adds one step of delay, an O(h) difference to `Ordered`.
+//! - `Parallel`: `Jacobi` with the two FMUs stepped at the same time, the plant on a thread of
+//!   its own ([`fly_parallel`]). Jacobi's steps are independent of each other, so this is the
+//!   same computation, bit for bit, in the wall time of the slower FMU (FMI 2.0 allows
+//!   different instances on different threads; each instance lives on one thread only).
 //!
 //! Include with `#[path = "support/master.rs"] mod master;` (examples) or
 //! `#[path = "../examples/support/master.rs"] mod master;` (tests).
@@ -117,6 +121,7 @@ impl Fmu {
 pub enum Coupling {
     Ordered,
     Jacobi,
+    Parallel,
 }
 
 /// The paper's closed-loop scenario (Section 7, Figs. 11-16): level flight from a perturbed
@@ -294,34 +299,17 @@ pub fn fly(
     sc: &Scenario,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory, String> {
-    let mut p = ok(plant.import.instantiate_cs("plant", false, true), "plant")?;
-    let mut c = ok(
-        ctrl.import.instantiate_cs("controller", false, true),
-        "controller",
-    )?;
-    let plant_params = plant_parameters(sc, plant);
-    let t0 = 0.0;
-    ok(p.setup_experiment(None, t0, Some(sc.t_end)), "plant setup")?;
-    ok(
-        c.setup_experiment(None, t0, Some(sc.t_end)),
-        "controller setup",
-    )?;
-    set_params(&mut p, plant, &plant_params)?;
-    set_integers(&mut p, plant, &sc.plant_integers)?;
-    set_params(&mut c, ctrl, &sc.controller_params)?;
-    let refs0 = references(sc, plant, t0);
-    ok(
-        c.set_real(&ctrl.vrs(&["V_ref", "altitude_ref"]), &refs0),
-        "refs",
-    )?;
-
+    if sc.coupling == Coupling::Parallel {
+        return fly_parallel(plant, ctrl, sc, progress);
+    }
+    let mut p = start_plant(plant, sc)?;
+    let mut c = start_controller(ctrl, plant, sc)?;
     let y_vrs = plant.vrs(&MEASURED);
     let u_in = plant.vrs(&CONTROLS);
     let cy_in = ctrl.vrs(&MEASURED);
-    let cu_out = ctrl.vrs(&["featherAmplitude", "tailDeflection", "theta_ref"]);
-    let ref_vrs = ctrl.vrs(&["V_ref", "altitude_ref"]);
-    let out_names: Vec<&str> = plant.real_outputs.iter().map(String::as_str).collect();
-    let all_y = plant.vrs(&out_names);
+    let cu_out = ctrl.vrs(&CONTROLLER_OUT);
+    let ref_vrs = ctrl.vrs(&REFERENCES);
+    let all_y = plant.vrs(&plant.real_output_names());
 
     // Initialization: the controller's measurements are the plant's initial outputs, and the
     // plant starts with the controller's first control.
@@ -337,20 +325,10 @@ pub fn fly(
     ok(c.exit_initialization_mode(), "controller exit init")?;
 
     let n = (sc.t_end / sc.h).round() as usize;
-    let mut columns = vec!["time".to_owned()];
-    columns.extend(plant.real_outputs.iter().cloned());
-    columns.extend(
-        [
-            "featherAmplitude",
-            "tailDeflection",
-            "theta_ref",
-            "V_ref",
-            "altitude_ref",
-        ]
-        .map(String::from),
-    );
+    let columns = trajectory_columns(plant);
     let mut rows = Vec::with_capacity(n + 1);
     let mut all = vec![0.0; all_y.len()];
+    let t0 = 0.0;
     let mut t = t0;
     // Jacobi: the values on the connections, from the previous communication point.
     ok(p.get_real(&y_vrs, &mut y), "plant y")?;
@@ -365,7 +343,7 @@ pub fn fly(
                 ok(c.get_real(&cu_out, &mut u), "controller u")?;
                 ok(p.set_real(&u_in, &u[..2]), "plant u")?;
             }
-            Coupling::Jacobi => {
+            Coupling::Jacobi | Coupling::Parallel => {
                 ok(p.set_real(&u_in, &u[..2]), "plant u")?;
                 ok(c.set_real(&cy_in, &y), "controller y")?;
             }
@@ -403,6 +381,248 @@ pub fn fly(
     ok(p.terminate(), "plant terminate")?;
     ok(c.terminate(), "controller terminate")?;
     Ok(Trajectory { columns, rows })
+}
+
+/// The controller outputs the master reads: the controls and the commanded pitch.
+const CONTROLLER_OUT: [&str; 3] = ["featherAmplitude", "tailDeflection", "theta_ref"];
+/// The commands.
+const REFERENCES: [&str; 2] = ["V_ref", "altitude_ref"];
+
+impl Fmu {
+    fn real_output_names(&self) -> Vec<&str> {
+        self.real_outputs.iter().map(String::as_str).collect()
+    }
+}
+
+/// The columns of [`fly`]'s trajectory.
+fn trajectory_columns(plant: &Fmu) -> Vec<String> {
+    let mut columns = vec!["time".to_owned()];
+    columns.extend(plant.real_outputs.iter().cloned());
+    columns.extend(
+        [
+            "featherAmplitude",
+            "tailDeflection",
+            "theta_ref",
+            "V_ref",
+            "altitude_ref",
+        ]
+        .map(String::from),
+    );
+    columns
+}
+
+/// The plant instantiated with the scenario's parameters, before initialization mode.
+fn start_plant(plant: &Fmu, sc: &Scenario) -> Result<InstanceCS, String> {
+    let mut p = ok(plant.import.instantiate_cs("plant", false, true), "plant")?;
+    ok(p.setup_experiment(None, 0.0, Some(sc.t_end)), "plant setup")?;
+    set_params(&mut p, plant, &plant_parameters(sc, plant))?;
+    set_integers(&mut p, plant, &sc.plant_integers)?;
+    Ok(p)
+}
+
+/// The controller instantiated with the scenario's parameters and its commands at t = 0,
+/// before initialization mode.
+fn start_controller(ctrl: &Fmu, plant: &Fmu, sc: &Scenario) -> Result<InstanceCS, String> {
+    let mut c = ok(
+        ctrl.import.instantiate_cs("controller", false, true),
+        "controller",
+    )?;
+    ok(
+        c.setup_experiment(None, 0.0, Some(sc.t_end)),
+        "controller setup",
+    )?;
+    set_params(&mut c, ctrl, &sc.controller_params)?;
+    ok(
+        c.set_real(&ctrl.vrs(&REFERENCES), &references(sc, plant, 0.0)),
+        "refs",
+    )?;
+    Ok(c)
+}
+
+/// What the plant's thread hands back after each communication point of [`fly_parallel`].
+struct PlantReport {
+    /// Every Real output at t_k, after the controls of step k were set.
+    all: Vec<f64>,
+    /// The controls the plant holds over [t_k, t_k + h].
+    held: [f64; 2],
+    /// The measurements at t_k + h (after the step), for the controller's next step.
+    y: [f64; 5],
+}
+
+/// Waits for the next message on `rx`: spinning for up to [`SPIN`] (a communication step of
+/// either FMU takes microseconds, less than a thread's wake-up from a blocking wait), then
+/// blocking (the other side initializing, or a machine with more runnable threads than
+/// cores, where spinning would only keep the other thread from its core).
+fn recv_spin<T>(rx: &std::sync::mpsc::Receiver<T>, what: &str) -> Result<T, String> {
+    use std::sync::mpsc::TryRecvError;
+    let start = std::time::Instant::now();
+    loop {
+        for _ in 0..64 {
+            match rx.try_recv() {
+                Ok(m) => return Ok(m),
+                Err(TryRecvError::Disconnected) => {
+                    return Err(format!("{what}: the other thread stopped"))
+                }
+                Err(TryRecvError::Empty) => std::hint::spin_loop(),
+            }
+        }
+        if start.elapsed() > SPIN {
+            return rx
+                .recv()
+                .map_err(|_| format!("{what}: the other thread stopped"));
+        }
+    }
+}
+
+/// How long [`recv_spin`] spins before it blocks.
+const SPIN: std::time::Duration = std::time::Duration::from_micros(50);
+
+/// [`fly`] with `Coupling::Parallel`: Jacobi, the plant stepping on a scoped thread of its own
+/// while the controller steps on the caller's. The plant's instance is created, used and
+/// freed on its thread. The controller's model is built while the plant warms up: its
+/// outputs are read once in initialization mode before it has the plant's first measurements
+/// (a read the FMI standard allows; the controller caches the model, which depends only on
+/// its parameters). Every FMU call of each instance is the one [`fly`] makes with
+/// `Coupling::Jacobi`, in the same order, so the trajectory is the same bit for bit.
+pub fn fly_parallel(
+    plant: &Fmu,
+    ctrl: &Fmu,
+    sc: &Scenario,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trajectory, String> {
+    use std::sync::mpsc::channel;
+    let n = (sc.t_end / sc.h).round() as usize;
+    let h = sc.h;
+    // Main → plant: y0 request answered, then the controls of each step (None: stop).
+    let (to_plant, plant_rx) = channel::<Option<[f64; 2]>>();
+    let (plant_tx, from_plant) = channel::<Result<PlantReport, String>>();
+    let (y0_tx, y0_rx) = channel::<Result<[f64; 5], String>>();
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(move || -> Result<(), String> {
+            let run = || -> Result<(), String> {
+                let mut p = start_plant(plant, sc)?;
+                let y_vrs = plant.vrs(&MEASURED);
+                let u_in = plant.vrs(&CONTROLS);
+                let all_y = plant.vrs(&plant.real_output_names());
+                let mut y = [0.0; 5];
+                ok(p.enter_initialization_mode(), "plant init")?;
+                ok(p.get_real(&y_vrs, &mut y), "plant y0")?;
+                y0_tx
+                    .send(Ok(y))
+                    .map_err(|_| "the controller's thread stopped")?;
+                // The first controls, then the Jacobi loop's.
+                let mut first = true;
+                let mut k = 0usize;
+                // A closed channel is a stop too: the controller's thread failed, and its error
+                // is the one to report.
+                while let Some(u) = recv_spin(&plant_rx, "plant").ok().flatten() {
+                    ok(p.set_real(&u_in, &u), "plant u")?;
+                    if first {
+                        first = false;
+                        ok(p.exit_initialization_mode(), "plant exit init")?;
+                        ok(p.get_real(&y_vrs, &mut y), "plant y")?;
+                        plant_tx
+                            .send(Ok(PlantReport {
+                                all: Vec::new(),
+                                held: u,
+                                y,
+                            }))
+                            .map_err(|_| "the controller's thread stopped")?;
+                        continue;
+                    }
+                    let t = k as f64 * h;
+                    let mut report = PlantReport {
+                        all: vec![0.0; all_y.len()],
+                        held: [0.0; 2],
+                        y,
+                    };
+                    ok(p.get_real(&all_y, &mut report.all), "plant outputs")?;
+                    ok(p.get_real(&u_in, &mut report.held), "plant u")?;
+                    if k < n {
+                        ok_at(p.do_step(t, h, true), "plant step", t)?;
+                        ok(p.get_real(&y_vrs, &mut report.y), "plant y")?;
+                    }
+                    y = report.y;
+                    k += 1;
+                    plant_tx
+                        .send(Ok(report))
+                        .map_err(|_| "the controller's thread stopped")?;
+                }
+                ok(p.terminate(), "plant terminate").map(|_| ())
+            };
+            let r = run();
+            if let Err(e) = &r {
+                // Wake the controller's thread whatever it waits for.
+                let _ = y0_tx.send(Err(e.clone()));
+                let _ = plant_tx.send(Err(e.clone()));
+            }
+            r
+        });
+        let mut control = || -> Result<Trajectory, String> {
+            let mut c = start_controller(ctrl, plant, sc)?;
+            let cy_in = ctrl.vrs(&MEASURED);
+            let cu_out = ctrl.vrs(&CONTROLLER_OUT);
+            let ref_vrs = ctrl.vrs(&REFERENCES);
+            let mut u = [0.0; 3];
+            ok(c.enter_initialization_mode(), "controller init")?;
+            // Builds the model while the plant warms up (the doc comment).
+            ok(c.get_real(&cu_out, &mut u), "controller u (model)")?;
+            let mut y = recv_spin(&y0_rx, "controller")??;
+            ok(c.set_real(&cy_in, &y), "controller y0")?;
+            ok(c.get_real(&cu_out, &mut u), "controller u0")?;
+            to_plant
+                .send(Some([u[0], u[1]]))
+                .map_err(|_| "the plant's thread stopped")?;
+            ok(c.exit_initialization_mode(), "controller exit init")?;
+            y = recv_spin(&from_plant, "controller")??.y;
+            ok(c.get_real(&cu_out, &mut u), "controller u")?;
+            let columns = trajectory_columns(plant);
+            let mut rows = Vec::with_capacity(n + 1);
+            for k in 0..=n {
+                let t = k as f64 * h;
+                let refs = references(sc, plant, t);
+                ok(c.set_real(&ref_vrs, &refs), "refs")?;
+                to_plant
+                    .send(Some([u[0], u[1]]))
+                    .map_err(|_| "the plant's thread stopped")?;
+                ok(c.set_real(&cy_in, &y), "controller y")?;
+                let theta_ref = u[2];
+                if k < n {
+                    ok_at(c.do_step(t, h, true), "controller step", t)?;
+                    ok(c.get_real(&cu_out, &mut u), "controller u")?;
+                }
+                let report = recv_spin(&from_plant, "controller")??;
+                let mut row = Vec::with_capacity(columns.len());
+                row.push(t);
+                row.extend_from_slice(&report.all);
+                row.extend_from_slice(&report.held);
+                row.push(theta_ref);
+                row.extend_from_slice(&refs);
+                rows.push(row);
+                y = report.y;
+                if (k + 1) % 100 == 0 && k < n {
+                    progress((k + 1) as f64 * h);
+                }
+            }
+            to_plant
+                .send(None)
+                .map_err(|_| "the plant's thread stopped")?;
+            ok(c.terminate(), "controller terminate")?;
+            Ok(Trajectory { columns, rows })
+        };
+        let result = control();
+        // On the controller's failure the plant's thread sees its channel close and stops.
+        drop(to_plant);
+        let plant_result = worker
+            .join()
+            .map_err(|_| "the plant's thread panicked".to_owned())?;
+        match (result, plant_result) {
+            (Ok(tr), Ok(())) => Ok(tr),
+            // The plant's error is the cause when both failed.
+            (_, Err(e)) => Err(e),
+            (Err(e), Ok(())) => Err(e),
+        }
+    })
 }
 
 /// Runs the plant alone for `t_end` at step `h` with its start inputs and the parameters
