@@ -4,8 +4,9 @@
 //! seconds per wall-clock second) of
 //!   1. the plant FMU alone (same step, its start inputs) — the baseline,
 //!   2. the closed loop (plant + NID controller), ordered coupling,
-//!   3. the closed loop with Jacobi coupling, serial,
-//!   4. the same Jacobi loop with the plant on a thread of its own (`Coupling::Parallel`: bit
+//!   3. the closed loop with Jacobi coupling (what generic masters do; the controller is read
+//!      after its step, before it has the new measurements, so it updates twice per step),
+//!   4. the same Jacobi loop with the plant on a thread of its own (`Scenario::parallel`: bit
 //!      for bit the trajectory of 3, in the wall time of the slower FMU per step),
 //!
 //! so the controller's and the coupling's share is the difference of 2 and 1. Each is timed `--repeat`
@@ -74,22 +75,29 @@ fn main() -> Result<(), String> {
     let params = sc.plant_params.clone();
     let alone = best(&mut || master::plant_alone(&plant, &params, sc.t_end, sc.h))?;
     let (plant, ctrl) = (&plant, &ctrl);
-    let fly = |coupling: Coupling, t_end: f64| {
+    let fly = |coupling: Coupling, parallel: bool, t_end: f64| {
         let sc = Scenario {
             t_end,
             coupling,
+            parallel,
             ..sc.clone()
         };
         move || master::fly(plant, ctrl, &sc, &mut |_| {}).map(|_| ())
     };
-    let closed = best(&mut fly(Coupling::Ordered, sc.t_end))?;
-    let jacobi = best(&mut fly(Coupling::Jacobi, sc.t_end))?;
-    let parallel = best(&mut fly(Coupling::Parallel, sc.t_end))?;
-    // Initialization alone: the same runs with no step.
+    let couplings = [
+        ("closed loop", Coupling::Ordered, false),
+        ("closed loop, Jacobi", Coupling::Jacobi, false),
+        ("  on 2 threads", Coupling::Jacobi, true),
+    ];
+    let mut loops = Vec::new();
+    for (what, coupling, parallel) in couplings {
+        let wall = best(&mut fly(coupling, parallel, sc.t_end))?;
+        // Initialization alone: the same run with no step.
+        let init = best(&mut fly(coupling, parallel, 0.0))?;
+        loops.push((what, wall, init));
+    }
     let init_alone = best(&mut || master::plant_alone(plant, &params, 0.0, sc.h))?;
-    let init_closed = best(&mut fly(Coupling::Ordered, 0.0))?;
-    let init_jacobi = best(&mut fly(Coupling::Jacobi, 0.0))?;
-    let init_parallel = best(&mut fly(Coupling::Parallel, 0.0))?;
+    let (_, closed, init_closed) = loops[0];
     println!(
         "{} s of flight, communication step {} s ({steps} steps), best of {repeat}{}:",
         sc.t_end,
@@ -104,12 +112,9 @@ fn main() -> Result<(), String> {
         "  {:24} {:>9}  {:>15}  {:>15}  {:>9}  {:>14}",
         "", "wall", "real time", "per step", "init", "per step w/o init"
     );
-    for (what, wall, init) in [
-        ("plant alone (baseline)", alone, init_alone),
-        ("closed loop", closed, init_closed),
-        ("closed loop, Jacobi", jacobi, init_jacobi),
-        ("  on 2 threads", parallel, init_parallel),
-    ] {
+    for (what, wall, init) in
+        std::iter::once(("plant alone (baseline)", alone, init_alone)).chain(loops)
+    {
         println!(
             "  {what:24} {wall:7.3} s  {:13.2}x  {:12.2} µs  {init:7.3} s  {:14.2} µs",
             sc.t_end / wall,

@@ -18,8 +18,8 @@
 //!   --dalpha0 DEG      initial angle of attack and pitch minus the trim (default 2)
 //!   --v-step T,DV      time and size of the V_ref step (default 5,0.5)
 //!   --altitude-step T,DH  time and size of the altitude_ref step (default 12,2)
-//!   --coupling ordered|jacobi|parallel  (default ordered; parallel: Jacobi with the plant on a
-//!                              thread of its own, the same trajectory as jacobi)
+//!   --coupling ordered|jacobi  (default ordered)
+//!   --parallel         with jacobi: the plant on a thread of its own (the same trajectory)
 //!   --plant NAME=VALUE     set a plant parameter (repeatable), e.g. body.mass=0.06
 //!   --plant-int NAME=VALUE  set an Integer or Enumeration plant parameter (repeatable),
 //!                          e.g. aeroModel=2 (panel), panel.stepsPerCycle=20
@@ -85,7 +85,6 @@ fn parse() -> Result<Options, String> {
                 sc.coupling = match value()?.as_str() {
                     "ordered" => Coupling::Ordered,
                     "jacobi" => Coupling::Jacobi,
-                    "parallel" => Coupling::Parallel,
                     other => return Err(format!("unknown coupling {other}")),
                 }
             }
@@ -99,6 +98,7 @@ fn parse() -> Result<Options, String> {
             }
             "--controller" => sc.controller_params.push(assignment(&value()?)?),
             "--no-plots" => o.plots = false,
+            "--parallel" => sc.parallel = true,
             "--help" | "-h" => {
                 eprintln!("see the doc comment of fmu-build/examples/closed_loop.rs");
                 std::process::exit(0);

@@ -170,7 +170,7 @@ fn the_couplings_agree_to_first_order_in_the_step() {
     }
 }
 
-/// The two-thread master (`Coupling::Parallel`) computes what the serial Jacobi master does:
+/// The two-thread master (`Scenario::parallel`) computes what the serial Jacobi master does:
 /// the same FMU calls per instance in the same order, only the two instances on two threads.
 /// Anything a thread could change (a shared cache, a race, the controller's model built
 /// before its first measurements) would show as a difference in some digit: the trajectories
@@ -179,17 +179,18 @@ fn the_couplings_agree_to_first_order_in_the_step() {
 #[test]
 fn parallel_master_is_bit_identical_to_the_serial_jacobi_master() {
     let (plant, ctrl) = fmus();
-    let run = |coupling| {
+    let run = |parallel| {
         let sc = Scenario {
             t_end: 3.0,
             v_step: (1.0, 0.5),
             altitude_step: (2.0, 2.0),
-            coupling,
+            coupling: Coupling::Jacobi,
+            parallel,
             ..Scenario::default()
         };
         master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap()
     };
-    let (serial, parallel) = (run(Coupling::Jacobi), run(Coupling::Parallel));
+    let (serial, parallel) = (run(false), run(true));
     assert_eq!(serial.columns, parallel.columns);
     assert_eq!(serial.rows.len(), 3001);
     assert_eq!(serial.rows.len(), parallel.rows.len());
@@ -214,7 +215,8 @@ fn parallel_master_reports_the_plant_s_error() {
     let (plant, ctrl) = fmus();
     let sc = Scenario {
         t_end: 0.1,
-        coupling: Coupling::Parallel,
+        coupling: Coupling::Jacobi,
+        parallel: true,
         plant_params: vec![("V0".to_owned(), f64::NAN)],
         ..Scenario::default()
     };
@@ -222,6 +224,15 @@ fn parallel_master_reports_the_plant_s_error() {
         .err()
         .expect("must fail");
     assert!(err.contains("V0"), "{err}");
+    // And the ordered coupling, which has no parallelism, is refused with the reason.
+    let sc = Scenario {
+        coupling: Coupling::Ordered,
+        ..sc
+    };
+    let err = master::fly(&plant, &ctrl, &sc, &mut |_| {})
+        .err()
+        .expect("must fail");
+    assert!(err.contains("Jacobi"), "{err}");
 }
 
 /// The span max − min of `x`.

@@ -15,11 +15,12 @@
 //! - `Jacobi`: what generic masters do (fmpy's SSP simulator, FMU containers): each FMU is given
 //!   the other's outputs from the previous communication point, steps, and its outputs are read
 //!   after its step. In this loop that adds one step of delay, an O(h) difference to `Ordered`.
-//! - `Parallel`: `Jacobi` with the two FMUs stepped at the same time, the plant on a thread of
-//!   its own ([`fly_parallel`]). Jacobi's steps are independent of each other, so this is the
-//!   same computation, bit for bit, in the wall time of the slower FMU (FMI 2.0 allows
-//!   different instances on different threads; each instance lives on one thread only).
 //!
+//! `Jacobi` needs no value of the same instant from the other FMU, so the two FMUs can step at
+//! the same time: [`Scenario::parallel`] runs the plant on a thread of its own
+//! ([`fly_parallel`]), the same FMU calls per instance in the same order, so the same
+//! trajectory bit for bit, in the wall time of the slower FMU per step (FMI 2.0 allows different
+//! instances on different threads; each instance lives on one thread only).
 //! Include with `#[path = "support/master.rs"] mod master;` (examples) or
 //! `#[path = "../examples/support/master.rs"] mod master;` (tests).
 #![allow(dead_code)]
@@ -121,7 +122,6 @@ impl Fmu {
 pub enum Coupling {
     Ordered,
     Jacobi,
-    Parallel,
 }
 
 /// The paper's closed-loop scenario (Section 7, Figs. 11-16): level flight from a perturbed
@@ -148,6 +148,8 @@ pub struct Scenario {
     pub plant_integers: Vec<(String, i32)>,
     /// Parameters set on the controller before initialization (name, value).
     pub controller_params: Vec<(String, f64)>,
+    /// The plant on a thread of its own (module docs); `Jacobi` only.
+    pub parallel: bool,
 }
 
 impl Default for Scenario {
@@ -163,6 +165,7 @@ impl Default for Scenario {
             plant_params: Vec::new(),
             plant_integers: Vec::new(),
             controller_params: Vec::new(),
+            parallel: false,
         }
     }
 }
@@ -299,7 +302,7 @@ pub fn fly(
     sc: &Scenario,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory, String> {
-    if sc.coupling == Coupling::Parallel {
+    if sc.parallel {
         return fly_parallel(plant, ctrl, sc, progress);
     }
     let mut p = start_plant(plant, sc)?;
@@ -343,7 +346,7 @@ pub fn fly(
                 ok(c.get_real(&cu_out, &mut u), "controller u")?;
                 ok(p.set_real(&u_in, &u[..2]), "plant u")?;
             }
-            Coupling::Jacobi | Coupling::Parallel => {
+            Coupling::Jacobi => {
                 ok(p.set_real(&u_in, &u[..2]), "plant u")?;
                 ok(c.set_real(&cy_in, &y), "controller y")?;
             }
@@ -477,13 +480,13 @@ fn recv_spin<T>(rx: &std::sync::mpsc::Receiver<T>, what: &str) -> Result<T, Stri
 /// How long [`recv_spin`] spins before it blocks.
 const SPIN: std::time::Duration = std::time::Duration::from_micros(50);
 
-/// [`fly`] with `Coupling::Parallel`: Jacobi, the plant stepping on a scoped thread of its own
-/// while the controller steps on the caller's. The plant's instance is created, used and
+/// [`fly`] with [`Scenario::parallel`]: `Jacobi`, the plant stepping on a scoped
+/// thread of its own while the controller steps on the caller's. The plant's instance is created, used and
 /// freed on its thread. The controller's model is built while the plant warms up: its
 /// outputs are read once in initialization mode before it has the plant's first measurements
 /// (a read the FMI standard allows; the controller caches the model, which depends only on
-/// its parameters). Every FMU call of each instance is the one [`fly`] makes with
-/// `Coupling::Jacobi`, in the same order, so the trajectory is the same bit for bit.
+/// its parameters). Every other FMU call of each instance is the one the serial [`fly`] makes,
+/// in the same order, so the trajectory is the same bit for bit.
 pub fn fly_parallel(
     plant: &Fmu,
     ctrl: &Fmu,
@@ -491,6 +494,14 @@ pub fn fly_parallel(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory, String> {
     use std::sync::mpsc::channel;
+    if sc.coupling == Coupling::Ordered {
+        return Err(
+            "the ordered coupling cannot step the FMUs in parallel: each step of the \
+                    plant needs the controller's output of the same instant; use the Jacobi \
+                    coupling"
+                .into(),
+        );
+    }
     let n = (sc.t_end / sc.h).round() as usize;
     let h = sc.h;
     // Main → plant: y0 request answered, then the controls of each step (None: stop).
