@@ -15,17 +15,30 @@
 //! CL0 = CLw − CLα α_b,  CD0 = CD − k CLw² + CT_γ0 γ0_b,  Cm0 = Cm − Cmα α_b − Cm_γ0 γ0_b − Cm_δH δ_b
 //! ```
 //!
-//! Cost: 5 cycle averages per airspeed, each `WARM_CYCLES` = 3 warm cycles from the lag
-//! states' equilibrium and one sampled cycle, at T/`STEPS_PER_CYCLE` = T/100 (the plant runs at
-//! T/200). Coarser steps were measured (`docs/nid-controller.md`, "Cost of the internal
-//! model"): T/50 passes the trim test of `tests/flight.rs` and the Rust closed-loop tests but
-//! makes the fmpy SSP master's agreement with the Rust master fail its first-order test
-//! (altitude, ∫γ0), so the default stays T/100.
+//! The cycle averages are on the lag states' periodic orbit ([`LagOrbit`]): each state's
+//! right-hand side is affine in itself alone, so one cycle of both wings (the left one started
+//! off the right one's states) gives every state's one-cycle map and its fixed point exactly,
+//! instead of warm cycles that approach it by only ≈ 0.85 per cycle at the slowest state (the
+//! former 3 warm cycles from equilibrium left errors of up to two thirds of a coefficient: Cm0
+//! 67 %, Cm_γ0 28 %, k 22 %, CD0 13 %, CLα 1.4 %, of each column's largest value at 8 and
+//! 14 m/s). The perturbed points in α, Q, γ0 start one cycle from the base point's orbit and
+//! are made periodic with its one-cycle maps (second order in the perturbation: ≈ 1e-4 of a
+//! slope); the δ_H point shares the base point's orbit and wing loads (the wings do not see the
+//! tail), so only its airframe is evaluated. Per airspeed: one cycle of both wings, three of
+//! the mirrored pair, and the free vehicle's derivative at the 4 × N grid points, against
+//! 5 × 4 cycles before: 145 M instructions instead of 500 M at T/`STEPS_PER_CYCLE` = T/100
+//! (the plant runs at T/200). Coarser steps were measured with the warm cycles
+//! (`docs/nid-controller.md`, "Cost of the internal model"): T/50 passes the trim test of
+//! `tests/flight.rs` and the Rust closed-loop tests but made the fmpy SSP master's agreement
+//! with the Rust master fail its first-order test (altitude, ∫γ0), so the default stays T/100.
+//! [`controller_model_with`] is the former construction with a chosen number of warm cycles,
+//! the reference of the tests.
 
+use crate::aero::BodyMotion;
 use crate::control::longitudinal::{AeroCoefficients, LongitudinalModel};
 use crate::control::spline::Spline;
 use crate::dynamics::{RigidBodyState, SystemMass};
-use crate::flight::FlightSim;
+use crate::flight::{CycleAverage, FlightSim};
 
 /// Base point of the coefficient fit at airspeed `v`: a straight-line fit of the default
 /// vehicle's periodic trims at 9–13 m/s (`examples/trim_table.rs`), close enough for slopes.
@@ -76,31 +89,107 @@ pub fn controller_model(plant: &FlightSim, speeds: &[f64]) -> Result<Longitudina
 }
 
 /// [`controller_model`] with `steps_per_cycle` RK4 steps per cycle in the cycle averages
-/// (the strips are the plant's). Fails if a coefficient is not finite (a step the lag states
-/// are unstable on at the grid's higher airspeeds).
+/// (the strips are the plant's), on the periodic orbits of the lag states solved for
+/// ([`LagOrbit`]). Fails if a coefficient is not finite or the lag states are unstable on the
+/// step (at the grid's higher airspeeds).
 pub fn controller_model_at(
     plant: &FlightSim,
     speeds: &[f64],
     steps_per_cycle: usize,
 ) -> Result<LongitudinalModel, String> {
-    controller_model_with(plant, speeds, steps_per_cycle, WARM_CYCLES)
+    fit(plant, speeds, steps_per_cycle, 0, |sim, p| {
+        let [base, alpha, q, gamma0, _] = p.map(|p| p.body);
+        let orbit = LagOrbit::solve(sim, &base, p[0].gamma0)?;
+        // The wings do not see δ_H: its point shares the base point's orbit and wing loads.
+        let bd =
+            sim.cycle_averages_along(&base, p[0].gamma0, &orbit.states, &[p[0].delta, p[4].delta])?;
+        let near = |body: &RigidBodyState<f64>, g0: f64| -> Result<CycleAverage, String> {
+            let lags = orbit.nearby(sim, body, g0)?;
+            Ok(sim.cycle_averages_along(body, g0, &lags, &[p[0].delta])?[0])
+        };
+        Ok([
+            bd[0],
+            near(&alpha, p[1].gamma0)?,
+            near(&q, p[2].gamma0)?,
+            near(&gamma0, p[3].gamma0)?,
+            bd[1],
+        ])
+    })
 }
 
-/// Warm cycles of every cycle average (module docs).
+/// Warm cycles of every cycle average of [`controller_model_with`] (the former default; module
+/// docs).
 pub const WARM_CYCLES: usize = 3;
 
-/// [`controller_model_at`] with `warm_cycles` warm cycles before each cycle average.
+/// [`controller_model_at`] the direct way, for reference: every cycle average
+/// ([`FlightSim::cycle_average`]) from the lag states' equilibrium through `warm_cycles` warm
+/// cycles (the orbit is approached by about 0.85 per cycle at the slowest state: 3 warm cycles
+/// leave tens of percent in some coefficients, 80 about 1e-6 relative).
 pub fn controller_model_with(
     plant: &FlightSim,
     speeds: &[f64],
     steps_per_cycle: usize,
     warm_cycles: usize,
 ) -> Result<LongitudinalModel, String> {
+    fit(plant, speeds, steps_per_cycle, warm_cycles, |sim, p| {
+        Ok(p.map(|p| sim.cycle_average(&p.body, [p.gamma0, p.delta])))
+    })
+}
+
+/// The model's 12 coefficients at airspeed `v` (m/s) in the fit's order (module docs): CL0,
+/// CLα, CL_γ0, CL_δH, CD0, k, CT_γ0, Cm0, Cmα, Cmq, Cm_γ0, Cm_δH.
+pub fn coefficient_columns(m: &LongitudinalModel, v: f64) -> [f64; 12] {
+    let a = &m.aero;
+    [
+        &a.cl0,
+        &a.cl_alpha,
+        &a.cl_gamma0,
+        &a.cl_delta_h,
+        &a.cd0,
+        &a.k_induced,
+        &a.ct_gamma0,
+        &a.cm0,
+        &a.cm_alpha,
+        &a.cm_q,
+        &a.cm_gamma0,
+        &a.cm_delta_h,
+    ]
+    .map(|s| s.eval(v))
+}
+
+/// One held state of the fit: the body (level, at α, with pitch rate Q) and the controls.
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    body: RigidBodyState<f64>,
+    /// Angle of attack of `body` (rad).
+    alpha: f64,
+    gamma0: f64,
+    delta: f64,
+}
+
+/// Forward-difference steps in α, Q, γ0, δ_H (rad, rad/s, rad, rad).
+const STEPS: [f64; 4] = [
+    0.5 * std::f64::consts::PI / 180.0,
+    0.2,
+    0.5 * std::f64::consts::PI / 180.0,
+    0.5 * std::f64::consts::PI / 180.0,
+];
+
+/// The model fitted (module docs) to the cycle averages `averages` gives at the five points of
+/// every airspeed of `speeds` (base, α, Q, γ0, δ_H perturbed), the model plant at
+/// T/`steps_per_cycle` with `warm_cycles` for [`FlightSim::cycle_average`].
+fn fit(
+    plant: &FlightSim,
+    speeds: &[f64],
+    steps_per_cycle: usize,
+    warm_cycles: usize,
+    mut averages: impl FnMut(&FlightSim, [Point; 5]) -> Result<[CycleAverage; 5], String>,
+) -> Result<LongitudinalModel, String> {
     let mut cfg = plant.config().clone();
     cfg.step_fraction = 1.0 / steps_per_cycle.max(1) as f64;
     cfg.warm_cycles = 0;
     cfg.wind_tunnel = true;
-    // Every cycle average sets its own state and warms it up `warm_cycles` cycles: the
+    // Every cycle average sets its own state (and warms it up `warm_cycles` cycles): the
     // construction's warm-up would be discarded.
     let sim = FlightSim::new(cfg.clone(), plant.theory().params().section.clone())
         .map_err(|e| own_step_names(&e, steps_per_cycle))?
@@ -113,31 +202,49 @@ pub fn controller_model_with(
     for &v in speeds {
         let [a_b, g_b, d_b] = base_point(v);
         let qs = 0.5 * p.air_density * v * v * s_ref;
-        // (CL, CD, Cm) of the held vehicle at (α, Q, γ0, δ_H).
-        let coeff = |alpha: f64, q: f64, g0: f64, dh: f64| {
-            let mut b = RigidBodyState::symmetric_flight(10.0, v, alpha, alpha);
-            b.rates[1] = q;
-            let m = sim.cycle_average(&b, [g0, dh]);
-            let (sa, ca) = alpha.sin_cos();
+        let [da, dq, dg, dd] = STEPS;
+        let point = |alpha: f64, q: f64, gamma0: f64, delta: f64| {
+            let mut body = RigidBodyState::symmetric_flight(10.0, v, alpha, alpha);
+            body.rates[1] = q;
+            Point {
+                body,
+                alpha,
+                gamma0,
+                delta,
+            }
+        };
+        let points = [
+            point(a_b, 0.0, g_b, d_b),
+            point(a_b + da, 0.0, g_b, d_b),
+            point(a_b, dq, g_b, d_b),
+            point(a_b, 0.0, g_b + dg, d_b),
+            point(a_b, 0.0, g_b, d_b + dd),
+        ];
+        let avg = averages(&sim, points).map_err(|e| {
+            format!(
+                "the controller's internal model at V = {v} m/s: {e}; raise model.stepsPerCycle"
+            )
+        })?;
+        // (CL, CD, Cm) of the held vehicle at a point.
+        let coeff = |k: usize| {
+            let m = &avg[k];
+            let (sa, ca) = points[k].alpha.sin_cos();
             [
                 (m.force.x * sa - m.force.z * ca) / qs,
                 -(m.force.x * ca + m.force.z * sa) / qs,
                 m.moment_cg.y / (qs * c),
             ]
         };
-        let (da, dq, dg, dd) = (
-            0.5f64.to_radians(),
-            0.2,
-            0.5f64.to_radians(),
-            0.5f64.to_radians(),
-        );
-        let b = coeff(a_b, 0.0, g_b, d_b);
-        let slope = |x: [f64; 3], h: f64| [(x[0] - b[0]) / h, (x[1] - b[1]) / h, (x[2] - b[2]) / h];
-        let s_a = slope(coeff(a_b + da, 0.0, g_b, d_b), da);
+        let b = coeff(0);
+        let slope = |k: usize, h: f64| {
+            let x = coeff(k);
+            [(x[0] - b[0]) / h, (x[1] - b[1]) / h, (x[2] - b[2]) / h]
+        };
+        let s_a = slope(1, da);
         let qhat = dq * c / (2.0 * v);
-        let s_q = slope(coeff(a_b, dq, g_b, d_b), qhat);
-        let s_g = slope(coeff(a_b, 0.0, g_b + dg, d_b), dg);
-        let s_d = slope(coeff(a_b, 0.0, g_b, d_b + dd), dd);
+        let s_q = slope(2, qhat);
+        let s_g = slope(3, dg);
+        let s_d = slope(4, dd);
         let clw = b[0] - s_g[0] * g_b - s_d[0] * d_b;
         let k = s_a[1] / (2.0 * clw * s_a[0]);
         let ct_g = -s_g[1];
@@ -192,4 +299,202 @@ pub fn controller_model_with(
             cm_delta_h: spline(11),
         },
     })
+}
+
+/// The periodic orbit of the lag states with the body held at one point, from one flapping
+/// cycle: each state's right-hand side is affine in that state alone
+/// ([`FlightSim::held_lag_cycle`]), so its value at grid point n is
+/// `x(tₙ) = Φₙ x(0) + cₙ`, and one cycle `x(T) = P x(0) + c` (P = Φ_N) has the fixed point
+/// `x* = (x(T) − P x(0))/(1 − P)`. Φₙ comes from the same cycle: in symmetric flight the left
+/// wing's strips see the flow of the right wing's (the mirror image, bit for bit:
+/// [`crate::aero::strip`]), so the left wing started [`SEPARATION`] away from the right runs
+/// the same affine maps from another start, and `Φₙ = (x_left(tₙ) − x_right(tₙ))/SEPARATION`.
+/// The orbit is then `x*(tₙ) = x_right(tₙ) + Φₙ (x* − x_right(0))`: the warm cycles'
+/// geometric approach (ratio P ≈ 0.85 per cycle for the slowest state at 8 m/s) skipped.
+#[derive(Clone, Debug)]
+pub struct LagOrbit {
+    /// x*(tₙ) of both wings at the grid points n = 0 … N − 1 (the left half equal to the
+    /// right, so that evaluations on it are mirrored).
+    pub states: Vec<Vec<f64>>,
+    /// Φₙ of the right wing's states, n = 0 … N.
+    phi: Vec<Vec<f64>>,
+}
+
+/// Difference of the left wing's lag states from the right's at the start of
+/// [`LagOrbit::solve`]'s cycle (rad, the lag states' unit): of the order of the states
+/// themselves (Aᵢ times angles of tenths of a radian), so that Φ has full precision.
+pub const SEPARATION: f64 = 0.1;
+
+impl LagOrbit {
+    /// The orbit at `body` held with feathering amplitude `gamma0`, by one cycle of both
+    /// wings from the lag states' equilibrium at t = 0 (the right wing) and SEPARATION
+    /// above it (the left). Fails if a state does not contract over the cycle (|P| ≥ 1: a
+    /// step RK4 is unstable on, where the warm cycles diverge).
+    pub fn solve(sim: &FlightSim, body: &RigidBodyState<f64>, gamma0: f64) -> Result<Self, String> {
+        let kin = sim.config().vehicle.kinematics(gamma0);
+        let motion = BodyMotion {
+            velocity: body.velocity(),
+            rates: body.rates(),
+        };
+        let mut start = sim.theory().initial_states(0.0, &kin, &motion);
+        let half = start.len() / 2;
+        for j in 0..half {
+            start[half + j] = start[j] + SEPARATION;
+        }
+        let run = sim.held_lag_cycle(body, gamma0, start)?;
+        let phi: Vec<Vec<f64>> = run
+            .iter()
+            .map(|x| {
+                (0..half)
+                    .map(|j| (x[half + j] - x[j]) / SEPARATION)
+                    .collect()
+            })
+            .collect();
+        let orbit = Self {
+            states: Vec::new(),
+            phi,
+        };
+        let right: Vec<Vec<f64>> = run.iter().map(|x| x[..half].to_vec()).collect();
+        let states = orbit.periodic(&right)?;
+        Ok(Self { states, ..orbit })
+    }
+
+    /// The orbit at a point near this one's (`body`, `gamma0`: the base point's perturbed),
+    /// by one cycle from this orbit's start, made periodic with this orbit's Φ. Φ of the near
+    /// point differs by the perturbation's relative change of the strips' flow speed (of
+    /// order 1e-3), the start from its orbit by the perturbation: the orbit's error is their
+    /// product, second order (measured: `tests::fast_model_matches_the_converged_warm_up`).
+    pub fn nearby(
+        &self,
+        sim: &FlightSim,
+        body: &RigidBodyState<f64>,
+        gamma0: f64,
+    ) -> Result<Vec<Vec<f64>>, String> {
+        let half = self.phi[0].len();
+        let run = sim.held_lag_cycle(body, gamma0, self.states[0].clone())?;
+        let right: Vec<Vec<f64>> = run.iter().map(|x| x[..half].to_vec()).collect();
+        self.periodic(&right)
+    }
+
+    /// The periodic orbit through the right wing's cycle `run` (n = 0 … N) under Φ, both
+    /// wings, n = 0 … N − 1.
+    fn periodic(&self, run: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
+        let p = self.phi.last().expect("a cycle has grid points");
+        let (x0, x_end) = (&run[0], run.last().expect("a cycle has grid points"));
+        if let Some(j) = (0..p.len()).find(|&j| p[j].abs() >= 1.0 || p[j].is_nan()) {
+            return Err(format!(
+                "lag state {j} grows over a flapping cycle (factor {:.3}): the step is \
+                 beyond its stability",
+                p[j]
+            ));
+        }
+        // The fixed point's offset from the cycle's start, per state.
+        let shift: Vec<f64> = (0..p.len())
+            .map(|j| (x_end[j] - p[j] * x0[j]) / (1.0 - p[j]) - x0[j])
+            .collect();
+        Ok(run[..run.len() - 1]
+            .iter()
+            .zip(&self.phi)
+            .map(|(x, phi)| {
+                let right = x.iter().zip(phi).zip(&shift).map(|((x, f), s)| x + f * s);
+                right.clone().chain(right).collect()
+            })
+            .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::polar::SectionModel;
+    use crate::flight::FlightConfig;
+
+    /// The default vehicle's plant at T/100 in the wind tunnel, as the fit builds it.
+    fn model_plant() -> FlightSim {
+        let mut cfg = FlightConfig::trimmed_default();
+        cfg.warm_cycles = 0;
+        FlightSim::new(cfg, SectionModel::clark_y().unwrap()).unwrap()
+    }
+
+    /// The orbit solved for is the one the warm-up converges to, checked two independent
+    /// ways at the slowest airspeed of the grid (8 m/s: the slowest lag state contracts
+    /// least per cycle there): one plain cycle from the orbit's start returns to it, and the
+    /// cycle average on the orbit is the direct one's after 150 warm cycles.
+    #[test]
+    fn lag_orbit_is_the_warm_ups_limit() {
+        let plant = model_plant();
+        let mut cfg = plant.config().clone();
+        cfg.step_fraction = 1.0 / STEPS_PER_CYCLE as f64;
+        cfg.wind_tunnel = true;
+        let sim = FlightSim::new(cfg, plant.theory().params().section.clone())
+            .unwrap()
+            .with_warm_cycles(150);
+        let v = 8.0;
+        let [a, g, d] = base_point(v);
+        let body = RigidBodyState::symmetric_flight(10.0, v, a, a);
+        let orbit = LagOrbit::solve(&sim, &body, g).unwrap();
+        // Periodicity: the state returns to itself to rounding of the states (≈ 0.05 rad:
+        // 1e-12 absolute is a few thousand ulps of the cycle's 400 right-hand sides).
+        let cycle = sim
+            .held_lag_cycle(&body, g, orbit.states[0].clone())
+            .unwrap();
+        let end = cycle.last().unwrap();
+        let worst = end
+            .iter()
+            .zip(&orbit.states[0])
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        println!("|x(T) − x*(0)| ≤ {worst:.2e}");
+        assert!(worst < 1e-12, "{worst:e}");
+        // The warm-up's residual after 150 cycles is below 1e-10 relative (it falls by a
+        // factor ≈ 0.85 per cycle): 1e-9 of the force.
+        let direct = sim.cycle_average(&body, [g, d]);
+        let along = sim
+            .cycle_averages_along(&body, g, &orbit.states, &[d])
+            .unwrap()[0];
+        let scale = direct.force.norm();
+        let df = (along.force - direct.force).norm() / scale;
+        let dm = (along.moment_cg - direct.moment_cg).norm() / (scale * 0.08);
+        let dc = (0..3)
+            .map(|i| (along.wing_coefficients[i] - direct.wing_coefficients[i]).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "orbit vs 150 warm cycles: force {df:.1e}, moment {dm:.1e}, wing coefficients {dc:.1e}"
+        );
+        assert!(df < 1e-9 && dm < 1e-9 && dc < 1e-9, "{df:e} {dm:e} {dc:e}");
+    }
+
+    /// The fast model against the model built the slow way, every cycle average warmed up
+    /// 100 cycles from equilibrium (converged to ≈ 1e-8 relative: the slowest lag state
+    /// contracts by ≈ 0.85 per cycle), at the grid's slowest and fastest airspeeds. The fast
+    /// model's orbits of the perturbed points are second-order approximations
+    /// ([`LagOrbit::nearby`]: ≈ 4e-6 of the force), which the 0.5° difference steps amplify to
+    /// ≈ 1e-4 of a slope: every coefficient must agree to 1e-3 of its column's largest value.
+    /// And it must be at least 20 times closer to the converged model than the former default
+    /// of 3 warm cycles per cycle average is (measured: 40 times, Cmα, to 10^7 times).
+    #[test]
+    fn fast_model_matches_the_converged_warm_up() {
+        let plant = model_plant();
+        let speeds = [8.0, 14.0];
+        let fast = controller_model(&plant, &speeds).unwrap();
+        let slow = controller_model_with(&plant, &speeds, STEPS_PER_CYCLE, 100).unwrap();
+        let former = controller_model_with(&plant, &speeds, STEPS_PER_CYCLE, WARM_CYCLES).unwrap();
+        for i in 0..12 {
+            let col = |m: &LongitudinalModel| speeds.map(|v| coefficient_columns(m, v)[i]);
+            let (f, s, o) = (col(&fast), col(&slow), col(&former));
+            let scale = s.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            let diff = |a: [f64; 2]| (0..2).map(|k| (a[k] - s[k]).abs()).fold(0.0, f64::max);
+            let (e_fast, e_former) = (diff(f), diff(o));
+            println!(
+                "column {i:2}: scale {scale:.3e}, fast {:.1e}, former default {:.1e} (relative)",
+                e_fast / scale,
+                e_former / scale
+            );
+            assert!(e_fast <= 1e-3 * scale, "column {i}: {f:?} vs {s:?}");
+            assert!(
+                e_fast <= e_former / 20.0,
+                "column {i}: {f:?}, former {o:?} vs {s:?}"
+            );
+        }
+    }
 }

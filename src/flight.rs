@@ -534,6 +534,40 @@ pub struct CycleAverage {
     pub power: f64,
 }
 
+/// Running sums of the free vehicle's derivative over the samples of a cycle average.
+#[derive(Default)]
+struct CycleSum {
+    acceleration: [f64; 6],
+    force: Vector3<f64>,
+    moment_cg: Vector3<f64>,
+    power: f64,
+}
+
+impl CycleSum {
+    /// Adds the evaluation `e`, `cg` the instantaneous system CG from O (body axes, m).
+    fn add(&mut self, cg: &Vector3<f64>, e: &Evaluation) {
+        for (a, b) in self.acceleration.iter_mut().zip(e.acceleration) {
+            *a += b;
+        }
+        let total = Wrench::from(&e.wings) + e.airframe;
+        self.force += total.force;
+        self.moment_cg += total.moment - cg.cross(&total.force);
+        self.power += e.wings.power + e.inertial_power;
+    }
+
+    /// The means over `n` samples, with the wings' coefficient means `wing_coefficients`.
+    fn average(&self, n: u64, wing_coefficients: [f64; 3]) -> CycleAverage {
+        let m = n as f64;
+        CycleAverage {
+            acceleration: self.acceleration.map(|a| a / m),
+            force: self.force / m,
+            moment_cg: self.moment_cg / m,
+            wing_coefficients,
+            power: self.power / m,
+        }
+    }
+}
+
 /// The free-flying (or wind-tunnel-held) plant.
 #[derive(Clone, Debug)]
 pub struct FlightSim {
@@ -1251,6 +1285,24 @@ impl FlightSim {
             (Some(ps), _) => self.panel_loads(t, kin, &motion, ps, wings_held),
         };
         let mass = tp.mass.as_ref().expect("requested when not held");
+        self.released(mass, body, wings0, &added, &dpower, airframe)
+    }
+
+    /// The free vehicle's response at one time point to the wing loads at zero acceleration
+    /// `wings0`, with their added-mass matrix `added` and power gradient `dpower`, and the
+    /// airframe loads `airframe`: the accelerations from `(M + A) a = F` (module docs), the
+    /// wings' loads at them, the state derivative. The part of [`Self::evaluate`] after the
+    /// aerodynamics (so a caller with the aerodynamics at hand can vary the airframe alone).
+    fn released(
+        &self,
+        mass: &TimeMass,
+        body: &RigidBodyState<f64>,
+        wings0: Loads,
+        added: &Matrix6<f64>,
+        dpower: &nalgebra::Vector6<f64>,
+        airframe: Wrench<f64>,
+    ) -> Evaluation {
+        let p = &self.config.vehicle;
         let parts = &mass.parts;
         let q = body.quaternion();
         let (v, w) = (body.velocity(), body.rates());
@@ -1264,7 +1316,7 @@ impl FlightSim {
             &w,
             &g,
             &ext,
-            &added,
+            added,
         );
         let a6 = nalgebra::Vector6::new(v_dot.x, v_dot.y, v_dot.z, w_dot.x, w_dot.y, w_dot.z);
         let extra = -(added * a6);
@@ -1349,56 +1401,150 @@ impl FlightSim {
     /// this is the cycle-averaged model whose zeros are the trim and whose Jacobian is the
     /// cycle-averaged linearization. The plant itself is not changed.
     pub fn cycle_average(&self, body: &RigidBodyState<f64>, controls: [f64; 2]) -> CycleAverage {
-        let mut sim = self.clone();
-        sim.config.wind_tunnel = true;
-        // The cycle-averaged model is the strip theory's (the trim's), whatever drives the plant.
-        sim.config.aero_model = AeroModel::Strip;
-        sim.cache = Default::default();
-        sim.times = Default::default();
-        let kin = sim.config.vehicle.kinematics(controls[0]);
-        sim.state = FlightState {
-            panel: None,
-            body: *body,
-            lag: sim.theory.initial_states(0.0, &kin, &motion_of(body)),
-            step: 0,
-            offset: 0.0,
-            controls,
-            means: CycleMeans::default(),
-        };
+        let mut sim = self.held_at(body, controls, None);
         sim.warm_up();
         let n = sim.steps_per_cycle;
-        let mut acc = [0.0; 6];
-        let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
-        let mut power = 0.0;
+        let mut sum = CycleSum::default();
         let mut dlag = vec![0.0; sim.state.lag.len()];
         for _ in 0..n {
             let s = &sim.state;
             let t = sim.time();
             let e = sim.evaluate(t, &s.body, &s.lag, controls, false, &mut dlag);
-            // Instantaneous system CG from O, body axes (m).
             let cg = sim
                 .time_point(t, controls[0], true)
                 .mass
                 .expect("requested")
                 .sys
                 .cg;
-            for (a, b) in acc.iter_mut().zip(e.acceleration) {
-                *a += b;
-            }
-            let total = Wrench::from(&e.wings) + e.airframe;
-            force += total.force;
-            moment += total.moment - cg.cross(&total.force);
-            power += e.wings.power + e.inertial_power;
+            sum.add(&cg, &e);
             sim.grid_step(sim.h0);
         }
-        let m = n as f64;
-        CycleAverage {
-            acceleration: acc.map(|a| a / m),
-            force: force / m,
-            moment_cg: moment / m,
-            wing_coefficients: sim.state.means.last,
-            power: power / m,
+        sum.average(n, sim.state.means.last)
+    }
+
+    /// A strip-theory copy of the plant for cycle averages: held in the wind tunnel at `body`
+    /// and `controls`, at t = 0, with the lag states `lag` (None: in equilibrium with the
+    /// flow at t = 0) and no cycle means yet.
+    fn held_at(
+        &self,
+        body: &RigidBodyState<f64>,
+        controls: [f64; 2],
+        lag: Option<Vec<f64>>,
+    ) -> FlightSim {
+        let mut sim = self.clone();
+        sim.config.wind_tunnel = true;
+        // The cycle-averaged model is the strip theory's (the trim's), whatever drives the plant.
+        sim.config.aero_model = AeroModel::Strip;
+        sim.cache = Default::default();
+        sim.times = Default::default();
+        let lag = lag.unwrap_or_else(|| {
+            let kin = sim.config.vehicle.kinematics(controls[0]);
+            sim.theory.initial_states(0.0, &kin, &motion_of(body))
+        });
+        sim.state = FlightState {
+            panel: None,
+            body: *body,
+            lag,
+            step: 0,
+            offset: 0.0,
+            controls,
+            means: CycleMeans::default(),
+        };
+        sim
+    }
+
+    /// The strip theory's lag states over one flapping cycle with the body held at `body`
+    /// and the feathering amplitude `feather_amplitude` (rad), from `lag` at t = 0 (layout of
+    /// [`StripTheory::n_states`]): the states at the `steps_per_cycle + 1` grid points
+    /// t = 0, h0, …, T, integrated as [`Self::cycle_average`] integrates them. Their
+    /// right-hand side is affine in them, one decoupled equation per state
+    /// ([`crate::aero::wagner`]: dxᵢ/dt = (2U/c) bᵢ (Aᵢ y − xᵢ), U and y set by the motion
+    /// alone), and RK4 keeps this: every state at every grid point is an affine function of its
+    /// own value at t = 0 alone, which is what makes the periodic orbit one linear solve per
+    /// state (`crate::controller_model`). The tail does not enter.
+    pub fn held_lag_cycle(
+        &self,
+        body: &RigidBodyState<f64>,
+        feather_amplitude: f64,
+        lag: Vec<f64>,
+    ) -> Result<Vec<Vec<f64>>, String> {
+        if lag.len() != self.theory.n_states() {
+            return Err(format!(
+                "{} lag states given, the strip theory has {}",
+                lag.len(),
+                self.theory.n_states()
+            ));
         }
+        let mut sim = self.held_at(body, [feather_amplitude, 0.0], Some(lag));
+        sim.refresh_grid_value();
+        let mut out = Vec::with_capacity(sim.steps_per_cycle as usize + 1);
+        out.push(sim.state.lag.clone());
+        for _ in 0..sim.steps_per_cycle {
+            sim.grid_step(sim.h0);
+            out.push(sim.state.lag.clone());
+        }
+        Ok(out)
+    }
+
+    /// [`Self::cycle_average`] on a given periodic cycle of the lag states, `lags` at the grid
+    /// points t = 0, h0, …, (N − 1)·h0 (N = steps per cycle; e.g. from [`Self::held_lag_cycle`]
+    /// made periodic), with the body held at `body` and the feathering amplitude
+    /// `feather_amplitude`, for each tail deflection of `tail_deflections` (rad). The
+    /// wings' loads do not depend on the tail (nor the tail's downwash, their mean CL over
+    /// the cycle: the periodic orbit's, from the grid points given), so they are evaluated
+    /// once for all deflections and only the airframe and the free vehicle's response per
+    /// deflection. The same sampling and sums as [`Self::cycle_average`]: on the orbit that
+    /// run converges to, this is its result to rounding.
+    pub fn cycle_averages_along(
+        &self,
+        body: &RigidBodyState<f64>,
+        feather_amplitude: f64,
+        lags: &[Vec<f64>],
+        tail_deflections: &[f64],
+    ) -> Result<Vec<CycleAverage>, String> {
+        let n = self.steps_per_cycle;
+        let n_lag = self.theory.n_states();
+        if lags.len() as u64 != n || lags.iter().any(|x| x.len() != n_lag) {
+            return Err(format!(
+                "need the {n_lag} lag states at the {n} grid points of a cycle, got {} points",
+                lags.len()
+            ));
+        }
+        let sim = self.held_at(body, [feather_amplitude, 0.0], Some(lags[0].clone()));
+        let motion = motion_of(body);
+        let mut dlag = vec![0.0; n_lag];
+        // The wings at zero acceleration (their added mass alongside) and the mass properties
+        // at the grid points, and the wings' coefficient means over the cycle (the trapezoids
+        // of a periodic function).
+        let mut samples = Vec::with_capacity(lags.len());
+        let mut means = [0.0; 3];
+        for (k, lag) in lags.iter().enumerate() {
+            let t = k as f64 * sim.h0;
+            let tp = sim.time_point(t, feather_amplitude, true);
+            let (l, added) = sim
+                .theory
+                .evaluate_with_added_mass_at(&tp.kin, &tp.poses, &motion, lag, &mut dlag);
+            let w = l[0] + l[1];
+            let c = sim.coefficients(&w);
+            for (m, x) in means.iter_mut().zip([c.cl, c.cd, c.cm]) {
+                *m += x;
+            }
+            samples.push((w, added, tp.mass.expect("requested")));
+        }
+        let means = means.map(|x| x / n as f64);
+        let p = &sim.config.vehicle;
+        Ok(tail_deflections
+            .iter()
+            .map(|&dh| {
+                let mut sum = CycleSum::default();
+                for (w, added, mass) in &samples {
+                    let airframe = p.airframe_loads(body, dh, means[0]);
+                    let e = sim.released(mass, body, *w, &added.matrix, &added.power, airframe);
+                    sum.add(&mass.sys.cg, &e);
+                }
+                sum.average(n, means)
+            })
+            .collect())
     }
 
     /// Mean Cm of the wings over the last complete cycle (about O).
