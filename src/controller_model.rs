@@ -331,10 +331,16 @@ impl LagOrbit {
     /// above it (the left). Fails if a state does not contract over the cycle (|P| ≥ 1: a
     /// step RK4 is unstable on, where the warm cycles diverge).
     pub fn solve(sim: &FlightSim, body: &RigidBodyState<f64>, gamma0: f64) -> Result<Self, String> {
+        let (v, w) = (body.velocity(), body.rates());
+        if v.y != 0.0 || w.x != 0.0 || w.z != 0.0 {
+            return Err(
+                "the lag orbit needs symmetric flight (the wings mirror each other)".into(),
+            );
+        }
         let kin = sim.config().vehicle.kinematics(gamma0);
         let motion = BodyMotion {
-            velocity: body.velocity(),
-            rates: body.rates(),
+            velocity: v,
+            rates: w,
         };
         let mut start = sim.theory().initial_states(0.0, &kin, &motion);
         let half = start.len() / 2;
