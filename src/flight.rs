@@ -144,6 +144,8 @@ pub struct StripSettings {
     pub count: usize,
     /// false: inviscid (`aero.viscous`).
     pub viscous: bool,
+    /// Half-width of the stall band (rad, `strip.stallBlend`; [`StripParams::stall_blend`]).
+    pub stall_blend: f64,
 }
 
 impl Default for StripSettings {
@@ -151,6 +153,7 @@ impl Default for StripSettings {
         Self {
             count: 20,
             viscous: true,
+            stall_blend: crate::aero::strip::DEFAULT_STALL_BLEND,
         }
     }
 }
@@ -219,7 +222,7 @@ impl FlightConfig {
                 pitch_rate: t.pitch_rate,
             },
             controls: [t.feather_amplitude, t.tail_deflection],
-            step_fraction: 1.0 / 200.0,
+            step_fraction: 1.0 / 100.0,
             warm_cycles: 20,
             min_speed: 1.0,
         }
@@ -583,6 +586,7 @@ impl FlightSim {
         let mut params = StripParams::new(&v.wing, section);
         params.count = config.strip.count;
         params.viscous = config.strip.viscous;
+        params.stall_blend = config.strip.stall_blend;
         params.density = v.air_density;
         let theory = StripTheory::new(params.clone())?;
         let predictor = StripTheory::new(StripParams {

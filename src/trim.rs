@@ -52,12 +52,12 @@ pub struct TrimPoint {
 /// [`Trim::at`].
 pub const DEFAULT_TRIM: TrimPoint = TrimPoint {
     speed: 10.0,
-    initial_speed: 9.977_007_9,
-    alpha: -0.159_334_5,
-    theta: -0.149_316_6,
-    pitch_rate: -0.001_607_9,
-    feather_amplitude: 0.282_579_5,
-    tail_deflection: 0.064_280_4,
+    initial_speed: 9.977_252_3,
+    alpha: -0.159_222_1,
+    theta: -0.149_205_6,
+    pitch_rate: 0.002_642_4,
+    feather_amplitude: 0.282_702_4,
+    tail_deflection: 0.064_262_8,
 };
 
 /// A converged trim.
@@ -520,6 +520,42 @@ pub fn longitudinal_jacobian(sim: &FlightSim, trim: &TrimPoint) -> Matrix4<f64> 
         jac.set_column(k, &((f(&xp) - f(&xm)) / (2.0 * steps[k])));
     }
     jac
+}
+
+/// The phugoid's decay rate σ (1/s) and damped frequency ω (rad/s) measured in free flight:
+/// `sim` (controls fixed, started off its trim) flies `cycles` flapping cycles; from the
+/// deviation of each cycle's mean airspeed from `speed` (the trim's mean), σ follows from the
+/// first and last extremum after cycle 5 (the short period has decayed by then) and ω from
+/// the mean spacing of the zero crossings (interpolated linearly). `None` without two
+/// extrema and two zero crossings.
+pub fn measured_phugoid(mut sim: FlightSim, speed: f64, cycles: usize) -> Option<(f64, f64)> {
+    let n = sim.steps_per_cycle() as usize;
+    let period = sim.internal_step() * n as f64;
+    let mut dev = Vec::with_capacity(cycles);
+    for _ in 0..cycles {
+        let mut m = 0.0;
+        for _ in 0..n {
+            sim.advance(sim.internal_step()).ok()?;
+            m += sim.state().body.air_data().0 / n as f64;
+        }
+        dev.push(m - speed);
+    }
+    let t = |i: usize| (i as f64 + 0.5) * period;
+    let zeros: Vec<f64> = (5..dev.len().saturating_sub(1))
+        .filter(|&i| dev[i] * dev[i + 1] < 0.0)
+        .map(|i| t(i) + period * dev[i] / (dev[i] - dev[i + 1]))
+        .collect();
+    let extrema: Vec<(f64, f64)> = (5..dev.len().saturating_sub(1))
+        .filter(|&i| dev[i].abs() > dev[i - 1].abs() && dev[i].abs() >= dev[i + 1].abs())
+        .map(|i| (t(i), dev[i].abs()))
+        .collect();
+    if zeros.len() < 2 || extrema.len() < 2 {
+        return None;
+    }
+    let half = (zeros[zeros.len() - 1] - zeros[0]) / (zeros.len() - 1) as f64;
+    let (first, last) = (extrema[0], extrema[extrema.len() - 1]);
+    let sigma = (last.1 / first.1).ln() / (last.0 - first.0);
+    Some((sigma, std::f64::consts::PI / half))
 }
 
 /// Floquet exponents λ of the periodic orbit through `trim` (controls fixed): eigenvalues of

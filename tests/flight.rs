@@ -290,37 +290,14 @@ fn the_phugoid_decays_as_the_linearizations_predict() {
         .expect("oscillatory phugoid");
     let mut cfg = FlightConfig::trimmed_default();
     cfg.initial.speed += 0.3;
-    let mut sim = FlightSim::new(cfg, clark()).unwrap();
-    let n = sim.steps_per_cycle() as usize;
-    let period = sim.internal_step() * n as f64;
-    let mut means = Vec::new();
-    for _ in 0..100 {
-        let mut m = 0.0;
-        for _ in 0..n {
-            sim.advance(sim.internal_step()).unwrap();
-            m += sim.state().body.air_data().0 / n as f64;
-        }
-        means.push(m);
-    }
     // Deviation from the trim's mean speed; the periodic trim's own mean is DEFAULT_TRIM.speed.
-    let dev: Vec<f64> = means.iter().map(|m| m - DEFAULT_TRIM.speed).collect();
-    let t = |i: usize| (i as f64 + 0.5) * period;
-    let zeros: Vec<f64> = (5..dev.len() - 1)
-        .filter(|&i| dev[i] * dev[i + 1] < 0.0)
-        .map(|i| t(i) + period * dev[i] / (dev[i] - dev[i + 1]))
-        .collect();
-    let extrema: Vec<(f64, f64)> = (5..dev.len() - 1)
-        .filter(|&i| dev[i].abs() > dev[i - 1].abs() && dev[i].abs() >= dev[i + 1].abs())
-        .map(|i| (t(i), dev[i].abs()))
-        .collect();
-    let half = (zeros[zeros.len() - 1] - zeros[0]) / (zeros.len() - 1) as f64;
-    let omega = std::f64::consts::PI / half;
-    let (first, last) = (extrema[0], extrema[extrema.len() - 1]);
-    let sigma = (last.1 / first.1).ln() / (last.0 - first.0);
-    println!(
-        "measured phugoid: σ = {sigma:.4} 1/s, ω = {omega:.4} rad/s (zeros {zeros:.2?}); \
-         Floquet {phugoid:.4}"
-    );
+    let (sigma, omega) = animalopter::trim::measured_phugoid(
+        FlightSim::new(cfg, clark()).unwrap(),
+        DEFAULT_TRIM.speed,
+        100,
+    )
+    .expect("phugoid extrema and zero crossings");
+    println!("measured phugoid: σ = {sigma:.4} 1/s, ω = {omega:.4} rad/s; Floquet {phugoid:.4}");
     let averaged_phugoid = averaged
         .iter()
         .filter(|l| l.im > 0.0)

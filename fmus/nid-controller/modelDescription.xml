@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{9c9b2cd3-f178-b5fd-84b9-a95470d372ff}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{0965bca2-9d6a-1340-0b04-beb91e72ffee}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -86,15 +86,15 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="V" valueReference="0" description="Measured airspeed (plant output V)" causality="input" variability="continuous">
-      <Real unit="m/s" min="0" max="100" start="9.9770079"/>
+      <Real unit="m/s" min="0" max="100" start="9.9772523"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="alpha" valueReference="1" description="Measured angle of attack (plant output alpha)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1593345"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1592221"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="theta" valueReference="2" description="Measured pitch angle (plant output theta)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1493166"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1492056"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="q" valueReference="3" description="Measured pitch rate (plant output q)" causality="input" variability="continuous">
@@ -106,7 +106,7 @@
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="V_ref" valueReference="5" description="Commanded airspeed" causality="input" variability="continuous">
-      <Real unit="m/s" min="0" max="100" start="9.9770079"/>
+      <Real unit="m/s" min="0" max="100" start="9.9772523"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="altitude_ref" valueReference="6" description="Commanded altitude" causality="input" variability="continuous">

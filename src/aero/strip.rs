@@ -105,7 +105,18 @@ pub struct StripParams {
     /// Circulatory lag; `None` is the four-term fit to Theodorsen's C(k) (module docs, item 3;
     /// DeLaurier's own finite-span lag is `Some(IndicialLag::scherer(ar))`).
     pub lag: Option<IndicialLag>,
+    /// Half-width w of the stall band (rad, `strip.stallBlend`): within w of either static
+    /// stall angle the strip's loads are a smooth blend of the attached and the separated
+    /// branch (module docs, item 7). 0 is DeLaurier's sharp switch.
+    pub stall_blend: f64,
 }
+
+/// Default half-width of the stall band (rad): 1.5°. Wide enough that the strip loads are
+/// smooth on the scale of an RK4 step at T/100 (the leading-edge angle sweeps ≈ 1–3° per
+/// T/100 step where strips stall: a band of a few steps), narrow against the polar's stall
+/// (a real section's lift curve rounds off over a few degrees before CL_max); measured in
+/// `docs/flight.md` ("Internal step").
+pub const DEFAULT_STALL_BLEND: f64 = 1.5 * PI / 180.0;
 
 impl StripParams {
     /// Defaults for a wing: 20 strips, sea-level air, viscous, ηs = 0.98, AR of the wing pair
@@ -120,6 +131,7 @@ impl StripParams {
             suction_efficiency: 0.98,
             aspect_ratio: Some(2.0 * kin.span / kin.chord),
             lag: None,
+            stall_blend: DEFAULT_STALL_BLEND,
         }
     }
 }
@@ -183,8 +195,47 @@ struct StripForce {
     m: f64,
     /// Share of the full apparent mass in `n_mid` (1 attached, ½ separated).
     apparent_share: f64,
-    /// Whether the apparent-mass couple (θ̈ term of `m`) acts (attached only).
-    attached: bool,
+    /// Share of the apparent-mass couple (θ̈ term of `m`) that acts (1 attached, 0 separated).
+    couple_share: f64,
+}
+
+impl StripForce {
+    /// `s` of `attached` plus `1 − s` of `separated`: every load and share is linear in the
+    /// branch weights, so the blend is the loads of a strip that is a fraction s attached.
+    fn blend(attached: &Self, separated: &Self, s: f64) -> Self {
+        let mix = |a: f64, b: f64| s * a + (1.0 - s) * b;
+        Self {
+            n_quarter: mix(attached.n_quarter, separated.n_quarter),
+            n_mid: mix(attached.n_mid, separated.n_mid),
+            fx: mix(attached.fx, separated.fx),
+            m: mix(attached.m, separated.m),
+            apparent_share: mix(attached.apparent_share, separated.apparent_share),
+            couple_share: mix(attached.couple_share, separated.couple_share),
+        }
+    }
+}
+
+/// Attached share s ∈ [0, 1] of a strip whose leading-edge flow angle is `angle` (rad), for
+/// the static stall range [`lo`, `hi`] and the band half-width `w` (module docs, item 7):
+/// the product of a rise from 0 at lo − w to 1 at lo + w and a fall from 1 at hi − w to 0 at
+/// hi + w, each the quintic smootherstep (C², so that RK4's local error where a strip
+/// crosses a band edge is O(h⁴) and the global error stays fourth order). `w = 0` is the sharp
+/// switch: 1 inside the closed range, 0 outside (NaN separates in either form).
+fn attached_share(angle: f64, lo: f64, hi: f64, w: f64) -> f64 {
+    if w == 0.0 {
+        return if angle >= lo && angle <= hi { 1.0 } else { 0.0 };
+    }
+    let step = |x: f64| {
+        if x.is_nan() || x <= 0.0 {
+            0.0
+        } else if x >= 1.0 {
+            1.0
+        } else {
+            x * x * x * (10.0 + x * (6.0 * x - 15.0))
+        }
+    };
+    // Infinite stall angles (inviscid section) give ±∞ arguments, i.e. the share 1.
+    step((angle - lo + w) / (2.0 * w)) * step((hi + w - angle) / (2.0 * w))
 }
 
 impl StripTheory {
@@ -208,6 +259,12 @@ impl StripTheory {
         }
         if !(0.0..=1.0).contains(&params.suction_efficiency) {
             return Err("leading-edge suction efficiency must be in [0, 1]".into());
+        }
+        if !(0.0..=0.5).contains(&params.stall_blend) {
+            return Err(format!(
+                "strip.stallBlend must be in [0, 0.5] rad, got {}",
+                params.stall_blend
+            ));
         }
         let width = 1.0 / params.count as f64;
         let strips = (0..params.count)
@@ -560,9 +617,7 @@ impl StripTheory {
                     k0 += kn;
                     k1 += kn * y;
                     k2 += kn * y * y;
-                    if f.attached {
-                        k_couple += k_pitch * dy;
-                    }
+                    k_couple += f.couple_share * k_pitch * dy;
                 }
             }
             // Σ (p_q × F_q + p_m × F_m + e_p m) dy with p = p0 + y e_s, F_q = e_n nq − e_c fx.
@@ -621,8 +676,8 @@ impl StripTheory {
         let g = alpha_e + a0;
         let apparent = rho * PI * c * c / 4.0 * f.w_mid_dot;
         let le_angle = g - 0.75 * c * f.theta_dot / big_u;
-        let attached = le_angle >= sec.stall_min && le_angle <= sec.stall_max;
-        let force = if attached {
+        let s_att = attached_share(le_angle, sec.stall_min, sec.stall_max, p.stall_blend);
+        let attached = || {
             let v14 = (f.u * f.u + (big_u * g - 0.5 * c * f.theta_dot).powi(2)).sqrt();
             let q_uv = 0.5 * rho * big_u * v14 * c;
             let suction = eta_s * a * (g - 0.25 * c * f.theta_dot / big_u).powi(2) * q_uv;
@@ -638,9 +693,10 @@ impl StripTheory {
                 fx: suction + camber - friction,
                 m: m_ac + m_app,
                 apparent_share: 1.0,
-                attached: true,
+                couple_share: 1.0,
             }
-        } else {
+        };
+        let separated = || {
             let v_hat = (f.u * f.u + f.w_mid * f.w_mid).sqrt();
             StripForce {
                 n_quarter: 0.0,
@@ -648,8 +704,16 @@ impl StripTheory {
                 fx: 0.0,
                 m: 0.0,
                 apparent_share: 0.5,
-                attached: false,
+                couple_share: 0.0,
             }
+        };
+        // Outside the band one branch alone, exactly as the sharp switch computes it.
+        let force = if s_att == 1.0 {
+            attached()
+        } else if s_att == 0.0 {
+            separated()
+        } else {
+            StripForce::blend(&attached(), &separated(), s_att)
         };
         (force, y, 2.0 * big_u / c)
     }

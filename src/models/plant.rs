@@ -80,12 +80,13 @@ vehicle_param_list!(model_variables! {
         // Aerodynamic model options.
         AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(true),
         StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(20).range(1.0, 500.0),
+        StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within it of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow (0: his sharp switch). Real sections do not stall instantaneously, and the smooth blend keeps the RK4 integration fourth-order accurate").parameter(crate::aero::strip::DEFAULT_STALL_BLEND).angle().range(0.0, 10.0 * DEG),
         PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(4).range(1.0, 50.0),
         PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(12).range(1.0, 200.0),
         PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(80).range(8.0, 5000.0),
         PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(0).range(0.0, 1000.0),
         PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(true),
-        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period").parameter(0.005).dimensionless().range(1e-4, 0.25),
+        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period").parameter(0.01).dimensionless().range(1e-4, 0.25),
 
         // Outputs: flight state (no direct feedthrough).
         V => r("V", "Airspeed").output(NONE).unit("m/s"),
@@ -227,6 +228,7 @@ fn config_of(values: &Values) -> (FlightConfig, WingSection) {
         strip: StripSettings {
             count: values.integer(StripCount).max(1) as usize,
             viscous: values.boolean(AeroViscous),
+            stall_blend: values.real(StripStallBlend),
         },
         aero_model: if values.integer(AeroModel) == self::AeroModel::Panel as i32 {
             FlightAero::Panel
@@ -498,7 +500,7 @@ mod tests {
              Fx Fy Fz Mx My Mz power", Causality::Output);
         has("aeroModel windTunnel V0 alpha0 theta0 altitude0 wing.span wing.chord wing.thickness wing.mass \
              flap.frequency flap.amplitude feather.mean feather.phase air.density feather.axis wing.rootOffset \
-             wing.section aero.viscous strip.count panel.chordwise panel.spanwise panel.stepsPerCycle \
+             wing.section aero.viscous strip.count strip.stallBlend panel.chordwise panel.spanwise panel.stepsPerCycle \
              panel.wakeCycles panel.freeWake", Causality::Parameter);
         let outputs = t
             .variables
