@@ -81,9 +81,11 @@ fn body_vector(s: &FlightState) -> Vec<f64> {
 
 #[test]
 fn communication_steps_do_not_change_the_result() {
-    // h0 = T/200 = 0.5 ms: 1 ms and 10 ms communication steps land on the same internal grid,
-    // so the results are bit-identical. A 0.7 ms step shortens internal steps; it must agree to
-    // the integrator's error, estimated as the difference between grids of T/200 and T/400.
+    // h0 = T/100 = 1 ms (the default): 1 ms and 10 ms communication steps land on the same
+    // internal grid, so the results are bit-identical. A 0.7 ms step shortens internal steps;
+    // it must agree to the integrator's error, estimated as the difference between grids of
+    // T/100 and T/200 (16/15 of the T/100 error, RK4 being fourth order with the smooth stall
+    // band; the 0.7 ms run's steps are all at most h0).
     let run = |comm: f64, total: f64, fraction: f64| {
         let mut cfg = FlightConfig::trimmed_default();
         cfg.step_fraction = fraction;
@@ -95,11 +97,11 @@ fn communication_steps_do_not_change_the_result() {
         assert!((sim.time() - total).abs() < 1e-12, "{}", sim.time());
         sim
     };
-    let a = run(1e-3, 0.21, 1.0 / 200.0);
-    let b = run(1e-2, 0.21, 1.0 / 200.0);
+    let a = run(1e-3, 0.21, 1.0 / 100.0);
+    let b = run(1e-2, 0.21, 1.0 / 100.0);
     assert_eq!(a.state(), b.state(), "bit-identical on the same grid");
-    let c = run(0.7e-3, 0.21, 1.0 / 200.0);
-    let fine = run(1e-2, 0.21, 1.0 / 400.0);
+    let c = run(0.7e-3, 0.21, 1.0 / 100.0);
+    let fine = run(1e-2, 0.21, 1.0 / 200.0);
     let diff = |x: &FlightSim, y: &FlightSim| {
         body_vector(x.state())
             .iter()
@@ -108,7 +110,7 @@ fn communication_steps_do_not_change_the_result() {
             .fold(0.0, f64::max)
     };
     let (d_comm, d_grid) = (diff(&a, &c), diff(&a, &fine));
-    println!("0.7 ms vs 1 ms: {d_comm:.2e}; T/200 vs T/400 grid: {d_grid:.2e}");
+    println!("0.7 ms vs 1 ms: {d_comm:.2e}; T/100 vs T/200 grid: {d_grid:.2e}");
     let (va, vc) = (body_vector(a.state()), body_vector(c.state()));
     let k = (0..va.len()).max_by(|&i, &j| (va[i] - vc[i]).abs().total_cmp(&(va[j] - vc[j]).abs()));
     println!("largest at component {k:?} of {}", va.len());
@@ -275,10 +277,11 @@ fn the_phugoid_decays_as_the_linearizations_predict() {
     // of the periodic orbit and the eigenvalue of the cycle-averaged model. σ must agree with
     // both within 15 % (extrema of a signal sampled once per cycle are off by up to half a
     // cycle, ≈ 3 % of σ over the 8 s measured, plus the linearizations' finite differences).
-    // ω is printed, not asserted: the measured 1.21 rad/s is 15–17 % below both
-    // linearizations (1.42, 1.46). Both treat the lag states as relaxed within a cycle, but
-    // the slowest term of the Theodorsen fit decays at (2U/c)·0.0069 ≈ 1.7 1/s at 10 m/s, as
-    // slow as the phugoid itself (docs/vehicle.md).
+    // ω is printed, not asserted: with the smooth stall band (±1.5°) the measured 1.41 rad/s
+    // is within 4 % of both linearizations (1.35, 1.45); with DeLaurier's sharp switch it was
+    // 1.21 against 1.42–1.46. Both linearizations treat the lag states as relaxed within a
+    // cycle, but the slowest term of the Theodorsen fit decays at (2U/c)·0.0069 ≈ 1.7 1/s at
+    // 10 m/s, as slow as the phugoid itself (docs/vehicle.md).
     let sim0 = trimmed();
     let floquet = animalopter::trim::floquet_exponents(&sim0, &DEFAULT_TRIM).unwrap();
     let averaged = longitudinal_jacobian(&sim0, &DEFAULT_TRIM).complex_eigenvalues();
