@@ -49,6 +49,19 @@
 //!    Cd,cf ½ρ V̂ Vn c dy (Cd,cf = 1.98, Vn = w½, V̂ = (u² + Vn²)^½) at mid-chord plus half
 //!    the apparent mass, no chordwise force (DeLaurier's separated branch, no dynamic-stall
 //!    delay). The lag states keep following y, so reattachment is continuous in them.
+//!    **Stall band** (a departure from DeLaurier, [`StripParams::stall_blend`], default ±1.5°):
+//!    within w of either stall angle the strip is a fraction s attached, s rising from 0 at
+//!    `stall_min − w` to 1 at `stall_min + w` and falling back to 0 from `stall_max − w` to
+//!    `stall_max + w` (quintic smootherstep, C²), and every load is s times the attached
+//!    branch plus (1 − s) times the separated one: the forces, the couple, the apparent-mass
+//!    share (1 → ½) and the apparent-mass couple (1 → 0) in the added-mass matrix, hence the
+//!    power. Why: the sharp switch makes the strip loads jump in time whenever a strip stalls
+//!    or reattaches, and RK4 then converges at first order only (the step straddling a jump
+//!    errs by O(h)); in free flight that made the internal step T/200 too coarse for a 4 %
+//!    change of the phugoid damping. With the band the loads are C² in time and RK4 is
+//!    fourth order again; real sections do not stall instantaneously either (the Clark Y
+//!    polar rounds off over a few degrees before CL_max). `w = 0` is the sharp switch, and
+//!    outside the band exactly the sharp switch's arithmetic.
 //!
 //! Forces act in body axes (N along e_n, chordwise force along −e_c) at the points named;
 //! moments are summed about O. Power per wing is what the actuators deliver against the air:
@@ -71,7 +84,8 @@
 //! # Limits
 //! Strips do not interact: no spanwise flow and a uniform finite-span factor κ instead of a
 //! lifting-line solution (no tip loss at the root gap, elliptic loading assumed). Static
-//! stall switch without dynamic-stall delay. Profile drag is the polar's minimum CD (no drag
+//! stall (sharp or over the ±w band) without dynamic-stall delay; the band's width is a
+//! numerical choice of the right order for a real section, not fitted to data. Profile drag is the polar's minimum CD (no drag
 //! rise with angle below stall).
 
 use super::polar::{SectionConstants, SectionModel};
@@ -111,11 +125,12 @@ pub struct StripParams {
     pub stall_blend: f64,
 }
 
-/// Default half-width of the stall band (rad): 1.5°. Wide enough that the strip loads are
-/// smooth on the scale of an RK4 step at T/100 (the leading-edge angle sweeps ≈ 1–3° per
-/// T/100 step where strips stall: a band of a few steps), narrow against the polar's stall
-/// (a real section's lift curve rounds off over a few degrees before CL_max); measured in
-/// `docs/flight.md` ("Internal step").
+/// Default half-width of the stall band (rad): 1.5°. Chosen by measurement
+/// (`examples/step_fraction.rs`, `docs/flight.md` "Internal step"): at ±0.5° RK4 at T/100
+/// still errs 10× more than at ±1–3°, where the errors are alike and fall steadily with
+/// the step; 1.5° is in the middle of the physically plausible 1–3° (a real section's lift
+/// curve rounds off over a few degrees before CL_max) and leaves the strip theory's
+/// validation cases (attached flow, or fully separated at 20°) untouched.
 pub const DEFAULT_STALL_BLEND: f64 = 1.5 * PI / 180.0;
 
 impl StripParams {
@@ -420,10 +435,12 @@ impl StripTheory {
     /// `(F, M)(a) = (F, M) − A·a`, the power `P(a) = P + p·a` ([`AddedMass`]).
     ///
     /// Per strip, the apparent-mass normal force s·(ρπc²/4)ẇ½ dy at mid-chord p (s = 1
-    /// attached, ½ separated: module docs, items 5 and 7) depends on a through
+    /// attached, ½ separated, blended in the stall band: module docs, items 5 and 7) depends
+    /// on a through
     /// ẇ½ = … − (a_O + ω̇ × p)·e_n = … − Jᵀa with J = (e_n, p × e_n), and its load on the body
-    /// is J times the force: a rank-one term s(ρπc²/4)dy J Jᵀ of A. Attached strips add the
-    /// couple −(ρπc⁴/128)θ̈ dy about e_p, θ̈ = … + ω̇·e_p: (ρπc⁴/128)dy E Eᵀ with E = (0, e_p).
+    /// is J times the force: a rank-one term s(ρπc²/4)dy J Jᵀ of A. Attached strips (in the
+    /// stall band, their attached share) add the couple −(ρπc⁴/128)θ̈ dy about e_p,
+    /// θ̈ = … + ω̇·e_p: (ρπc⁴/128)dy E Eᵀ with E = (0, e_p).
     /// Power per wing is −ω_rel·(M − A_pivot × F) = G·(F, M), G = (ω_rel × A_pivot, −ω_rel),
     /// so its gradient is −A_wing G.
     pub fn evaluate_with_added_mass(
@@ -970,6 +987,85 @@ mod tests {
         };
         // t = 0: mid-stroke, the fastest flapping.
         assert!(theory.fastest_lag_rate(0.0, &flapping, &body) > 1.01 * still);
+    }
+
+    #[test]
+    fn stall_band_makes_the_loads_continuous_through_stall() {
+        // A still 2-D flat plate (stall at a leading-edge angle of ±10°) in a steady stream,
+        // lag states in equilibrium, swept through stall in steps of 0.001°. Sharp switch: the
+        // normal force jumps by the difference of the attached and separated branches. Band
+        // ±w: s·N_att + (1 − s)·N_sep changes per step by at most (max |N′| + |N_att − N_sep|
+        // · max s′)·Δα, smootherstep's largest slope being 15/8 over its width 2w (10 %
+        // margin for the branches' curvature over a step). Outside the band the loads are the
+        // sharp switch's, bit for bit.
+        let kin = WingKinematics {
+            flap_amplitude: 0.0,
+            feather_amplitude: 0.0,
+            ..WingKinematics::paper()
+        };
+        let normal = |w: f64, deg: f64| {
+            let mut p = StripParams::new(&kin, SectionModel::flat_plate());
+            p.aspect_ratio = None;
+            p.count = 1;
+            p.stall_blend = w;
+            let theory = StripTheory::new(p).unwrap();
+            let kin = WingKinematics {
+                feather_mean: deg.to_radians(),
+                ..kin
+            };
+            let body = BodyMotion::wind_tunnel(8.0, 0.0);
+            let x = theory.initial_states(0.0, &kin, &body);
+            let mut d = vec![0.0; x.len()];
+            let [r, _] = theory.evaluate(0.0, &kin, &body, &x, &mut d);
+            r.force.z
+        };
+        let step = 0.001;
+        let angles: Vec<f64> = (0..=6000).map(|i| 7.0 + step * i as f64).collect();
+        let jump = |w: f64| {
+            let n: Vec<f64> = angles.iter().map(|&a| normal(w, a)).collect();
+            let d = n
+                .windows(2)
+                .map(|p| (p[1] - p[0]).abs())
+                .fold(0.0, f64::max);
+            (n, d)
+        };
+        let (sharp, sharp_jump) = jump(0.0);
+        let w = DEFAULT_STALL_BLEND;
+        let (band, band_jump) = jump(w);
+        // Branch difference at the stall angle and the branches' own largest change per step,
+        // from the sharp run away from the switch.
+        let i_stall = (1..sharp.len())
+            .max_by(|&i, &j| {
+                let di = (sharp[i] - sharp[i - 1]).abs();
+                di.total_cmp(&(sharp[j] - sharp[j - 1]).abs())
+            })
+            .unwrap();
+        let gap = (sharp[i_stall] - sharp[i_stall - 1]).abs();
+        let smooth = sharp
+            .windows(2)
+            .enumerate()
+            .filter(|(i, _)| *i + 1 != i_stall)
+            .map(|(_, p)| (p[1] - p[0]).abs())
+            .fold(0.0, f64::max);
+        let bound = 1.1 * (smooth + gap * 15.0 / 8.0 * step.to_radians() / (2.0 * w));
+        println!(
+            "stall at {:.3}°: sharp jump {sharp_jump:.3e} N (gap {gap:.3e}), band ±{:.1}°: \
+             largest step {band_jump:.3e} N, bound {bound:.3e}",
+            angles[i_stall],
+            w.to_degrees()
+        );
+        assert!(gap > 0.1 * sharp.iter().fold(0.0, |m: f64, x| m.max(x.abs())));
+        assert!(
+            band_jump < bound && band_jump < 0.01 * gap,
+            "{band_jump} vs {bound}"
+        );
+        // Outside the band (more than w plus a margin for sin α ≠ α from the switch):
+        let far = w.to_degrees() + 0.1;
+        for (k, a) in angles.iter().enumerate() {
+            if (a - angles[i_stall]).abs() > far {
+                assert_eq!(sharp[k].to_bits(), band[k].to_bits(), "at {a}°");
+            }
+        }
     }
 
     #[test]
