@@ -222,7 +222,7 @@ impl FlightConfig {
                 pitch_rate: t.pitch_rate,
             },
             controls: [t.feather_amplitude, t.tail_deflection],
-            step_fraction: 1.0 / 100.0,
+            step_fraction: 1.0 / 200.0,
             warm_cycles: 20,
             min_speed: 1.0,
         }

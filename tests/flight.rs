@@ -81,7 +81,7 @@ fn body_vector(s: &FlightState) -> Vec<f64> {
 
 #[test]
 fn communication_steps_do_not_change_the_result() {
-    // h0 = T/100 = 1 ms (the default): 1 ms and 10 ms communication steps land on the same
+    // h0 = T/100 = 1 ms: 1 ms and 10 ms communication steps land on the same
     // internal grid, so the results are bit-identical. A 0.7 ms step shortens internal steps;
     // it must agree to the integrator's error, estimated as the difference between grids of
     // T/100 and T/200 (16/15 of the T/100 error, RK4 being fourth order with the smooth stall

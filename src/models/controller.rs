@@ -215,6 +215,12 @@ pub fn controller_model(
             warm_cycles: 0,
             strip: StripSettings {
                 count: resolution.strips,
+                // The sharp stall switch the gains were tuned on: fitted to the plant's stall
+                // band (±1.5°) the model changes enough that the closed loop's 2 m altitude
+                // step (`closed_loop` example) overshoots by 1.21 m instead of 0.37 m
+                // (docs/flight.md, "Internal step"): moving the model to the band needs a
+                // retune of the gains first.
+                stall_blend: 0.0,
                 ..FlightConfig::trimmed_default().strip
             },
             ..FlightConfig::trimmed_default()
