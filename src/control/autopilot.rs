@@ -7,7 +7,7 @@
 //! it is a warning. [`AutopilotState`] is the complete mutable state (serde) for the FMU-state
 //! calls.
 
-use super::altitude_hold::{AltitudeHold, AltitudeHoldParams, PitchSaturation};
+use super::altitude_hold::{AltitudeHold, AltitudeHoldParams, PitchCommand, PitchSaturation};
 use super::lie::RelativeDegreeError;
 use super::longitudinal::{LongitudinalModel, ALPHA, ALTITUDE, FEATHER, TAIL, THETA, V};
 use super::nid::{
@@ -65,10 +65,11 @@ pub struct AutopilotParams {
     pub guard: SingularityGuard,
     /// Threshold of the relative-degree test at initialization.
     pub relative_degree_threshold: f64,
-    /// Control update period T_s (s); 0 updates at every call. The ripple filter takes every
-    /// sample; the control (and with it the prediction, the NID law, the altitude loop and the
-    /// integrators) is updated at the sample instants k·T_s after the first call and held
-    /// between them (zero-order hold): see [`LongitudinalAutopilot::step`].
+    /// Control update period T_s (s); 0 updates at every call. The ripple filter and the
+    /// integrators (with their anti-windup decisions) take every sample; the control (the
+    /// prediction, the NID law, the altitude loop's command) is updated at the sample instants
+    /// k·T_s after the first call and held between them (zero-order hold): see
+    /// [`LongitudinalAutopilot::step`].
     pub sample_period: f64,
 }
 
@@ -117,9 +118,10 @@ impl AutopilotParams {
 /// Default control update period (s): 0, an update at every call (the former behaviour).
 ///
 /// 5 ms (200 Hz) cuts the controller's cost per 1 ms step by 5 and passes the Rust closed-loop
-/// tests, but the fmpy SSP master's agreement with the Rust master then no longer halves with
-/// the communication step (`docs/nid-controller.md`, "Sampling"), so it is not the default
-/// until that is understood.
+/// tests, but the fmpy SSP master's agreement with the Rust master then does not halve with
+/// the communication step in altitude and the control integrals. The controller's share of
+/// that (anti-windup decisions on the T_s grid) is fixed; what remains is the plant's own
+/// switch (`docs/nid-controller.md`, "Sampling"), so it is not the default.
 pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.0;
 
 /// Relative tolerance on the sample instants: a call within `SAMPLE_TOLERANCE · T_s` before an
@@ -127,6 +129,17 @@ pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.0;
 /// instants they should (the clock is a running sum of the dt's: its rounding after 10⁶
 /// calls is ~1e-10 of the time, far below this).
 const SAMPLE_TOLERANCE: f64 = 1e-6;
+
+/// Relative size of a command change that is rounding, not a new setpoint: a master that
+/// interpolates its command table (fmpy's `w0·v0 + w1·v1` with v0 = v1) delivers a held command
+/// an ulp or two off from step to step, which must not count as a command change (an update
+/// off the T_s grid; `docs/nid-controller.md`, "Sampling").
+const COMMAND_TOLERANCE: f64 = 1e-12;
+
+/// Whether the command `b` is the held command `a` (equal up to [`COMMAND_TOLERANCE`]).
+fn same_command(a: f64, b: f64) -> bool {
+    (a - b).abs() <= COMMAND_TOLERANCE * a.abs().max(b.abs())
+}
 
 /// The measured plant outputs (SI, rad), named as the FMU inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -313,10 +326,11 @@ impl LongitudinalAutopilot {
     }
 
     /// One sample: the measurement `m` that holds for the `dt` seconds since the previous call
-    /// (0 at the first). The ripple filter takes every sample. The control is updated at the
-    /// first call and then at the first call at or after each sample instant k·T_s of the clock
-    /// (the sum of the dt's; T_s = [`AutopilotParams::sample_period`], 0: every call), and
-    /// held in between: the output of the last update is returned. A change of the commands
+    /// (0 at the first). The ripple filter and the integrators (rectangle rule over `dt`, with
+    /// the anti-windup decisions of this sample) take every sample. The control is updated at
+    /// the first call and then at the first call at or after each sample instant k·T_s of the
+    /// clock (the sum of the dt's; T_s = [`AutopilotParams::sample_period`], 0: every call),
+    /// and held in between: the output of the last update is returned. A change of the commands
     /// `r` updates at once, and so does the call after an update without a control
     /// ([`Inversion::NonFinite`]); the instants stay on the grid. So a caller sampling faster
     /// than T_s gets the control of a T_s-sampled controller (updates at the calls that fall on
@@ -348,12 +362,14 @@ impl LongitudinalAutopilot {
             // not held back by up to T_s: so the response to a command step does not depend on
             // where in the period the master delivers it), or the held update had no control
             // (a non-finite model, e.g. a master's zero first sample: retried at once).
-            let same_commands = self.state.held_reference == [r.airspeed, r.altitude];
+            let same_commands = same_command(self.state.held_reference[0], r.airspeed)
+                && same_command(self.state.held_reference[1], r.altitude);
             if ts > 0.0
                 && self.state.clock < self.state.next_update - SAMPLE_TOLERANCE * ts
                 && same_commands
                 && held.inversion != Inversion::NonFinite
             {
+                self.integrate(&x_avg, r, dt, &held);
                 return held;
             }
         }
@@ -362,20 +378,19 @@ impl LongitudinalAutopilot {
             self.state.next_update =
                 ((self.state.clock / ts + SAMPLE_TOLERANCE).floor() + 1.0) * ts;
         }
-        let out = self.update(x_avg, r, self.state.clock - self.state.last_update);
+        let out = self.update(x_avg, r);
+        self.integrate(&x_avg, r, dt, &out);
         self.state.last_update = self.state.clock;
         self.state.held = Some(out);
         self.state.held_reference = [r.airspeed, r.altitude];
         out
     }
 
-    /// The control update at a sample instant with the filtered state `x_avg`, `dt` seconds
-    /// after the previous update (0 at the first).
-    fn update(&mut self, x_avg: SVector<f64, 5>, r: &Reference, dt: f64) -> AutopilotOutput {
-        let x = self.predict(&x_avg);
-
-        // Outer loop on x̄, with the speed protection acting on the limited command, so that
-        // it overrides a saturated altitude loop.
+    /// The outer loop on x̄: the altitude loop's command, the speed protection's bias and the
+    /// limited pitch command θ_ref, from the integrator as it is.
+    fn pitch_command(&self, x_avg: &SVector<f64, 5>, r: &Reference) -> (PitchCommand, f64, f64) {
+        // The speed protection acts on the limited command, so that it overrides a saturated
+        // altitude loop.
         let climb_rate = x_avg[V] * (x_avg[THETA] - x_avg[ALPHA]).sin();
         let speed_bias = self.params.speed_protection_gain
             * dead_zone(x_avg[V] - r.airspeed, self.params.speed_margin);
@@ -385,6 +400,14 @@ impl LongitudinalAutopilot {
                 .command(r.altitude, x_avg[ALTITUDE], climb_rate, self.theta_trim);
         let alt = &self.params.altitude;
         let theta_ref = (pitch_cmd.theta + speed_bias).clamp(alt.theta_min, alt.theta_max);
+        (pitch_cmd, speed_bias, theta_ref)
+    }
+
+    /// The control update at a sample instant with the filtered state `x_avg` (the integrators
+    /// as they are before this sample's integration).
+    fn update(&mut self, x_avg: SVector<f64, 5>, r: &Reference) -> AutopilotOutput {
+        let x = self.predict(&x_avg);
+        let (pitch_cmd, _, theta_ref) = self.pitch_command(&x_avg, r);
 
         // Integral action enters as setpoint shifts: P_0 (y_ref + k_I/P_0 ∫e − y).
         let p = &self.params;
@@ -400,11 +423,36 @@ impl LongitudinalAutopilot {
         } else {
             [cmd.u[FEATHER], cmd.u[TAIL]]
         };
+        self.state.last_control = u;
+        AutopilotOutput {
+            feather_amplitude: u[FEATHER],
+            tail_deflection: u[TAIL],
+            theta_ref,
+            inversion: cmd.inversion,
+            saturated: cmd.saturated,
+            pitch_limited: pitch_cmd.is_limited(),
+        }
+    }
 
+    /// The integrators over the `dt` of this sample (rectangle rule with the errors of the
+    /// filtered `x_avg`), with conditional integration against the limits of the control
+    /// `out` in force. At every sample, not only at the control updates: the anti-windup
+    /// decisions are switches, and one taken on the T_s grid turns an O(h) difference of the
+    /// trajectory (another master, another step) into a whole period's e·T_s of integral
+    /// whenever it flips a decision (`docs/nid-controller.md`, "Sampling").
+    fn integrate(
+        &mut self,
+        x_avg: &SVector<f64, 5>,
+        r: &Reference,
+        dt: f64,
+        out: &AutopilotOutput,
+    ) {
+        let (pitch_cmd, speed_bias, theta_ref) = self.pitch_command(x_avg, r);
+        let u = [out.feather_amplitude, out.tail_deflection];
         // Conditional integration: no integrator pushes into the limit its actuator sits at.
-        let (tail_up, tail_down) = self.at_limits(&cmd.saturated, &u, TAIL, self.tail_nose_up_sign);
+        let (tail_up, tail_down) = self.at_limits(&out.saturated, &u, TAIL, self.tail_nose_up_sign);
         let (more_thrust, less_thrust) =
-            self.at_limits(&cmd.saturated, &u, FEATHER, self.feather_thrust_sign);
+            self.at_limits(&out.saturated, &u, FEATHER, self.feather_thrust_sign);
         let pitch = PitchSaturation {
             // The speed protection overriding the altitude loop counts as a limit too.
             nose_up: tail_up || speed_bias < 0.0,
@@ -418,15 +466,6 @@ impl LongitudinalAutopilot {
         let e_v = r.airspeed - x_avg[V];
         if !((e_v > 0.0 && more_thrust) || (e_v < 0.0 && less_thrust)) {
             self.state.airspeed_integral += e_v * dt;
-        }
-        self.state.last_control = u;
-        AutopilotOutput {
-            feather_amplitude: u[FEATHER],
-            tail_deflection: u[TAIL],
-            theta_ref,
-            inversion: cmd.inversion,
-            saturated: cmd.saturated,
-            pitch_limited: pitch_cmd.is_limited(),
         }
     }
 
@@ -813,7 +852,8 @@ mod tests {
     /// first call at or after each instant k·T_s (h = 1 ms: every fifth call, whose clock is a
     /// rounded running sum; h = 0.7 ms, which does not divide T_s: at the calls that first
     /// pass an instant), and between updates the output is the held one, bit for bit. With
-    /// T_s = 0 every call updates. A change of the commands updates at the next call.
+    /// T_s = 0 every call updates. A change of the commands updates at the next call; commands
+    /// an ulp off (every other call here) do not count as a change.
     #[test]
     fn control_updates_at_the_sample_instants_and_holds_between() {
         for (h, ts) in [(1e-3, 5e-3), (7e-4, 5e-3), (1e-3, 0.0)] {
@@ -830,7 +870,14 @@ mod tests {
                     ..SAMPLE
                 };
                 let before = ap.state().last_update;
-                let out = ap.step(&m, &r, if k == 0 { 0.0 } else { h });
+                // The commands an ulp off at every other call (a master interpolating its
+                // command table): rounding, not a command change.
+                let jitter = |x: f64| f64::from_bits(x.to_bits() + (k % 2) as u64);
+                let rk = Reference {
+                    airspeed: jitter(r.airspeed),
+                    altitude: jitter(r.altitude),
+                };
+                let out = ap.step(&m, &rk, if k == 0 { 0.0 } else { h });
                 let updated = k == 0 || ap.state().last_update != before;
                 // An update is due at the first call at or after an instant in (t − h, t].
                 let due =
@@ -859,6 +906,56 @@ mod tests {
                 [stepped.airspeed, stepped.altitude]
             );
         }
+    }
+
+    /// The integrators and their anti-windup decisions run at every sample, not only at the
+    /// control updates: fed the same measurements (1 ms apart), a controller with T_s = 5 ms
+    /// has, after every call, the integrator states of one with T_s = 0, bit for bit, while
+    /// the conditional integration switches between the update instants (the speed
+    /// protection's dead zone is left at a call that is not an update, and the altitude loop's
+    /// pitch command leaves its limit). With the integrators on the T_s grid, a decision taken
+    /// at an instant instead of at the call where it changed would differ by a period's e·T_s,
+    /// which is what made two masters whose trajectories differ by O(h) differ by O(T_s)
+    /// (`docs/nid-controller.md`, "Sampling"). The controls stay off their limits (checked),
+    /// so both see the same saturation flags.
+    #[test]
+    fn integrators_see_every_sample_whatever_the_sample_period() {
+        let h = 1e-3;
+        let mut runs = vec![];
+        for ts in [0.0, 5e-3] {
+            let (mut ap, _, r) = averaging_autopilot();
+            ap.params.sample_period = ts;
+            let mut states = vec![];
+            for k in 0..1500 {
+                let t = k as f64 * h;
+                // V from 7.9 to 8.2 m/s through V_ref − margin = 8.0 at t ≈ 0.5 s; altitude
+                // from 10 to 13.7 m, the altitude error from 4 to 0.3 m (the command leaves
+                // its 12 deg limit on the way).
+                let m = Measurement {
+                    v: 7.9 + 0.2 * t,
+                    altitude: 10.0 + 2.5 * t,
+                    q: 0.02 * (30.0 * t).sin(),
+                    ..SAMPLE
+                };
+                let out = ap.step(&m, &r, if k == 0 { 0.0 } else { h });
+                assert_eq!(out.saturated, [false; 2], "T_s = {ts}, k = {k}");
+                let s = ap.state();
+                states.push((
+                    out.pitch_limited,
+                    [s.airspeed_integral, s.pitch_integral, s.altitude.integral],
+                ));
+            }
+            runs.push(states);
+        }
+        let limited = runs[0].iter().filter(|(l, _)| *l).count();
+        assert!(
+            limited > 100 && limited < 1400,
+            "the pitch limit must engage and release: {limited}"
+        );
+        let integrals = |run: &Vec<(bool, [f64; 3])>| run.iter().map(|s| s.1).collect::<Vec<_>>();
+        assert_eq!(integrals(&runs[0]), integrals(&runs[1]));
+        let last = runs[0].last().unwrap().1;
+        println!("integrators after 1.5 s (T_s = 0 and 5 ms alike): {last:?}; pitch limited at {limited} of 1500 calls");
     }
 
     /// The complete state round-trips through postcard: a restored copy continues exactly.

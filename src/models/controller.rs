@@ -10,7 +10,7 @@
 //! master must read them after setting the inputs — and `fmi2DoStep(t, h)` commits that sample
 //! (filter, integrators, control history) as the one that holds over [t, t + h]. The outputs
 //! are computed on a copy of the committed state, so reading them any number of times, with
-//! any inputs, changes nothing until the step. The ripple filter takes every sample; the
+//! any inputs, changes nothing until the step. The ripple filter and the integrators take every sample; the
 //! control itself is updated only at the samples at or first after the instants k·Ts
 //! (`control.samplePeriod`; default 0: every sample) and held in between, as a digital flight controller
 //! would run ([`LongitudinalAutopilot::step`]); the held output and the update clock are part
@@ -150,7 +150,7 @@ vehicle_param_list!(model_variables! {
         FilterPredict => Variable::boolean("filter.predictDelay", "Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)").parameter(true),
 
         // Sampling of the control law.
-        SamplePeriod => r("control.samplePeriod", "Control update period Ts: the control (prediction, NID law, altitude loop, integrators) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter takes every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0 (default): update at every communication point; 0.005 (200 Hz) makes the controller about 5 times cheaper at 1 ms steps").parameter(crate::control::autopilot::DEFAULT_SAMPLE_PERIOD).unit("s").range(0.0, 1.0),
+        SamplePeriod => r("control.samplePeriod", "Control update period Ts: the control (prediction, NID law, altitude loop command) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter and the integrators (with their anti-windup decisions) take every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0 (default): update at every communication point; 0.005 (200 Hz) makes the controller about 5 times cheaper at 1 ms steps").parameter(crate::control::autopilot::DEFAULT_SAMPLE_PERIOD).unit("s").range(0.0, 1.0),
 
         // Resolution of the internal model's strip-theory cycle averages (built at initialization).
         ModelStripCount => Variable::integer("model.stripCount", "Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant's default); fewer build it faster and coarser").parameter(DEFAULT_MODEL_RESOLUTION.strips as i32).range(1.0, 500.0),
@@ -516,7 +516,7 @@ controller whose model differs from the plant can be studied. Connect <code>V</c
 <code>q</code>, <code>altitude</code> to the <code>Animalopter</code> outputs of the same names, and \
 <code>featherAmplitude</code>, <code>tailDeflection</code> to its inputs.</p>\n<p>Timing: the outputs at a communication point \
 are the control for the inputs set at that point (direct feedthrough: set the inputs, then read the outputs); \
-<code>fmi2DoStep</code> commits that sample, which holds over the step. The measurement filter takes every communication point; \
+<code>fmi2DoStep</code> commits that sample, which holds over the step. The measurement filter and the integrators take every communication point; \
 the control is recomputed at the first communication point and then at the first point at or after each instant k \
 <code>control.samplePeriod</code> after it (default 0: at every point), and held in between (zero-order hold); a change of \
 the commands updates at once. D(x) warnings are logged in \
