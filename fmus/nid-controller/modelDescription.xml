@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{9c9b2cd3-f178-b5fd-84b9-a95470d372ff}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{77b1b528-04d7-478b-a2f0-5e9a7cf1ce29}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -229,7 +229,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control (prediction, NID law, altitude loop, integrators) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter takes every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0 (default): update at every communication point; 0.005 (200 Hz) makes the controller about 5 times cheaper at 1 ms steps" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control (prediction, NID law, altitude loop command) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter and the integrators (with their anti-windup decisions) take every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0 (default): update at every communication point; 0.005 (200 Hz) makes the controller about 5 times cheaper at 1 ms steps" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 38 -->
