@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Animalopter" guid="{31f653a5-bb41-3c5b-1e1d-ad639fac0250}" description="Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Animalopter" guid="{f3973287-64c5-7ef5-1607-e74ba63d57ce}" description="Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Animalopter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -146,7 +146,7 @@
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="integrator.maxStepFraction" valueReference="17" description="Largest internal integration step as a fraction of the flapping period" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.0001" max="0.25" start="0.005"/>
+      <Real unit="1" min="0.0001" max="0.25" start="0.01"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="V" valueReference="18" description="Airspeed" causality="output" variability="continuous" initial="calculated">

@@ -193,7 +193,9 @@ pub struct FlightConfig {
     pub initial: InitialCondition,
     /// Initial controls (γ0, δ_H) (rad).
     pub controls: [f64; 2],
-    /// Upper bound of the internal RK4 step as a fraction of the flapping period.
+    /// Upper bound of the internal RK4 step as a fraction of the flapping period. Default
+    /// 1/100 (1 ms at 10 Hz): with the strip theory's stall band RK4 is fourth order, and T/100
+    /// is within 4e-6 m/s of T/800 over 5 s (`docs/flight.md`, "Internal step").
     pub step_fraction: f64,
     /// Cycles over which the lag states and the downwash mean are relaxed before t = 0
     /// (`warm_up`). The slowest lag state and the downwash feedback relax by about e^-0.5 per
@@ -222,7 +224,7 @@ impl FlightConfig {
                 pitch_rate: t.pitch_rate,
             },
             controls: [t.feather_amplitude, t.tail_deflection],
-            step_fraction: 1.0 / 200.0,
+            step_fraction: 1.0 / 100.0,
             warm_cycles: 20,
             min_speed: 1.0,
         }

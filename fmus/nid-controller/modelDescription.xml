@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{77b1b528-04d7-478b-a2f0-5e9a7cf1ce29}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{b5bd5e03-98d3-7c64-6f9c-b01098019340}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -86,15 +86,15 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="V" valueReference="0" description="Measured airspeed (plant output V)" causality="input" variability="continuous">
-      <Real unit="m/s" min="0" max="100" start="9.9770079"/>
+      <Real unit="m/s" min="0" max="100" start="9.9772523"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="alpha" valueReference="1" description="Measured angle of attack (plant output alpha)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1593345"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1592221"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="theta" valueReference="2" description="Measured pitch angle (plant output theta)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1493166"/>
+      <Real unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="-0.1492056"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="q" valueReference="3" description="Measured pitch rate (plant output q)" causality="input" variability="continuous">
@@ -106,7 +106,7 @@
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="V_ref" valueReference="5" description="Commanded airspeed" causality="input" variability="continuous">
-      <Real unit="m/s" min="0" max="100" start="9.9770079"/>
+      <Real unit="m/s" min="0" max="100" start="9.9772523"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="altitude_ref" valueReference="6" description="Commanded altitude" causality="input" variability="continuous">
@@ -229,8 +229,8 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control (prediction, NID law, altitude loop command) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter and the integrators (with their anti-windup decisions) take every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0 (default): update at every communication point; 0.005 (200 Hz) makes the controller about 5 times cheaper at 1 ms steps" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" max="1" start="0"/>
+    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control (prediction, NID law, altitude loop command) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter and the integrators (with their anti-windup decisions) take every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0: update at every communication point; the default 0.005 (200 Hz) is far above the loops&apos; bandwidths (pitch 6 rad/s, short period 22 rad/s) and makes the controller about 5 times cheaper at 1 ms steps" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0.005"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="model.stripCount" valueReference="37" description="Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant&apos;s default); fewer build it faster and coarser" causality="parameter" variability="fixed" initial="exact">

@@ -115,14 +115,14 @@ impl AutopilotParams {
     }
 }
 
-/// Default control update period (s): 0, an update at every call (the former behaviour).
-///
-/// 5 ms (200 Hz) cuts the controller's cost per 1 ms step by 5 and passes the Rust closed-loop
-/// tests, but the fmpy SSP master's agreement with the Rust master then does not halve with
-/// the communication step in altitude and the control integrals. The controller's share of
-/// that (anti-windup decisions on the T_s grid) is fixed; what remains is the plant's own
-/// switch (`docs/nid-controller.md`, "Sampling"), so it is not the default.
-pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.0;
+/// Default control update period (s): 5 ms, 200 Hz, a digital flight controller's rate far
+/// above the loops it closes (pitch 6 rad/s, short period ≈ 22 rad/s; Nyquist 630 rad/s) and
+/// 1/20 of a flapping period; the hold adds 2.5 ms of mean delay to the 50 ms the prediction
+/// removes. It cuts the controller's cost per 1 ms step about 5 times. The fmpy SSP master's
+/// agreement with the Rust master halves with the communication step with it
+/// (`docs/nid-controller.md`, "Sampling": integrators at every call, the plant's stall band).
+/// 0 updates at every call.
+pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.005;
 
 /// Relative tolerance on the sample instants: a call within `SAMPLE_TOLERANCE · T_s` before an
 /// instant counts as at it, so that communication points computed as k·h (rounded) hit the

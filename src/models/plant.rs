@@ -86,7 +86,7 @@ vehicle_param_list!(model_variables! {
         PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(80).range(8.0, 5000.0),
         PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(0).range(0.0, 1000.0),
         PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(true),
-        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period").parameter(0.005).dimensionless().range(1e-4, 0.25),
+        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period").parameter(0.01).dimensionless().range(1e-4, 0.25),
 
         // Outputs: flight state (no direct feedthrough).
         V => r("V", "Airspeed").output(NONE).unit("m/s"),
