@@ -504,8 +504,9 @@ pub fn fly_parallel(
     }
     let n = (sc.t_end / sc.h).round() as usize;
     let h = sc.h;
-    // Main → plant: y0 request answered, then the controls of each step (None: stop).
-    let (to_plant, plant_rx) = channel::<Option<[f64; 2]>>();
+    // Main → plant: the controls of each step and the buffer of the plant's outputs, handed
+    // back and forth so that no step allocates on one thread what the other frees (None: stop).
+    let (to_plant, plant_rx) = channel::<Option<([f64; 2], Vec<f64>)>>();
     let (plant_tx, from_plant) = channel::<Result<PlantReport, String>>();
     let (y0_tx, y0_rx) = channel::<Result<[f64; 5], String>>();
     std::thread::scope(|scope| {
@@ -526,24 +527,21 @@ pub fn fly_parallel(
                 let mut k = 0usize;
                 // A closed channel is a stop too: the controller's thread failed, and its error
                 // is the one to report.
-                while let Some(u) = recv_spin(&plant_rx, "plant").ok().flatten() {
+                while let Some((u, mut all)) = recv_spin(&plant_rx, "plant").ok().flatten() {
                     ok(p.set_real(&u_in, &u), "plant u")?;
                     if first {
                         first = false;
                         ok(p.exit_initialization_mode(), "plant exit init")?;
                         ok(p.get_real(&y_vrs, &mut y), "plant y")?;
                         plant_tx
-                            .send(Ok(PlantReport {
-                                all: Vec::new(),
-                                held: u,
-                                y,
-                            }))
+                            .send(Ok(PlantReport { all, held: u, y }))
                             .map_err(|_| "the controller's thread stopped")?;
                         continue;
                     }
                     let t = k as f64 * h;
+                    all.resize(all_y.len(), 0.0);
                     let mut report = PlantReport {
-                        all: vec![0.0; all_y.len()],
+                        all,
                         held: [0.0; 2],
                         y,
                     };
@@ -582,10 +580,12 @@ pub fn fly_parallel(
             ok(c.set_real(&cy_in, &y), "controller y0")?;
             ok(c.get_real(&cu_out, &mut u), "controller u0")?;
             to_plant
-                .send(Some([u[0], u[1]]))
+                .send(Some(([u[0], u[1]], Vec::new())))
                 .map_err(|_| "the plant's thread stopped")?;
             ok(c.exit_initialization_mode(), "controller exit init")?;
-            y = recv_spin(&from_plant, "controller")??.y;
+            let first = recv_spin(&from_plant, "controller")??;
+            let mut buffer = first.all;
+            y = first.y;
             ok(c.get_real(&cu_out, &mut u), "controller u")?;
             let columns = trajectory_columns(plant);
             let mut rows = Vec::with_capacity(n + 1);
@@ -594,7 +594,7 @@ pub fn fly_parallel(
                 let refs = references(sc, plant, t);
                 ok(c.set_real(&ref_vrs, &refs), "refs")?;
                 to_plant
-                    .send(Some([u[0], u[1]]))
+                    .send(Some(([u[0], u[1]], std::mem::take(&mut buffer))))
                     .map_err(|_| "the plant's thread stopped")?;
                 ok(c.set_real(&cy_in, &y), "controller y")?;
                 let theta_ref = u[2];
@@ -611,6 +611,7 @@ pub fn fly_parallel(
                 row.extend_from_slice(&refs);
                 rows.push(row);
                 y = report.y;
+                buffer = report.all;
                 if (k + 1) % 100 == 0 && k < n {
                     progress((k + 1) as f64 * h);
                 }
