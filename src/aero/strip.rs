@@ -127,7 +127,7 @@ pub struct StripParams {
 
 /// Default half-width of the stall band (rad): 1.5°. Chosen by measurement
 /// (`examples/step_fraction.rs`, `docs/flight.md` "Internal step"): at ±0.5° RK4 at T/100
-/// still errs 10× more than at ±1–3°, where the errors are alike and fall steadily with
+/// still errs 5–10× more than at ±1–3°, where the errors are alike and fall steadily with
 /// the step; 1.5° is in the middle of the physically plausible 1–3° (a real section's lift
 /// curve rounds off over a few degrees before CL_max) and leaves the strip theory's
 /// validation cases (attached flow, or fully separated at 20°) untouched.
