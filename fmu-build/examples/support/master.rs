@@ -352,20 +352,15 @@ pub fn fly(
             }
         }
         ok(p.get_real(&all_y, &mut all), "plant outputs")?;
-        let mut row = Vec::with_capacity(columns.len());
-        row.push(t);
-        row.extend_from_slice(&all);
-        if sc.coupling == Coupling::Ordered {
-            row.extend_from_slice(&u);
+        // The controls the plant holds over this step.
+        let held = if sc.coupling == Coupling::Ordered {
+            [u[0], u[1]]
         } else {
-            // The controls the plant holds over this step.
             let mut held = [0.0; 2];
             ok(p.get_real(&u_in, &mut held), "plant u")?;
-            row.extend_from_slice(&held);
-            row.push(u[2]);
-        }
-        row.extend_from_slice(&refs);
-        rows.push(row);
+            held
+        };
+        rows.push(trajectory_row(t, &all, held, u[2], refs));
         if k == n {
             break;
         }
@@ -412,6 +407,25 @@ fn trajectory_columns(plant: &Fmu) -> Vec<String> {
         .map(String::from),
     );
     columns
+}
+
+/// One row of [`fly`]'s trajectory, in the order of [`trajectory_columns`]: the time, every
+/// Real output of the plant, the controls the plant holds over the step, theta_ref and the
+/// commands.
+fn trajectory_row(
+    t: f64,
+    outputs: &[f64],
+    held: [f64; 2],
+    theta_ref: f64,
+    refs: [f64; 2],
+) -> Vec<f64> {
+    let mut row = Vec::with_capacity(outputs.len() + 6);
+    row.push(t);
+    row.extend_from_slice(outputs);
+    row.extend_from_slice(&held);
+    row.push(theta_ref);
+    row.extend_from_slice(&refs);
+    row
 }
 
 /// The plant instantiated with the scenario's parameters, before initialization mode.
@@ -603,13 +617,7 @@ pub fn fly_parallel(
                     ok(c.get_real(&cu_out, &mut u), "controller u")?;
                 }
                 let report = recv_spin(&from_plant, "controller")??;
-                let mut row = Vec::with_capacity(columns.len());
-                row.push(t);
-                row.extend_from_slice(&report.all);
-                row.extend_from_slice(&report.held);
-                row.push(theta_ref);
-                row.extend_from_slice(&refs);
-                rows.push(row);
+                rows.push(trajectory_row(t, &report.all, report.held, theta_ref, refs));
                 y = report.y;
                 buffer = report.all;
                 if (k + 1) % 100 == 0 && k < n {
