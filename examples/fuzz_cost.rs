@@ -6,7 +6,6 @@
 //! several times slower).
 
 #[path = "../tests/fmi_calls/mod.rs"]
-#[allow(dead_code)]
 mod fmi_calls;
 
 use animalopter::fmi::types::fmi2Status::*;

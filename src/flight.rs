@@ -207,6 +207,19 @@ pub struct FlightConfig {
 }
 
 impl FlightConfig {
+    /// The body state at t = 0: level symmetric flight at the initial condition (in the wind
+    /// tunnel pitched by α, and not rotating). The warm-up puts the body back here.
+    pub fn initial_body(&self) -> RigidBodyState<f64> {
+        let ic = &self.initial;
+        if self.wind_tunnel {
+            RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.alpha)
+        } else {
+            let mut b = RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.theta);
+            b.rates[1] = ic.pitch_rate;
+            b
+        }
+    }
+
     /// Default vehicle at the committed trim start values ([`crate::trim::DEFAULT_TRIM`]).
     pub fn trimmed_default() -> Self {
         let t = crate::trim::DEFAULT_TRIM;
@@ -375,6 +388,32 @@ pub struct Outputs {
 }
 
 impl Outputs {
+    /// The outputs that are functions of the body state alone (airspeed, angles, rates,
+    /// position) at time `t`; the loads, coefficients and wing angles zero.
+    pub fn of_body(t: f64, body: &RigidBodyState<f64>) -> Outputs {
+        let (speed, alpha, beta) = body.air_data();
+        let eu = body.euler();
+        Outputs {
+            time: t,
+            V: speed,
+            alpha,
+            beta,
+            u: body.velocity[0],
+            v: body.velocity[1],
+            w: body.velocity[2],
+            p: body.rates[0],
+            q: body.rates[1],
+            r: body.rates[2],
+            phi: eu.phi,
+            theta: eu.theta,
+            psi: eu.psi,
+            x: body.position[0],
+            y: body.position[1],
+            altitude: body.altitude(),
+            ..Outputs::default()
+        }
+    }
+
     /// All values, in declaration order.
     pub fn values(&self) -> [f64; 30] {
         let o = self;
@@ -452,6 +491,10 @@ struct EvaluationCache {
     evaluation: Option<Evaluation>,
     /// The evaluation's lag-state derivatives.
     dlag: Vec<f64>,
+    /// The outputs derived from `evaluation` and the state it was keyed by, with the bit
+    /// pattern of the one input of theirs outside the key (the last cycle's mean CD): a master
+    /// reads them more than once per communication point.
+    outputs: Option<(u64, Outputs)>,
 }
 
 impl EvaluationCache {
@@ -476,6 +519,7 @@ impl EvaluationCache {
         self.lag.clear();
         self.lag.extend(lag.iter().map(|x| x.to_bits()));
         self.dlag.resize(lag.len(), 0.0);
+        self.outputs = None;
     }
 }
 
@@ -647,13 +691,7 @@ impl FlightSim {
             steps_per_cycle = panel_substeps * sp;
         }
         let h0 = 1.0 / v.wing.frequency / steps_per_cycle as f64;
-        let body = if config.wind_tunnel {
-            RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.alpha)
-        } else {
-            let mut b = RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.theta);
-            b.rates[1] = ic.pitch_rate;
-            b
-        };
+        let body = config.initial_body();
         let kin = v.kinematics(config.controls[0]);
         let motion = motion_of(&body);
         let lag = if panel {
@@ -902,8 +940,9 @@ impl FlightSim {
         }
     }
 
-    /// Advances by `h` > 0 (s), internal RK4 steps on the grid of the module docs. On a
-    /// divergence the state is left at the last good internal step and the error says why.
+    /// Advances by `h` > 0 (s), internal RK4 steps on the grid of the module docs. A step
+    /// either completes or, on a divergence, changes nothing: the state is left where this
+    /// call found it (the last good communication point) and the error says why.
     pub fn advance(&mut self, h: f64) -> Result<(), FlightError> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(FlightError::BadStep(h));
@@ -923,38 +962,54 @@ impl FlightSim {
         if (k_end, off_end) <= (self.state.step, self.state.offset) {
             return Ok(());
         }
+        let saved = self.save();
+        let result = self.advance_to(k_end, off_end);
+        match result {
+            Ok(()) => self.work.saved = Some(saved),
+            Err(_) => {
+                self.state = saved;
+                // The panel evaluations are keyed by the panel step count only.
+                self.cache = Default::default();
+            }
+        }
+        result
+    }
+
+    /// A copy of the state, into the buffer of the last one where it can (a closed loop
+    /// advances at every communication point: no allocation for the strip theory's lag
+    /// states; the panel state has no cheap copy).
+    fn save(&mut self) -> FlightState {
+        match (self.work.saved.take(), &self.state.panel) {
+            (Some(mut s), None) => {
+                s.body = self.state.body;
+                s.lag.clone_from(&self.state.lag);
+                s.panel = None;
+                s.step = self.state.step;
+                s.offset = self.state.offset;
+                s.controls = self.state.controls;
+                s.means = self.state.means;
+                s
+            }
+            _ => self.state.clone(),
+        }
+    }
+
+    /// The internal steps of [`Self::advance`] up to grid index `k_end` plus `off_end`, each
+    /// checked, then the outputs there.
+    fn advance_to(&mut self, k_end: u64, off_end: f64) -> Result<(), FlightError> {
         while (self.state.step, self.state.offset) < (k_end, off_end) {
             let dt = if self.state.step < k_end {
                 self.h0 - self.state.offset
             } else {
                 off_end - self.state.offset
             };
-            let mut saved = self.work.saved.take();
-            match (&mut saved, &self.state.panel) {
-                // Reuse the lag buffer (the panel state has no cheap copy).
-                (Some(s), None) => {
-                    s.body = self.state.body;
-                    s.lag.clone_from(&self.state.lag);
-                    s.panel = None;
-                    s.step = self.state.step;
-                    s.offset = self.state.offset;
-                    s.controls = self.state.controls;
-                    s.means = self.state.means;
-                }
-                _ => saved = Some(self.state.clone()),
-            }
             self.grid_step(dt);
-            if let Err(e) = self.check() {
-                self.state = saved.expect("saved above");
-                return Err(e);
-            }
-            self.work.saved = saved;
+            self.check()?;
         }
         // A finite state can still give non-finite loads (an overflowing product): no step
         // ends with an output a master cannot use. The evaluation behind them stays in the
         // cache, so the master's `outputs` after the step costs no second evaluation.
-        let o = self.outputs();
-        if !o.is_finite() {
+        if !self.outputs().is_finite() {
             return Err(FlightError::NonFiniteOutput { time: self.time() });
         }
         Ok(())
@@ -1360,28 +1415,16 @@ impl FlightSim {
             self.config.wind_tunnel,
             None,
         );
+        let cd_mean = s.means.last[1].to_bits();
+        if let Some((bits, o)) = self.cache.borrow().outputs {
+            if bits == cd_mean {
+                return o;
+            }
+        }
         let c = self.coefficients(&e.wings);
-        let (speed, alpha, beta) = s.body.air_data();
-        let eu = s.body.euler();
         let angles = self.config.vehicle.kinematics(s.controls[0]).angles(t);
         let total = Wrench::from(&e.wings) + e.airframe;
-        Outputs {
-            time: t,
-            V: speed,
-            alpha,
-            beta,
-            u: s.body.velocity[0],
-            v: s.body.velocity[1],
-            w: s.body.velocity[2],
-            p: s.body.rates[0],
-            q: s.body.rates[1],
-            r: s.body.rates[2],
-            phi: eu.phi,
-            theta: eu.theta,
-            psi: eu.psi,
-            x: s.body.position[0],
-            y: s.body.position[1],
-            altitude: s.body.altitude(),
+        let o = Outputs {
             flapAngle: angles.flap,
             featherAngle: angles.feather,
             CL: c.cl,
@@ -1396,7 +1439,10 @@ impl FlightSim {
             My: total.moment.y,
             Mz: total.moment.z,
             power: e.wings.power + e.inertial_power,
-        }
+            ..Outputs::of_body(t, &s.body)
+        };
+        self.cache.borrow_mut().outputs = Some((cd_mean, o));
+        o
     }
 
     /// Cycle averages with the body held at `body` and the controls `controls`: the lag states

@@ -99,7 +99,16 @@ impl PolarTable {
                 header_seen = true;
                 continue;
             }
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            // Up to five fields without collecting them (an FMU parses this table at every
+            // instantiation); `count` is the number the line has.
+            let mut fields = [""; 5];
+            let mut count = 0;
+            for (k, f) in line.split(',').enumerate() {
+                if let Some(slot) = fields.get_mut(k) {
+                    *slot = f.trim();
+                }
+                count = k + 1;
+            }
             let num = |s: &str, what: &str| -> Result<f64, String> {
                 s.parse::<f64>()
                     .ok()
@@ -107,19 +116,17 @@ impl PolarTable {
                     .ok_or_else(|| format!("line {n}: {what} '{s}' is not a finite number"))
             };
             if fields[0] == "camber" {
-                if fields.len() != 3 {
+                if count != 3 {
                     return Err(format!(
-                        "line {n}: a camber row needs 'camber,x/c,z/c' (3 fields), found {}",
-                        fields.len()
+                        "line {n}: a camber row needs 'camber,x/c,z/c' (3 fields), found {count}"
                     ));
                 }
                 camber.push((num(fields[1], "x/c")?, num(fields[2], "z/c")?));
                 continue;
             }
-            if fields.len() != 5 {
+            if count != 5 {
                 return Err(format!(
-                    "line {n}: a data row needs 5 fields ({HEADER}), found {}",
-                    fields.len()
+                    "line {n}: a data row needs 5 fields ({HEADER}), found {count}"
                 ));
             }
             let re = num(fields[0], "Re")?;

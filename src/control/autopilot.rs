@@ -184,7 +184,7 @@ pub struct AutopilotOutput {
 }
 
 /// The autopilot's mutable state (serde, for FMU get/set/serialize state).
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AutopilotState {
     /// Measurement filter.
     pub filter: RippleFilter,
@@ -208,6 +208,53 @@ pub struct AutopilotState {
     pub held: Option<AutopilotOutput>,
     /// The commands (V_ref, altitude_ref) of the last control update.
     pub held_reference: [f64; 2],
+}
+
+impl Clone for AutopilotState {
+    fn clone(&self) -> Self {
+        Self {
+            filter: self.filter.clone(),
+            altitude: self.altitude,
+            airspeed_integral: self.airspeed_integral,
+            pitch_integral: self.pitch_integral,
+            last_control: self.last_control,
+            history: self.history.clone(),
+            clock: self.clock,
+            last_update: self.last_update,
+            next_update: self.next_update,
+            held: self.held,
+            held_reference: self.held_reference,
+        }
+    }
+
+    /// Into the buffers of `self` (the controller copies the committed state at every output
+    /// calculation).
+    fn clone_from(&mut self, source: &Self) {
+        let Self {
+            filter,
+            altitude,
+            airspeed_integral,
+            pitch_integral,
+            last_control,
+            history,
+            clock,
+            last_update,
+            next_update,
+            held,
+            held_reference,
+        } = source;
+        self.filter.clone_from(filter);
+        self.altitude = *altitude;
+        self.airspeed_integral = *airspeed_integral;
+        self.pitch_integral = *pitch_integral;
+        self.last_control = *last_control;
+        self.history.clone_from(history);
+        self.clock = *clock;
+        self.last_update = *last_update;
+        self.next_update = *next_update;
+        self.held = *held;
+        self.held_reference = *held_reference;
+    }
 }
 
 /// Why the autopilot could not be built.

@@ -13,9 +13,22 @@ use nalgebra::SVector;
 use std::collections::VecDeque;
 
 /// The controls applied over the recent past, newest first, as (duration, control).
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ControlHistory {
     samples: VecDeque<(f64, [f64; MAX_CHANNELS])>,
+}
+
+impl Clone for ControlHistory {
+    fn clone(&self) -> Self {
+        Self {
+            samples: self.samples.clone(),
+        }
+    }
+
+    /// Into the buffer of `self` (no allocation once it is large enough).
+    fn clone_from(&mut self, source: &Self) {
+        self.samples.clone_from(&source.samples);
+    }
 }
 
 impl ControlHistory {

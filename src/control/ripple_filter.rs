@@ -43,7 +43,7 @@ pub(crate) fn inline_sample(duration: f64, x: &[f64]) -> (f64, [f64; MAX_CHANNEL
 }
 
 /// A filter over a fixed number of channels; its state is serializable (FMU state).
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RippleFilter {
     kind: RippleFilterKind,
     /// First order: the output. Cycle average: unused.
@@ -58,6 +58,40 @@ pub struct RippleFilter {
     /// Samples since the exact recomputation.
     since_exact: usize,
     initialized: bool,
+}
+
+impl Clone for RippleFilter {
+    fn clone(&self) -> Self {
+        Self {
+            kind: self.kind,
+            output: self.output.clone(),
+            window: self.window.clone(),
+            sum: self.sum,
+            total: self.total,
+            since_exact: self.since_exact,
+            initialized: self.initialized,
+        }
+    }
+
+    /// Into the buffers of `self` (no allocation once they are large enough).
+    fn clone_from(&mut self, source: &Self) {
+        let Self {
+            kind,
+            output,
+            window,
+            sum,
+            total,
+            since_exact,
+            initialized,
+        } = source;
+        self.kind = *kind;
+        self.output.clone_from(output);
+        self.window.clone_from(window);
+        self.sum = *sum;
+        self.total = *total;
+        self.since_exact = *since_exact;
+        self.initialized = *initialized;
+    }
 }
 
 impl RippleFilter {

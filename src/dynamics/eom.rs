@@ -195,10 +195,18 @@ pub fn accelerations_with_added_mass_of<T: RealField + Copy>(
 ) -> (Vector3<T>, Vector3<T>) {
     let (f, m) = generalized_forces_of(parts, sys, v, omega, gravity, ext);
     let rhs = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
-    let x = (mass_matrix + added_mass)
-        .lu()
-        .solve(&rhs)
-        .unwrap_or_else(|| Vector6::repeat(T::zero() / T::zero()));
+    // The generalized mass of body, wings and apparent air mass is the matrix of a kinetic
+    // energy: symmetric positive definite, so Cholesky (half the work of LU, no pivoting;
+    // the strip theory's added mass Σ k J Jᵀ is symmetric by construction). LU where it
+    // fails (parameters that make the quadratic form indefinite), NaN where both do.
+    let total = mass_matrix + added_mass;
+    let x = match total.cholesky() {
+        Some(c) => c.solve(&rhs),
+        None => total
+            .lu()
+            .solve(&rhs)
+            .unwrap_or_else(|| Vector6::repeat(T::zero() / T::zero())),
+    };
     (
         Vector3::new(x[0], x[1], x[2]),
         Vector3::new(x[3], x[4], x[5]),

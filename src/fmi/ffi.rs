@@ -405,15 +405,8 @@ unsafe fn get_values<M: FmuModel, T>(
             let (Ok(vrs), false) = (slice(vr, n), out.is_null()) else {
                 return inst.fail(call.name(), "vr or value is NULL");
             };
-            match inst.get(call.name(), vrs, ty) {
-                Ok(values) => {
-                    for (i, v) in values.iter().enumerate() {
-                        out.add(i).write(convert(v));
-                    }
-                    fmi2OK
-                }
-                Err(s) => s,
-            }
+            // `out` holds n values by contract, and i < n.
+            inst.get_each(call.name(), vrs, ty, |i, v| out.add(i).write(convert(v)))
         })
     }
 }
@@ -545,11 +538,7 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
             let (Ok(vrs), Ok(raw)) = (slice(vr, n), slice(input, n)) else {
                 return inst.fail(call.name(), "vr or value is NULL");
             };
-            let values: Result<Vec<Value>, _> = raw.iter().map(|&x| convert(x)).collect();
-            match values {
-                Ok(values) => inst.set(call.name(), vrs, values, ty),
-                Err(e) => inst.fail(call.name(), e),
-            }
+            inst.set_each(call.name(), vrs, ty, |i| convert(raw[i]))
         })
     }
 }

@@ -173,8 +173,9 @@ impl<M: FmuModel> Instance<M> {
         fmi2OK
     }
 
-    /// Brings the calculated variables up to date before a get.
-    fn refresh(&mut self) {
+    /// Brings the calculated variables up to date before a get of `vrs`: those alone where
+    /// the model can ([`FmuModel::calculate_only`]), else all.
+    fn refresh(&mut self, vrs: &[u32]) {
         let c = &mut self.core;
         if c.dirty {
             let phase = if c.state == State::InitializationMode {
@@ -182,63 +183,70 @@ impl<M: FmuModel> Instance<M> {
             } else {
                 Phase::Simulation
             };
-            c.model.calculate_outputs(phase, c.time, &mut c.values);
-            c.dirty = false;
+            if !c.model.calculate_only(phase, c.time, &mut c.values, vrs) {
+                c.model.calculate_outputs(phase, c.time, &mut c.values);
+                c.dirty = false;
+            }
         }
     }
 
-    /// Looks up the variables of a get or set and checks they have the base type `want`
-    /// (Enumerations are read and written as Integers).
-    fn resolve(
-        &self,
+    /// Looks up the variable of value reference `vr` in a get or set and checks it has the
+    /// base type `want` (Enumerations are read and written as Integers).
+    fn resolve(&self, func: &str, vr: u32, want: VarType) -> Result<&'static Variable, fmi2Status> {
+        let var = M::variables()
+            .get(vr)
+            .ok_or_else(|| self.fail(func, &format!("unknown value reference {vr}")))?;
+        let ty = if var.ty == VarType::Enumeration {
+            VarType::Integer
+        } else {
+            var.ty
+        };
+        if ty != want {
+            return Err(self.fail(
+                func,
+                &format!(
+                    "`{}` (value reference {vr}) is a {:?}, not a {want:?}",
+                    var.name, var.ty
+                ),
+            ));
+        }
+        Ok(var)
+    }
+
+    /// `fmi2Get*`: checks every value reference first (known, of type `want`), brings the
+    /// calculated variables up to date, then hands `write` each value with its position in
+    /// `vrs`. No allocation: a master reads outputs at every communication point.
+    pub fn get_each(
+        &mut self,
         func: &str,
         vrs: &[u32],
         want: VarType,
-    ) -> Result<Vec<&'static Variable>, fmi2Status> {
-        let table = M::variables();
-        vrs.iter()
-            .map(|&vr| {
-                let var = table
-                    .get(vr)
-                    .ok_or_else(|| self.fail(func, &format!("unknown value reference {vr}")))?;
-                let ty = if var.ty == VarType::Enumeration {
-                    VarType::Integer
-                } else {
-                    var.ty
-                };
-                if ty != want {
-                    return Err(self.fail(
-                        func,
-                        &format!(
-                            "`{}` (value reference {vr}) is a {:?}, not a {want:?}",
-                            var.name, var.ty
-                        ),
-                    ));
-                }
-                Ok(var)
-            })
-            .collect()
+        mut write: impl FnMut(usize, &Value),
+    ) -> fmi2Status {
+        for &vr in vrs {
+            if let Err(s) = self.resolve(func, vr, want) {
+                return s;
+            }
+        }
+        self.refresh(vrs);
+        for (i, &vr) in vrs.iter().enumerate() {
+            write(i, self.core.values.get(vr).expect("table and store agree"));
+        }
+        fmi2OK
     }
 
-    /// `fmi2Get*`: the current values of `vrs`, all of base type `want`.
+    /// [`Self::get_each`] collected.
     pub fn get(
         &mut self,
         func: &str,
         vrs: &[u32],
         want: VarType,
     ) -> Result<Vec<Value>, fmi2Status> {
-        let vars = self.resolve(func, vrs, want)?;
-        self.refresh();
-        Ok(vars
-            .iter()
-            .map(|v| {
-                self.core
-                    .values
-                    .get(v.vr)
-                    .expect("table and store agree")
-                    .clone()
-            })
-            .collect())
+        let mut values = Vec::with_capacity(vrs.len());
+        match self.get_each(func, vrs, want, |_, v| values.push(v.clone())) {
+            fmi2OK => Ok(values),
+            s => Err(s),
+        }
     }
 
     /// `fmi2GetString`: C strings that stay valid until the next `fmi2GetString`.
@@ -256,24 +264,31 @@ impl<M: FmuModel> Instance<M> {
 
     /// `fmi2Set*`: checks every value first (known variable, right type, settable in this
     /// state, finite, inside [min, max], an item of its enumeration) and only then stores them
-    /// all, so a refused call changes nothing.
-    pub fn set(
+    /// all, so a refused call changes nothing. `value_at(i)` converts the i-th value from the
+    /// C type (it may be called twice per value: once to check, once to store; no allocation
+    /// for numbers). Values equal to the stored ones, bit for bit, leave the calculated
+    /// variables valid: a master that sets an unchanged input costs no new evaluation.
+    pub fn set_each(
         &mut self,
         func: &str,
         vrs: &[u32],
-        values: Vec<Value>,
         want: VarType,
+        value_at: impl Fn(usize) -> Result<Value, &'static str>,
     ) -> fmi2Status {
-        let vars = match self.resolve(func, vrs, want) {
-            Ok(v) => v,
-            Err(s) => return s,
-        };
         let table = M::variables();
-        for (var, value) in vars.iter().zip(&values) {
+        for (i, &vr) in vrs.iter().enumerate() {
+            let var = match self.resolve(func, vr, want) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            let value = match value_at(i) {
+                Ok(v) => v,
+                Err(e) => return self.fail(func, e),
+            };
             let rule = var
                 .settable_in(self.core.state)
                 .map_err(|e| format!("{e} (state {:?})", self.core.state))
-                .and_then(|()| table.check_value(var, value));
+                .and_then(|()| table.check_value(var, &value));
             if let Err(rule) = rule {
                 let kind = if var.causality == Causality::Input {
                     "input"
@@ -290,7 +305,17 @@ impl<M: FmuModel> Instance<M> {
                 );
             }
         }
-        for (var, value) in vars.iter().zip(values) {
+        for (i, &vr) in vrs.iter().enumerate() {
+            let value = value_at(i).expect("converted above");
+            let var = table.get(vr).expect("resolved above");
+            if self
+                .core
+                .values
+                .get(vr)
+                .is_some_and(|old| old.same_bits(&value))
+            {
+                continue;
+            }
             if var.causality == Causality::Parameter && self.core.state == State::StepComplete {
                 self.logger.event(&format!(
                     "tunable parameter `{}` set to {}",
@@ -298,10 +323,24 @@ impl<M: FmuModel> Instance<M> {
                     value.describe()
                 ));
             }
-            self.core.values.set(var.vr, value);
+            self.core.values.set(vr, value);
+            self.core.dirty = true;
         }
-        self.core.dirty = true;
         fmi2OK
+    }
+
+    /// [`Self::set_each`] from values already converted.
+    pub fn set(
+        &mut self,
+        func: &str,
+        vrs: &[u32],
+        values: Vec<Value>,
+        want: VarType,
+    ) -> fmi2Status {
+        if values.len() != vrs.len() {
+            return self.fail(func, "as many values as value references are needed");
+        }
+        self.set_each(func, vrs, want, |i| Ok(values[i].clone()))
     }
 
     /// `fmi2DoStep`. Bad arguments (a non-positive or non-finite step, a communication point
@@ -334,7 +373,10 @@ impl<M: FmuModel> Instance<M> {
         }
         let c = &mut self.core;
         let before = c.model.checkpoint();
-        let result = c.model.do_step(t, h, &c.values, &self.logger);
+        // The model sees the instance's own clock (equal to `t` within the tolerance above):
+        // the outputs calculated since the last step were calculated at that time, so a model
+        // can tell, bit for bit, that its step starts where they were.
+        let result = c.model.do_step(now, h, &c.values, &self.logger);
         match result {
             StepResult::Ok | StepResult::Warning(_) => {
                 c.time = t + h;

@@ -131,7 +131,18 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// read there), in [`Phase::Simulation`] from the state at time `t` and the current inputs.
     fn calculate_outputs(&mut self, phase: Phase, t: f64, values: &mut Values);
 
-    /// Advances the model from `t` to `t + h` with the inputs in `values`.
+    /// A partial [`Self::calculate_outputs`] for a get of the value references `vrs` alone,
+    /// for models that can bring those up to date for much less than all of them (the plant's
+    /// initial airspeed and attitude are its initial condition, its initial loads need the
+    /// warm-up). Returns whether it did; the other calculated variables then stay stale and
+    /// the next get asks again. Default: never.
+    fn calculate_only(&mut self, _phase: Phase, _t: f64, _values: &mut Values, _vrs: &[u32]) -> bool {
+        false
+    }
+
+    /// Advances the model from `t` to `t + h` with the inputs in `values`. `t` is the
+    /// instance's time, the same `t` the outputs since the last step were calculated at (the
+    /// master's communication point agrees with it within the layer's tolerance).
     fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult;
 
     /// What [`Self::restore`] needs to undo a step ending in [`StepResult::Discard`]: taken

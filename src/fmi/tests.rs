@@ -44,6 +44,9 @@ const MODE: EnumerationType = EnumerationType {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Probe<const V: u8> {
     x: f64,
+    /// Calls of `calculate_outputs` (not state).
+    #[serde(skip)]
+    calculations: u64,
 }
 
 impl<const V: u8> FmuModel for Probe<V> {
@@ -92,7 +95,10 @@ impl<const V: u8> FmuModel for Probe<V> {
         if let Some(p) = &ctx.resources {
             ctx.logger.event(&format!("resources at {}", p.display()));
         }
-        Ok(Probe { x: 0.0 })
+        Ok(Probe {
+            x: 0.0,
+            calculations: 0,
+        })
     }
 
     fn exit_initialization(
@@ -105,6 +111,7 @@ impl<const V: u8> FmuModel for Probe<V> {
     }
 
     fn calculate_outputs(&mut self, _phase: Phase, _t: f64, values: &mut Values) {
+        self.calculations += 1;
         values.set_real(PV::Y, values.real(PV::Gain) * values.real(PV::U));
         values.set_real(PV::X, self.x);
     }
@@ -492,6 +499,31 @@ fn a_run_through_the_state_machine() {
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.get_r(PV::U.vr()).1, 1.0);
     assert_eq!(f.get_r(PV::X.vr()).1, 0.0);
+}
+
+/// Setting an input to the value it has, bit for bit, leaves the calculated outputs valid (a
+/// master sets its inputs at every communication point, mostly unchanged: no recalculation);
+/// any other value, also the other zero, makes the next get recalculate.
+#[test]
+fn unchanged_inputs_keep_the_outputs_valid() {
+    let f = Fmu::<P0>::in_state(State::StepComplete);
+    let calculations = || f.handle().core.model.calculations;
+    assert_eq!(f.set_r(PV::U.vr(), 0.0), fmi2OK);
+    assert_eq!(f.get_r(PV::Y.vr()).1, 0.0);
+    let n = calculations();
+    assert_eq!(f.set_r(PV::U.vr(), 0.0), fmi2OK);
+    assert_eq!(f.get_r(PV::Y.vr()), (fmi2OK, 0.0));
+    assert_eq!(calculations(), n, "same value: no recalculation");
+    assert_eq!(f.set_r(PV::U.vr(), -0.0), fmi2OK);
+    assert_eq!(f.get_r(PV::Y.vr()).1, -0.0);
+    assert_eq!(calculations(), n + 1, "−0 is another value");
+    assert_eq!(f.set_r(PV::U.vr(), 2.0), fmi2OK);
+    assert_eq!(f.get_r(PV::Y.vr()).1, 6.0);
+    assert_eq!(calculations(), n + 2);
+    // A step makes them stale whatever the inputs.
+    assert_eq!(f.step(f.handle().core.time, 0.1), fmi2OK);
+    assert_eq!(f.get_r(PV::Y.vr()).1, 6.0);
+    assert_eq!(calculations(), n + 3);
 }
 
 /// Bad step arguments are refused with a reason; the instance goes to Error (FMI 2.0 §2.1.3)

@@ -155,6 +155,15 @@ impl Value {
         }
     }
 
+    /// Whether `self` and `other` are the same value, Reals compared by their bit patterns
+    /// (so a change of the sign of zero counts as a change).
+    pub fn same_bits(&self, other: &Value) -> bool {
+        match (self, other) {
+            (Value::Real(a), Value::Real(b)) => a.to_bits() == b.to_bits(),
+            _ => self == other,
+        }
+    }
+
     /// For log messages.
     pub fn describe(&self) -> String {
         match self {

@@ -394,6 +394,10 @@ pub struct Controller {
     /// Committed samples with a D(x) warning.
     warnings: u64,
     pending: Option<Pending>,
+    /// A spent autopilot state kept for its buffers (the filter window, the control history):
+    /// the trial sample of every output calculation copies the committed state into it
+    /// instead of allocating. Not part of the state.
+    spare: Option<AutopilotState>,
 }
 
 /// The serialized form of [`Controller`].
@@ -442,6 +446,7 @@ impl TryFrom<Snapshot> for Controller {
             warned: s.warned,
             warnings: s.warnings,
             pending: None,
+            spare: None,
         })
     }
 }
@@ -468,7 +473,13 @@ impl Controller {
     fn sample(&mut self, t: f64, x: [f64; 7]) -> Option<Pending> {
         let autopilot = self.autopilot.as_mut()?;
         let dt = self.last_sample.map_or(0.0, |t0| (t - t0).max(0.0));
-        let committed = autopilot.state().clone();
+        let committed = match self.spare.take() {
+            Some(mut s) => {
+                s.clone_from(autopilot.state());
+                s
+            }
+            None => autopilot.state().clone(),
+        };
         let out = autopilot.step(
             &Measurement {
                 v: x[0],
@@ -561,6 +572,7 @@ the commands updates at once. D(x) warnings are logged in \
             warned: false,
             warnings: 0,
             pending: None,
+            spare: None,
         })
     }
 
@@ -613,7 +625,7 @@ the commands updates at once. D(x) warnings are logged in \
         }
         if let Some(p) = self.sample(t, inputs(values)) {
             write_outputs(values, &p.out);
-            self.pending = Some(p);
+            self.spare = self.pending.replace(p).map(|old| old.state);
         }
     }
 
@@ -621,13 +633,16 @@ the commands updates at once. D(x) warnings are logged in \
         let x = inputs(values);
         let sample = match self.pending.take() {
             Some(p) if p.t == t && p.inputs == x => Some(p),
-            _ => self.sample(t, x),
+            other => {
+                self.spare = other.map(|old| old.state).or(self.spare.take());
+                self.sample(t, x)
+            }
         };
         let Some(Pending { state, out, .. }) = sample else {
             return StepResult::Error("the controller was not initialized".into());
         };
         if let Some(a) = self.autopilot.as_mut() {
-            a.set_state(state);
+            self.spare = Some(a.replace_state(state));
         }
         self.last_sample = Some(t);
         let warning = out.inversion.is_warning();

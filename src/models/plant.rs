@@ -13,12 +13,12 @@ use super::vehicle::{
 use crate::aero::panel::Camber;
 use crate::aero::polar::{PolarTable, SectionModel};
 use crate::flight::{
-    AeroModel as FlightAero, FlightConfig, FlightSim, FlightState, InitialCondition, PanelSettings,
-    StripSettings,
+    AeroModel as FlightAero, FlightConfig, FlightSim, FlightState, InitialCondition, Outputs,
+    PanelSettings, StripSettings,
 };
 use crate::fmi::{
     DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
-    Values, Variable, VariableTable,
+    Values, VarId, Variable, VariableTable,
 };
 use crate::trim::DEFAULT_TRIM;
 use serde::{Deserialize, Serialize};
@@ -292,6 +292,21 @@ impl Plant {
     }
 }
 
+/// The outputs that are functions of the body state alone ([`Outputs::of_body`]).
+const BODY_OUTPUTS: [PlantVar; 15] = {
+    use PlantVar::*;
+    [V, Alpha, Beta, U, Vb, W, P, Q, R, Phi, Theta, Psi, X, Y, Altitude]
+};
+
+/// The values of [`BODY_OUTPUTS`] in `o`.
+fn body_outputs(o: &Outputs) -> [(PlantVar, f64); 15] {
+    let x = [
+        o.V, o.alpha, o.beta, o.u, o.v, o.w, o.p, o.q, o.r, o.phi, o.theta, o.psi, o.x, o.y,
+        o.altitude,
+    ];
+    std::array::from_fn(|i| (BODY_OUTPUTS[i], x[i]))
+}
+
 impl FmuModel for Plant {
     const MODEL_IDENTIFIER: &'static str = "Animalopter";
     const MODEL_NAME: &'static str = "Animalopter";
@@ -396,22 +411,7 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
         };
         sim.set_controls(values.real(FeatherAmplitude), values.real(TailDeflection));
         let o = sim.outputs();
-        for (var, x) in [
-            (V, o.V),
-            (Alpha, o.alpha),
-            (Beta, o.beta),
-            (U, o.u),
-            (Vb, o.v),
-            (W, o.w),
-            (P, o.p),
-            (Q, o.q),
-            (R, o.r),
-            (Phi, o.phi),
-            (Theta, o.theta),
-            (Psi, o.psi),
-            (X, o.x),
-            (Y, o.y),
-            (Altitude, o.altitude),
+        for (var, x) in body_outputs(&o).into_iter().chain([
             (FlapAngle, o.flapAngle),
             (FeatherAngle, o.featherAngle),
             (CL, o.CL),
@@ -426,9 +426,33 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
             (My, o.My),
             (Mz, o.Mz),
             (Power, o.power),
-        ] {
+        ]) {
             values.set_real(var, x);
         }
+    }
+
+    /// In initialization mode a get of body outputs alone (what a master reads to start a
+    /// controller: V, α, θ, q, altitude) is answered from the initial condition, without
+    /// building the simulation: the warm-up puts the body back at its initial state, so these
+    /// are the values the full calculation gives, bit for bit, and the master that sets the
+    /// controller's first controls next costs one warm-up, not two.
+    fn calculate_only(&mut self, phase: Phase, _t: f64, values: &mut Values, vrs: &[u32]) -> bool {
+        if phase != Phase::Initialization
+            || !vrs.iter().all(|&vr| BODY_OUTPUTS.iter().any(|v| v.vr() == vr))
+        {
+            return false;
+        }
+        let (config, _) = config_of(values);
+        if config.initial.speed.is_nan() || config.initial.speed <= 0.0 {
+            // The full calculation shows the initial condition as set (ExitInitializationMode
+            // will refuse it).
+            return false;
+        }
+        let o = Outputs::of_body(0.0, &config.initial_body());
+        for (var, x) in body_outputs(&o) {
+            values.set_real(var, x);
+        }
+        true
     }
 
     fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult {
@@ -456,18 +480,20 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
         StepResult::Ok
     }
 
-    /// A step changes the simulation's state and the cycle count only; the configuration,
-    /// the strip theory and the polar are fixed after initialization.
-    type Checkpoint = (Option<FlightState>, u64);
+    /// A step changes the simulation's state, its controls and the cycle count only; the
+    /// configuration, the strip theory and the polar are fixed after initialization. A
+    /// failed [`FlightSim::advance`] already leaves the state as it found it, so the
+    /// checkpoint is the controls before the step and the cycle count: no copy of the state at
+    /// every communication point.
+    type Checkpoint = (Option<[f64; 2]>, u64);
 
     fn checkpoint(&self) -> Self::Checkpoint {
-        (self.sim.as_ref().map(|s| s.state().clone()), self.cycles)
+        (self.sim.as_ref().map(|s| s.state().controls), self.cycles)
     }
 
-    fn restore(&mut self, (state, cycles): Self::Checkpoint) {
-        if let (Some(sim), Some(state)) = (self.sim.as_mut(), state) {
-            sim.set_state(state)
-                .expect("the checkpoint is a state of this simulation");
+    fn restore(&mut self, (controls, cycles): Self::Checkpoint) {
+        if let (Some(sim), Some([feather_amplitude, tail_deflection])) = (self.sim.as_mut(), controls) {
+            sim.set_controls(feather_amplitude, tail_deflection);
         }
         self.cycles = cycles;
     }
@@ -552,6 +578,35 @@ mod tests {
         assert_eq!(out.real(PlantVar::Power), o.power);
     }
 
+    /// In initialization mode a get of body outputs alone is answered from the initial
+    /// condition without the warm-up, with the values the full calculation gives afterwards,
+    /// bit for bit (from a start off the trim: pitch rate, α and θ apart); a get that includes
+    /// a load is not answered partially.
+    #[test]
+    fn initial_body_outputs_alone_are_those_of_the_full_calculation() {
+        let (mut plant, _log) = fresh();
+        let mut values = Plant::table().start_values();
+        values.set_real(PlantVar::V0, 9.3);
+        values.set_real(PlantVar::Alpha0, 0.07);
+        values.set_real(PlantVar::Theta0, 0.11);
+        values.set_real(PlantVar::Q0, -0.2);
+        let body: Vec<u32> = BODY_OUTPUTS.iter().map(|v| v.vr()).collect();
+        let mut alone = values.clone();
+        assert!(plant.calculate_only(Phase::Initialization, 0.0, &mut alone, &body));
+        assert!(plant.sim.is_none(), "no simulation built for them");
+        let mut with_loads = body.clone();
+        with_loads.push(PlantVar::Fx.vr());
+        assert!(!plant.calculate_only(Phase::Initialization, 0.0, &mut alone, &with_loads));
+        assert!(!plant.calculate_only(Phase::Simulation, 0.0, &mut alone, &body));
+        let mut full = values.clone();
+        plant.calculate_outputs(Phase::Initialization, 0.0, &mut full);
+        assert!(plant.sim.is_some());
+        for v in BODY_OUTPUTS {
+            assert_eq!(alone.real(v).to_bits(), full.real(v).to_bits(), "{v:?}");
+        }
+        assert_ne!(full.real(PlantVar::Q), 0.0);
+    }
+
     /// Flying into the ground is not a result: the step is discarded with the reason.
     #[test]
     fn ground_impact_discards_the_step() {
@@ -562,10 +617,14 @@ mod tests {
         plant.exit_initialization(0.0, &values, &log).unwrap();
         let mut t = 0.0;
         loop {
+            let before = plant.sim.as_ref().unwrap().state().clone();
             match plant.do_step(t, 0.01, &values, &log) {
                 StepResult::Ok => t += 0.01,
                 StepResult::Discard(why) => {
                     assert!(why.contains("ground"), "{why}");
+                    // The layer keeps no copy of the state: the failed step itself left it
+                    // as it found it (several internal steps in, at the 1 ms default).
+                    assert_eq!(plant.sim.as_ref().unwrap().state(), &before);
                     break;
                 }
                 other => panic!("{other:?}"),

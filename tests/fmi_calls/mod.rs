@@ -588,7 +588,7 @@ impl<M: FmuModel> Run<'_, M> {
             unsafe { ffi::free_instance::<M>(c) };
             finding!("fmi2Instantiate accepted invalid arguments");
         }
-        if fns != &no_logger as *const _ && errors == 0 {
+        if !std::ptr::eq(fns, &no_logger) && errors == 0 {
             finding!("fmi2Instantiate refused without logging why");
         }
     }
