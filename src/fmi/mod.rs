@@ -136,7 +136,13 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// initial airspeed and attitude are its initial condition, its initial loads need the
     /// warm-up). Returns whether it did; the other calculated variables then stay stale and
     /// the next get asks again. Default: never.
-    fn calculate_only(&mut self, _phase: Phase, _t: f64, _values: &mut Values, _vrs: &[u32]) -> bool {
+    fn calculate_only(
+        &mut self,
+        _phase: Phase,
+        _t: f64,
+        _values: &mut Values,
+        _vrs: &[u32],
+    ) -> bool {
         false
     }
 

@@ -295,7 +295,9 @@ impl Plant {
 /// The outputs that are functions of the body state alone ([`Outputs::of_body`]).
 const BODY_OUTPUTS: [PlantVar; 15] = {
     use PlantVar::*;
-    [V, Alpha, Beta, U, Vb, W, P, Q, R, Phi, Theta, Psi, X, Y, Altitude]
+    [
+        V, Alpha, Beta, U, Vb, W, P, Q, R, Phi, Theta, Psi, X, Y, Altitude,
+    ]
 };
 
 /// The values of [`BODY_OUTPUTS`] in `o`.
@@ -438,7 +440,9 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
     /// controller's first controls next costs one warm-up, not two.
     fn calculate_only(&mut self, phase: Phase, _t: f64, values: &mut Values, vrs: &[u32]) -> bool {
         if phase != Phase::Initialization
-            || !vrs.iter().all(|&vr| BODY_OUTPUTS.iter().any(|v| v.vr() == vr))
+            || !vrs
+                .iter()
+                .all(|&vr| BODY_OUTPUTS.iter().any(|v| v.vr() == vr))
         {
             return false;
         }
@@ -492,7 +496,9 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
     }
 
     fn restore(&mut self, (controls, cycles): Self::Checkpoint) {
-        if let (Some(sim), Some([feather_amplitude, tail_deflection])) = (self.sim.as_mut(), controls) {
+        if let (Some(sim), Some([feather_amplitude, tail_deflection])) =
+            (self.sim.as_mut(), controls)
+        {
             sim.set_controls(feather_amplitude, tail_deflection);
         }
         self.cycles = cycles;
