@@ -329,20 +329,6 @@ impl<M: FmuModel> Instance<M> {
         fmi2OK
     }
 
-    /// [`Self::set_each`] from values already converted.
-    pub fn set(
-        &mut self,
-        func: &str,
-        vrs: &[u32],
-        values: Vec<Value>,
-        want: VarType,
-    ) -> fmi2Status {
-        if values.len() != vrs.len() {
-            return self.fail(func, "as many values as value references are needed");
-        }
-        self.set_each(func, vrs, want, |i| Ok(values[i].clone()))
-    }
-
     /// `fmi2DoStep`. Bad arguments (a non-positive or non-finite step, a communication point
     /// that is not the current time, a step past the stop time) are refused with `fmi2Error`
     /// and leave everything as it was. A `Discard` from the model restores the model to the
