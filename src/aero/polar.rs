@@ -441,11 +441,68 @@ impl SectionModel {
         }
     }
 
+    /// This model prepared for many lookups ([`SectionLookup`]).
+    pub fn lookup(&self) -> SectionLookup {
+        let inv_spacing = match &self.kind {
+            SectionKind::Table(cs) => cs.windows(2).map(|w| 1.0 / (w[1].re - w[0].re)).collect(),
+            SectionKind::FlatPlate => Vec::new(),
+        };
+        SectionLookup {
+            model: self.clone(),
+            inv_spacing,
+        }
+    }
+
     /// Tabulated Reynolds numbers (empty for the flat plate, whose friction is a formula).
     pub fn reynolds_numbers(&self) -> Vec<f64> {
         match &self.kind {
             SectionKind::Table(cs) => cs.iter().map(|c| c.re).collect(),
             SectionKind::FlatPlate => Vec::new(),
+        }
+    }
+}
+
+/// [`SectionModel::at`] for the strip loop, which looks the section up once per strip and
+/// evaluation: the reciprocals of the table's Reynolds-number spacings are stored, so the
+/// interpolation weight is a product instead of a quotient (a division on the strip's critical
+/// path). The same constants as [`SectionModel::at`] up to the rounding of the weight.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionLookup {
+    model: SectionModel,
+    /// 1 / (Re_{i+1} − Re_i) per table interval (empty for the flat plate).
+    inv_spacing: Vec<f64>,
+}
+
+impl SectionLookup {
+    /// The section constants at Reynolds number `re` (linear in Re, clamped outside).
+    #[inline(always)]
+    pub fn at(&self, re: f64) -> SectionConstants {
+        let SectionKind::Table(cs) = &self.model.kind else {
+            return self.model.at(re);
+        };
+        let n = cs.len();
+        // As `bracket`: the end rows exactly outside the table, NaN weights for a NaN.
+        let (i, j, w) = if n == 1 || re <= cs[0].re {
+            (0, 0, 0.0)
+        } else if re >= cs[n - 1].re {
+            (n - 1, n - 1, 0.0)
+        } else {
+            let mut i = 0;
+            while cs[i + 1].re < re {
+                i += 1;
+            }
+            (i, i + 1, (re - cs[i].re) * self.inv_spacing[i])
+        };
+        let (a, b) = (&cs[i], &cs[j]);
+        let l = |x: f64, y: f64| x + w * (y - x);
+        SectionConstants {
+            re,
+            lift_slope: l(a.lift_slope, b.lift_slope),
+            zero_lift_angle: l(a.zero_lift_angle, b.zero_lift_angle),
+            cd0: l(a.cd0, b.cd0),
+            cm_ac: l(a.cm_ac, b.cm_ac),
+            stall_max: l(a.stall_max, b.stall_max),
+            stall_min: l(a.stall_min, b.stall_min),
         }
     }
 }

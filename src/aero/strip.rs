@@ -88,7 +88,7 @@
 //! numerical choice of the right order for a real section, not fitted to data. Profile drag is the polar's minimum CD (no drag
 //! rise with angle below stall).
 
-use super::polar::{SectionConstants, SectionModel};
+use super::polar::{SectionConstants, SectionLookup, SectionModel};
 use super::wagner::IndicialLag;
 use super::{BodyMotion, Coefficients, Loads};
 use crate::kinematics::{WingKinematics, WingPose};
@@ -193,6 +193,8 @@ pub struct StripTheory {
     pi_ar: f64,
     /// Section constants of the inviscid section (used when not viscous).
     inviscid: SectionConstants,
+    /// The viscous section, prepared for one lookup per strip and evaluation.
+    lookup: SectionLookup,
     /// Whether exactly symmetric motion evaluates one wing and mirrors it (default true).
     mirror: bool,
 }
@@ -231,12 +233,13 @@ impl StripForce {
 }
 
 /// Attached share s ∈ [0, 1] of a strip whose leading-edge flow angle is `angle` (rad), for
-/// the static stall range [`lo`, `hi`] and the band half-width `w` (module docs, item 7):
+/// the static stall range [`lo`, `hi`] and the band half-width `w` (module docs, item 7;
+/// `inv_band` = 1/(2w), precomputed):
 /// the product of a rise from 0 at lo − w to 1 at lo + w and a fall from 1 at hi − w to 0 at
 /// hi + w, each the quintic smootherstep (C², so that RK4's local error where a strip
 /// crosses a band edge is O(h⁴) and the global error stays fourth order). `w = 0` is the sharp
 /// switch: 1 inside the closed range, 0 outside (NaN separates in either form).
-fn attached_share(angle: f64, lo: f64, hi: f64, w: f64) -> f64 {
+fn attached_share(angle: f64, lo: f64, hi: f64, w: f64, inv_band: f64) -> f64 {
     if w == 0.0 {
         return if angle >= lo && angle <= hi { 1.0 } else { 0.0 };
     }
@@ -250,7 +253,7 @@ fn attached_share(angle: f64, lo: f64, hi: f64, w: f64) -> f64 {
         }
     };
     // Infinite stall angles (inviscid section) give ±∞ arguments, i.e. the share 1.
-    step((angle - lo + w) / (2.0 * w)) * step((hi + w - angle) / (2.0 * w))
+    step((angle - lo + w) * inv_band) * step((hi + w - angle) * inv_band)
 }
 
 impl StripTheory {
@@ -291,12 +294,14 @@ impl StripTheory {
         let lag = params.lag.unwrap_or_else(IndicialLag::theodorsen_fit);
         let pi_ar = params.aspect_ratio.map_or(f64::INFINITY, |ar| PI * ar);
         let inviscid = params.section.inviscid();
+        let lookup = params.section.lookup();
         Ok(Self {
             params,
             strips,
             lag,
             pi_ar,
             inviscid,
+            lookup,
             mirror: true,
         })
     }
@@ -541,7 +546,7 @@ impl StripTheory {
         let nl = self.lag.n;
         let mut out = [Loads::default(); 2];
         let c = kin.chord;
-        let rho = self.params.density;
+        let factors = SectionFactors::new(&self.params, c);
         // Mirror symmetry: in exactly symmetric motion (no sideslip, roll or yaw rate or their
         // rates, equal lag states on both wings) the left wing's evaluation is the right one's
         // mirror image, operation by operation (the left pose is built with the signs flipped,
@@ -603,12 +608,15 @@ impl StripTheory {
             let (mut nq, mut nm, mut fx, mut m) = (0.0, 0.0, 0.0, 0.0);
             let (mut nq_y, mut nm_y, mut fx_y) = (0.0, 0.0, 0.0);
             let (mut k0, mut k1, mut k2, mut k_couple) = (0.0, 0.0, 0.0, 0.0);
-            let k_apparent = rho * PI * c * c / 4.0;
-            let k_pitch = rho * PI * c.powi(4) / 128.0;
-            for (j, strip) in self.strips.iter().enumerate() {
-                let k = w * self.strips.len() + j;
+            let wing_states = &states[w * half..(w + 1) * half];
+            let wing_dstates = &mut dstates[w * half..(w + 1) * half];
+            let strips = self
+                .strips
+                .iter()
+                .zip(wing_states.chunks_exact(nl))
+                .zip(wing_dstates.chunks_exact_mut(nl));
+            for (j, ((strip, x), dx)) in strips.enumerate() {
                 let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
-                let x = &states[k * nl..(k + 1) * nl];
                 let flow = SectionFlow {
                     u: u0 + y * u1,
                     w_mid: w_mid0 + y * w_mid1,
@@ -617,10 +625,20 @@ impl StripTheory {
                     theta_dot,
                     theta_ddot,
                 };
-                let (f, lag_in, rate) = self.section(&flow, c, x);
-                seen(k, lag_in, rate);
-                self.lag
-                    .derivatives(lag_in, rate, x, &mut dstates[k * nl..(k + 1) * nl]);
+                // The default four-term lag unrolled; any other through the generic loops.
+                let (f, lag_in, rate) = match (
+                    <&[f64; 4]>::try_from(&*x),
+                    <&mut [f64; 4]>::try_from(&mut *dx),
+                ) {
+                    (Ok(x4), Ok(dx4)) => self.section(&factors, &flow, |y, rate| {
+                        self.lag.output_and_derivatives(y, rate, x4, dx4)
+                    }),
+                    _ => self.section(&factors, &flow, |y, rate| {
+                        self.lag.derivatives(y, rate, x, dx);
+                        self.lag.output(y, x)
+                    }),
+                };
+                seen(w * self.strips.len() + j, lag_in, rate);
                 let (q, n, ch) = (f.n_quarter * dy, f.n_mid * dy, f.fx * dy);
                 nq += q;
                 nm += n;
@@ -630,11 +648,11 @@ impl StripTheory {
                 nm_y += n * y;
                 fx_y += ch * y;
                 if added.is_some() {
-                    let kn = f.apparent_share * k_apparent * dy;
+                    let kn = f.apparent_share * factors.k_apparent * dy;
                     k0 += kn;
                     k1 += kn * y;
                     k2 += kn * y * y;
-                    k_couple += f.couple_share * k_pitch * dy;
+                    k_couple += f.couple_share * factors.k_pitch * dy;
                 }
             }
             // Σ (p_q × F_q + p_m × F_m + e_p m) dy with p = p0 + y e_s, F_q = e_n nq − e_c fx.
@@ -671,39 +689,56 @@ impl StripTheory {
     }
 
     /// Section forces of one strip per unit span, the lag input y = α¾ − α_L0 and the
-    /// reduced-time rate 2U/c. Inlined into the strip loop (the plant's innermost loop).
+    /// reduced-time rate 2U/c; `lag(y, 2U/c)` writes the strip's lag-state derivatives and
+    /// returns the lagged input. Inlined into the strip loop (the plant's innermost loop):
+    /// one division (1/U) and one square root on the way to the loads, the factors that do
+    /// not depend on the strip in `k`.
     #[inline(always)]
-    fn section(&self, f: &SectionFlow, c: f64, x: &[f64]) -> (StripForce, f64, f64) {
+    fn section(
+        &self,
+        k: &SectionFactors,
+        f: &SectionFlow,
+        lag: impl FnOnce(f64, f64) -> f64,
+    ) -> (StripForce, f64, f64) {
         let p = &self.params;
-        let rho = p.density;
-        let big_u = (f.u * f.u + f.w_mid * f.w_mid).sqrt().max(1e-9);
+        let c = k.c;
+        let v_hat = (f.u * f.u + f.w_mid * f.w_mid).sqrt();
+        let big_u = v_hat.max(1e-9);
+        let inv_u = 1.0 / big_u;
         let sec = if p.viscous {
-            p.section.at(rho * big_u * c / p.viscosity)
+            self.lookup.at(k.re_per_speed * big_u)
         } else {
             self.inviscid
         };
-        let eta_s = if p.viscous { p.suction_efficiency } else { 1.0 };
         let a = sec.lift_slope;
         let a0 = sec.zero_lift_angle;
-        let y = f.w_34 / big_u - a0;
+        let y = f.w_34 * inv_u - a0;
+        let rate = k.rate_per_speed * big_u;
         let kappa = self.pi_ar / (self.pi_ar + a);
         let kappa = if kappa.is_finite() { kappa } else { 1.0 };
-        let alpha_e = kappa * self.lag.output(y, x);
+        let alpha_e = kappa * lag(y, rate);
         // Effective geometric angle at ¾ chord: DeLaurier's α′ + θ̄.
         let g = alpha_e + a0;
-        let apparent = rho * PI * c * c / 4.0 * f.w_mid_dot;
-        let le_angle = g - 0.75 * c * f.theta_dot / big_u;
-        let s_att = attached_share(le_angle, sec.stall_min, sec.stall_max, p.stall_blend);
+        let apparent = k.k_apparent * f.w_mid_dot;
+        // θ̇ c / U: the pitch rate's angle change across the chord.
+        let pitch = f.theta_dot * c * inv_u;
+        let le_angle = g - 0.75 * pitch;
+        let s_att = attached_share(
+            le_angle,
+            sec.stall_min,
+            sec.stall_max,
+            p.stall_blend,
+            k.inv_band,
+        );
         let attached = || {
-            let v14 = (f.u * f.u + (big_u * g - 0.5 * c * f.theta_dot).powi(2)).sqrt();
-            let q_uv = 0.5 * rho * big_u * v14 * c;
-            let suction = eta_s * a * (g - 0.25 * c * f.theta_dot / big_u).powi(2) * q_uv;
+            let v14 = (f.u * f.u + (big_u * (g - 0.5 * pitch)).powi(2)).sqrt();
+            let q_uv = k.half_rho_c * big_u * v14;
+            let suction = k.eta_s * a * (g - 0.25 * pitch).powi(2) * q_uv;
             let camber = -a * a0 * g * q_uv;
             // Opposes the chordwise flow, also when it reverses (u < 0).
-            let friction = sec.cd0 * 0.5 * rho * f.u * f.u.abs() * c;
+            let friction = sec.cd0 * k.half_rho_c * f.u * f.u.abs();
             let m_ac = sec.cm_ac * q_uv * c;
-            let m_app = -(rho * PI * c.powi(3) * big_u * f.theta_dot / 16.0
-                + rho * PI * c.powi(4) * f.theta_ddot / 128.0);
+            let m_app = -(k.couple_rate * big_u * f.theta_dot + k.k_pitch * f.theta_ddot);
             StripForce {
                 n_quarter: q_uv * a * alpha_e,
                 n_mid: apparent,
@@ -713,16 +748,13 @@ impl StripTheory {
                 couple_share: 1.0,
             }
         };
-        let separated = || {
-            let v_hat = (f.u * f.u + f.w_mid * f.w_mid).sqrt();
-            StripForce {
-                n_quarter: 0.0,
-                n_mid: CROSS_FLOW_DRAG * 0.5 * rho * v_hat * f.w_mid * c + 0.5 * apparent,
-                fx: 0.0,
-                m: 0.0,
-                apparent_share: 0.5,
-                couple_share: 0.0,
-            }
+        let separated = || StripForce {
+            n_quarter: 0.0,
+            n_mid: CROSS_FLOW_DRAG * k.half_rho_c * v_hat * f.w_mid + 0.5 * apparent,
+            fx: 0.0,
+            m: 0.0,
+            apparent_share: 0.5,
+            couple_share: 0.0,
         };
         // Outside the band one branch alone, exactly as the sharp switch computes it.
         let force = if s_att == 1.0 {
@@ -732,7 +764,48 @@ impl StripTheory {
         } else {
             StripForce::blend(&attached(), &separated(), s_att)
         };
-        (force, y, 2.0 * big_u / c)
+        (force, y, rate)
+    }
+}
+
+/// What the strips of one evaluation share (chord c, air density ρ, viscosity μ): the
+/// factors of [`StripTheory::section`]'s loads, computed once per call instead of per strip.
+#[derive(Clone, Copy, Debug)]
+struct SectionFactors {
+    /// Chord (m).
+    c: f64,
+    /// ρc/μ: Reynolds number per unit air speed (s/m).
+    re_per_speed: f64,
+    /// 2/c: reduced-time rate per unit air speed (1/m).
+    rate_per_speed: f64,
+    /// ½ρc (kg/m²).
+    half_rho_c: f64,
+    /// ρπc²/4: apparent mass per unit span (kg/m).
+    k_apparent: f64,
+    /// ρπc³/16: the apparent-mass couple per unit span and unit U·θ̇ (kg·m).
+    couple_rate: f64,
+    /// ρπc⁴/128: the apparent-mass couple per unit span and unit θ̈ (kg·m²).
+    k_pitch: f64,
+    /// Leading-edge suction efficiency ηs (1 inviscid).
+    eta_s: f64,
+    /// 1/(2w), w the stall band's half-width (∞ for the sharp switch, unused then).
+    inv_band: f64,
+}
+
+impl SectionFactors {
+    fn new(p: &StripParams, c: f64) -> Self {
+        let rho = p.density;
+        Self {
+            c,
+            re_per_speed: rho * c / p.viscosity,
+            rate_per_speed: 2.0 / c,
+            half_rho_c: 0.5 * rho * c,
+            k_apparent: rho * PI * c * c / 4.0,
+            couple_rate: rho * PI * c.powi(3) / 16.0,
+            k_pitch: rho * PI * c.powi(4) / 128.0,
+            eta_s: if p.viscous { p.suction_efficiency } else { 1.0 },
+            inv_band: 1.0 / (2.0 * p.stall_blend),
+        }
     }
 }
 

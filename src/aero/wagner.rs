@@ -113,6 +113,30 @@ impl IndicialLag {
         }
     }
 
+    /// [`Self::output`] and [`Self::derivatives`] for `N = self.n` known at compile time: the
+    /// loops unrolled, no bounds checks (the strip loop's four-term lag). Bit-identical to
+    /// the two calls (same operations in the same order).
+    #[inline(always)]
+    pub fn output_and_derivatives<const N: usize>(
+        &self,
+        y: f64,
+        rate: f64,
+        x: &[f64; N],
+        dx: &mut [f64; N],
+    ) -> f64 {
+        debug_assert_eq!(N, self.n);
+        let a: &[f64; N] = self.a[..N].try_into().expect("N <= MAX_TERMS");
+        let b: &[f64; N] = self.b[..N].try_into().expect("N <= MAX_TERMS");
+        let mut out = y;
+        for i in 0..N {
+            out = out + x[i] - a[i] * y;
+        }
+        for i in 0..N {
+            dx[i] = rate * b[i] * (a[i] * y - x[i]);
+        }
+        out
+    }
+
     /// States in equilibrium with a constant input `y` (the flow has been steady forever).
     #[inline]
     pub fn equilibrium(&self, y: f64, x: &mut [f64]) {
