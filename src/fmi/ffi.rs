@@ -49,8 +49,13 @@ struct SavedState<M: FmuModel> {
 }
 
 /// Distinguishes the models, so that a plant component passed to a controller is refused.
+/// A constant of each model (every FMI call checks it).
 fn tag<M: FmuModel>() -> u64 {
-    fnv1a64(M::MODEL_IDENTIFIER.as_bytes())
+    struct Tag<M>(std::marker::PhantomData<M>);
+    impl<M: FmuModel> Tag<M> {
+        const VALUE: u64 = fnv1a64(M::MODEL_IDENTIFIER.as_bytes());
+    }
+    Tag::<M>::VALUE
 }
 
 /// Distinguishes FMU states of different interfaces, even of models with the same identifier.

@@ -7,11 +7,15 @@ const FNV64_PRIME: u64 = 0x0000_0100_0000_01b3;
 const FNV128_OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
 const FNV128_PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
 
-/// FNV-1a, 64 bit.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(FNV64_OFFSET, |h, &b| {
-        (h ^ b as u64).wrapping_mul(FNV64_PRIME)
-    })
+/// FNV-1a, 64 bit. `const`, so that a hash of a constant costs nothing at run time.
+pub const fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h = FNV64_OFFSET;
+    let mut i = 0;
+    while i < bytes.len() {
+        h = (h ^ bytes[i] as u64).wrapping_mul(FNV64_PRIME);
+        i += 1;
+    }
+    h
 }
 
 /// FNV-1a, 128 bit.
