@@ -9,7 +9,9 @@
 
 use super::altitude_hold::{AltitudeHold, AltitudeHoldParams, PitchCommand, PitchSaturation};
 use super::lie::RelativeDegreeError;
-use super::longitudinal::{LongitudinalModel, ALPHA, ALTITUDE, FEATHER, TAIL, THETA, V};
+use super::longitudinal::{
+    FusedLongitudinalModel, LongitudinalModel, ALPHA, ALTITUDE, FEATHER, TAIL, THETA, V,
+};
 use super::nid::{
     first_order_gains, second_order_gains, ControlLimits, Inversion, NidLaw, SingularityGuard,
 };
@@ -286,6 +288,9 @@ impl std::error::Error for AutopilotError {}
 #[derive(Clone, Debug)]
 pub struct LongitudinalAutopilot {
     law: NidLaw<LongitudinalModel, 5, 2>,
+    /// The law's model with its coefficients fused (bit-identical, cheaper): the delay
+    /// prediction's; `None` if the coefficients are on different airspeed grids.
+    fused: Option<FusedLongitudinalModel>,
     params: AutopilotParams,
     /// Pitch of the level trim at the design speed: the altitude loop's feed-forward (rad).
     theta_trim: f64,
@@ -313,6 +318,7 @@ impl LongitudinalAutopilot {
             first_order_gains(params.airspeed_time_constant),
             second_order_gains(params.pitch_frequency, params.pitch_damping),
         ];
+        let fused = FusedLongitudinalModel::new(&model);
         let mut law = NidLaw::new(
             model,
             &x_trim,
@@ -338,6 +344,7 @@ impl LongitudinalAutopilot {
         };
         Ok(Self {
             law,
+            fused,
             params,
             theta_trim: x_trim[THETA],
             tail_nose_up_sign: d[(1, TAIL)].signum(),
@@ -539,9 +546,11 @@ impl LongitudinalAutopilot {
         if !self.params.predict_filter_delay || delay <= 0.0 {
             return *x_avg;
         }
-        self.state
-            .history
-            .predict::<_, 5, 2, 2>(self.law.system(), x_avg, delay, PREDICTION_STEP)
+        let history = &self.state.history;
+        match &self.fused {
+            Some(m) => history.predict::<_, 5, 2, 2>(m, x_avg, delay, PREDICTION_STEP),
+            None => history.predict::<_, 5, 2, 2>(self.law.system(), x_avg, delay, PREDICTION_STEP),
+        }
     }
 
     /// Whether control `j` sits at the limit that raises its output (`sign` > 0: the upper

@@ -33,7 +33,7 @@
 //! initialization.
 
 use super::affine::{AdScalar, ControlAffine};
-use super::spline::Spline;
+use super::spline::{Spline, SplineSet};
 use nalgebra::{SMatrix, SVector};
 
 /// Index of V (m/s) in the state.
@@ -132,17 +132,56 @@ impl LongitudinalModel {
         }
     }
 
-    /// Dynamic pressure times S, and the coefficients' values at airspeed `v`.
-    fn at<T: AdScalar>(&self, x: &SVector<T, 5>) -> Forces<T> {
+    /// Dynamic pressure times S, and the control-free coefficients at the state `x` from the
+    /// coefficient values `c` at its airspeed.
+    fn at<T: AdScalar>(&self, x: &SVector<T, 5>, c: &Coefficients<T>) -> Forces<T> {
         let v = x[V];
-        let a = &self.aero;
         let qs = v * v * (0.5 * self.rho * self.s_ref);
-        let clw = a.cl0.eval(v) + a.cl_alpha.eval(v) * x[ALPHA];
-        let cd = a.cd0.eval(v) + a.k_induced.eval(v) * clw * clw;
-        let cm = a.cm0.eval(v)
-            + a.cm_alpha.eval(v) * x[ALPHA]
-            + a.cm_q.eval(v) * x[Q] * self.chord / (v * 2.0);
+        let clw = c.cl0 + c.cl_alpha * x[ALPHA];
+        let cd = c.cd0 + c.k_induced * clw * clw;
+        let cm = c.cm0 + c.cm_alpha * x[ALPHA] + c.cm_q * x[Q] * self.chord / (v * 2.0);
         Forces { qs, clw, cd, cm }
+    }
+
+    /// F(x) (Eq. 4) from the coefficient values `c` at x's airspeed (only the control-free
+    /// ones are read).
+    fn drift<T: AdScalar>(&self, x: &SVector<T, 5>, c: &Coefficients<T>) -> SVector<T, 5> {
+        let Forces { qs, clw, cd, cm } = self.at(x, c);
+        let (v, g) = (x[V], self.gravity);
+        let path = x[THETA] - x[ALPHA];
+        let (sin_p, cos_p) = path.sin_cos();
+        let v_dot = -qs * cd / self.mass - sin_p * g;
+        let path_dot = (qs * clw / self.mass - cos_p * g) / v;
+        SVector::from([
+            v_dot,
+            x[Q] - path_dot,
+            x[Q],
+            qs * cm * (self.chord / self.iyy),
+            v * sin_p,
+        ])
+    }
+
+    /// G(x) (Eq. 4) from the coefficient values `c` at x's airspeed (only the control
+    /// derivatives are read).
+    fn input<T: AdScalar>(&self, x: &SVector<T, 5>, c: &Coefficients<T>) -> SMatrix<T, 5, 2> {
+        let v = x[V];
+        let qs = v * v * (0.5 * self.rho * self.s_ref);
+        let z = T::zero();
+        let feather = [
+            qs * c.ct_gamma0 / self.mass,
+            -qs * c.cl_gamma0 / (v * self.mass),
+            z,
+            qs * c.cm_gamma0 * (self.chord / self.iyy),
+            z,
+        ];
+        let tail = [
+            z,
+            -qs * c.cl_delta_h / (v * self.mass),
+            z,
+            qs * c.cm_delta_h * (self.chord / self.iyy),
+            z,
+        ];
+        SMatrix::from([feather, tail])
     }
 
     /// The level-flight trim at airspeed `v` (m/s): state (V, α, θ = α, q = 0, h) and controls
@@ -175,6 +214,94 @@ impl LongitudinalModel {
     }
 }
 
+/// The values of the [`AeroCoefficients`] at one airspeed (same names). Those the caller's
+/// vector field does not read are zero.
+#[derive(Clone, Copy)]
+struct Coefficients<T> {
+    cl0: T,
+    cl_alpha: T,
+    cl_gamma0: T,
+    cl_delta_h: T,
+    cd0: T,
+    k_induced: T,
+    ct_gamma0: T,
+    cm0: T,
+    cm_alpha: T,
+    cm_q: T,
+    cm_gamma0: T,
+    cm_delta_h: T,
+}
+
+impl<T: AdScalar> Coefficients<T> {
+    /// In the order of [`AeroCoefficients::splines`].
+    fn from_array(c: [T; 12]) -> Self {
+        let [cl0, cl_alpha, cl_gamma0, cl_delta_h, cd0, k_induced, ct_gamma0, cm0, cm_alpha, cm_q, cm_gamma0, cm_delta_h] =
+            c;
+        Self {
+            cl0,
+            cl_alpha,
+            cl_gamma0,
+            cl_delta_h,
+            cd0,
+            k_induced,
+            ct_gamma0,
+            cm0,
+            cm_alpha,
+            cm_q,
+            cm_gamma0,
+            cm_delta_h,
+        }
+    }
+}
+
+impl AeroCoefficients {
+    /// The twelve splines in field order.
+    fn splines(&self) -> [&Spline; 12] {
+        [
+            &self.cl0,
+            &self.cl_alpha,
+            &self.cl_gamma0,
+            &self.cl_delta_h,
+            &self.cd0,
+            &self.k_induced,
+            &self.ct_gamma0,
+            &self.cm0,
+            &self.cm_alpha,
+            &self.cm_q,
+            &self.cm_gamma0,
+            &self.cm_delta_h,
+        ]
+    }
+
+    /// The control-free coefficients at airspeed `v` (the others zero): what F reads.
+    fn drift_at<T: AdScalar>(&self, v: T) -> Coefficients<T> {
+        let z = T::zero();
+        Coefficients {
+            cl0: self.cl0.eval(v),
+            cl_alpha: self.cl_alpha.eval(v),
+            cd0: self.cd0.eval(v),
+            k_induced: self.k_induced.eval(v),
+            cm0: self.cm0.eval(v),
+            cm_alpha: self.cm_alpha.eval(v),
+            cm_q: self.cm_q.eval(v),
+            ..Coefficients::from_array([z; 12])
+        }
+    }
+
+    /// The control derivatives at airspeed `v` (the others zero): what G reads.
+    fn input_at<T: AdScalar>(&self, v: T) -> Coefficients<T> {
+        let z = T::zero();
+        Coefficients {
+            cl_gamma0: self.cl_gamma0.eval(v),
+            cl_delta_h: self.cl_delta_h.eval(v),
+            ct_gamma0: self.ct_gamma0.eval(v),
+            cm_gamma0: self.cm_gamma0.eval(v),
+            cm_delta_h: self.cm_delta_h.eval(v),
+            ..Coefficients::from_array([z; 12])
+        }
+    }
+}
+
 /// Aerodynamic terms without the controls at one state.
 struct Forces<T> {
     qs: T,
@@ -185,45 +312,57 @@ struct Forces<T> {
 
 impl ControlAffine<5, 2, 2> for LongitudinalModel {
     fn f<T: AdScalar>(&self, x: &SVector<T, 5>) -> SVector<T, 5> {
-        let Forces { qs, clw, cd, cm } = self.at(x);
-        let (v, g) = (x[V], self.gravity);
-        let path = x[THETA] - x[ALPHA];
-        let (sin_p, cos_p) = path.sin_cos();
-        let v_dot = -qs * cd / self.mass - sin_p * g;
-        let path_dot = (qs * clw / self.mass - cos_p * g) / v;
-        SVector::from([
-            v_dot,
-            x[Q] - path_dot,
-            x[Q],
-            qs * cm * (self.chord / self.iyy),
-            v * sin_p,
-        ])
+        self.drift(x, &self.aero.drift_at(x[V]))
     }
 
     fn g<T: AdScalar>(&self, x: &SVector<T, 5>) -> SMatrix<T, 5, 2> {
-        let v = x[V];
-        let a = &self.aero;
-        let qs = v * v * (0.5 * self.rho * self.s_ref);
-        let z = T::zero();
-        let feather = [
-            qs * a.ct_gamma0.eval(v) / self.mass,
-            -qs * a.cl_gamma0.eval(v) / (v * self.mass),
-            z,
-            qs * a.cm_gamma0.eval(v) * (self.chord / self.iyy),
-            z,
-        ];
-        let tail = [
-            z,
-            -qs * a.cl_delta_h.eval(v) / (v * self.mass),
-            z,
-            qs * a.cm_delta_h.eval(v) * (self.chord / self.iyy),
-            z,
-        ];
-        SMatrix::from([feather, tail])
+        self.input(x, &self.aero.input_at(x[V]))
     }
 
     fn h<T: AdScalar>(&self, x: &SVector<T, 5>) -> SVector<T, 2> {
         SVector::from([x[V], x[THETA]])
+    }
+}
+
+/// A [`LongitudinalModel`] whose twelve coefficients are one [`SplineSet`] (they share the
+/// airspeed grid the controller's model is fitted on): F, G and x' = F + G u bit for bit
+/// those of the model, with the airspeed's interval located once per evaluation instead of
+/// once per coefficient. For the loops that evaluate the model most (the autopilot's delay
+/// prediction).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FusedLongitudinalModel {
+    model: LongitudinalModel,
+    coefficients: SplineSet<12>,
+}
+
+impl FusedLongitudinalModel {
+    /// `None` if the coefficients do not share their knots.
+    pub fn new(model: &LongitudinalModel) -> Option<Self> {
+        Some(Self {
+            coefficients: SplineSet::new(model.aero.splines())?,
+            model: model.clone(),
+        })
+    }
+}
+
+impl ControlAffine<5, 2, 2> for FusedLongitudinalModel {
+    fn f<T: AdScalar>(&self, x: &SVector<T, 5>) -> SVector<T, 5> {
+        let c = Coefficients::from_array(self.coefficients.eval(x[V]));
+        self.model.drift(x, &c)
+    }
+
+    fn g<T: AdScalar>(&self, x: &SVector<T, 5>) -> SMatrix<T, 5, 2> {
+        let c = Coefficients::from_array(self.coefficients.eval(x[V]));
+        self.model.input(x, &c)
+    }
+
+    fn h<T: AdScalar>(&self, x: &SVector<T, 5>) -> SVector<T, 2> {
+        self.model.h(x)
+    }
+
+    fn rhs(&self, x: &SVector<f64, 5>, u: &SVector<f64, 2>) -> SVector<f64, 5> {
+        let c = Coefficients::from_array(self.coefficients.eval(x[V]));
+        self.model.drift(x, &c) + self.model.input(x, &c) * u
     }
 }
 
@@ -328,6 +467,66 @@ mod tests {
             d_theta[1],
             qs * m.chord * a.cm_delta_h.eval(x[V]) / m.iyy
         ));
+    }
+
+    /// The fused model is the model, bit for bit: F, G, x' = F + G u and (through nested
+    /// dual numbers) the Lie derivatives, inside and outside the airspeed grid.
+    #[test]
+    fn fused_model_is_the_model_bit_for_bit() {
+        let mut m = LongitudinalModel::placeholder();
+        let vg = [5.0, 8.0, 11.0, 14.0];
+        let values = |k: usize| -> Vec<f64> {
+            let base = m.aero.splines()[k].eval(8.0);
+            (0..4)
+                .map(|i| base * (1.0 + 0.1 * (i as f64 - 1.5) * (k as f64 + 1.0) / 12.0))
+                .collect()
+        };
+        let splines: Vec<Spline> = (0..12).map(|k| Spline::natural(&vg, &values(k))).collect();
+        let a = &mut m.aero;
+        [
+            a.cl0,
+            a.cl_alpha,
+            a.cl_gamma0,
+            a.cl_delta_h,
+            a.cd0,
+            a.k_induced,
+            a.ct_gamma0,
+            a.cm0,
+            a.cm_alpha,
+            a.cm_q,
+            a.cm_gamma0,
+            a.cm_delta_h,
+        ] = splines.try_into().unwrap();
+        let fused = FusedLongitudinalModel::new(&m).expect("one airspeed grid");
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let u = SVector::from([0.2, -0.05]);
+        for speed in [3.0, 5.0, 9.3, 12.0, 16.0] {
+            let mut x = state();
+            x[V] = speed;
+            assert_eq!(
+                bits(m.f(&x).as_slice()),
+                bits(fused.f(&x).as_slice()),
+                "F at {speed}"
+            );
+            assert_eq!(
+                bits(m.g(&x).as_slice()),
+                bits(fused.g(&x).as_slice()),
+                "G at {speed}"
+            );
+            assert_eq!(
+                bits(m.rhs(&x, &u).as_slice()),
+                bits(fused.rhs(&x, &u).as_slice())
+            );
+            let (lm, lf) = (Lie::new(&m), Lie::new(&fused));
+            assert_eq!(
+                bits(lm.drift(2, &x).as_slice()),
+                bits(lf.drift(2, &x).as_slice())
+            );
+        }
+        // Constant coefficients (the placeholder) fuse too; mixed grids do not.
+        assert!(FusedLongitudinalModel::new(&LongitudinalModel::placeholder()).is_some());
+        m.aero.cd0 = Spline::natural(&[6.0, 9.0, 12.0], &[0.06, 0.05, 0.045]);
+        assert!(FusedLongitudinalModel::new(&m).is_none());
     }
 
     /// AD Lie derivatives of the vehicle model against nested central differences, with

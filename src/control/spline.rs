@@ -122,6 +122,87 @@ impl Spline {
     }
 }
 
+/// `K` splines on one knot vector, evaluated together: the interval is located once for all
+/// of them (the controller's model reads its twelve coefficients at one airspeed, forty times
+/// per control update in the delay prediction). Each value is bit for bit what
+/// [`Spline::eval`] of the spline it came from gives: the same operations on the same numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SplineSet<const K: usize> {
+    knots: Vec<f64>,
+    /// Per interval, the cubic coefficients of the K splines.
+    coefs: Vec<[[f64; 4]; K]>,
+    /// Value and slope at the last knot (the linear extrapolation above it), per spline.
+    end: [(f64, f64); K],
+}
+
+impl<const K: usize> SplineSet<K> {
+    /// The set of `splines`, or `None` unless they all have the same knots.
+    pub fn new(splines: [&Spline; K]) -> Option<Self> {
+        let knots = &splines.first()?.knots;
+        if splines.iter().any(|s| s.knots != *knots) {
+            return None;
+        }
+        let n = knots.len();
+        let coefs = (0..n.max(2) - 1)
+            .map(|i| std::array::from_fn(|k| splines[k].coefs[i]))
+            .collect();
+        let end = std::array::from_fn(|k| {
+            if n == 1 {
+                return (0.0, 0.0);
+            }
+            // As in `Spline::eval`.
+            let [a, b, c, d] = splines[k].coefs[n - 2];
+            let hl = knots[n - 1] - knots[n - 2];
+            (
+                a + hl * (b + hl * (c + hl * d)),
+                b + hl * (2.0 * c + 3.0 * d * hl),
+            )
+        });
+        Some(Self {
+            knots: knots.clone(),
+            coefs,
+            end,
+        })
+    }
+
+    /// The K splines at `v` ([`Spline::eval`] of each).
+    #[inline(always)]
+    pub fn eval<T: AdScalar>(&self, v: T) -> [T; K] {
+        let n = self.knots.len();
+        if n == 1 {
+            return std::array::from_fn(|k| T::from(self.coefs[0][k][0]));
+        }
+        let vr = v.re();
+        if vr.is_nan() {
+            return [v * f64::NAN; K];
+        }
+        if vr <= self.knots[0] {
+            let t = v - self.knots[0];
+            return std::array::from_fn(|k| {
+                let [a, b, _, _] = self.coefs[0][k];
+                t * b + a
+            });
+        }
+        if vr >= self.knots[n - 1] {
+            let t = v - self.knots[n - 1];
+            return std::array::from_fn(|k| {
+                let (y_end, slope_end) = self.end[k];
+                t * slope_end + y_end
+            });
+        }
+        let i = self.knots[1..n - 1]
+            .iter()
+            .take_while(|&&k| k <= vr)
+            .count();
+        let t = v - self.knots[i];
+        let c = &self.coefs[i];
+        std::array::from_fn(|k| {
+            let [a, b, c2, d] = c[k];
+            ((t * d + c2) * t + b) * t + a
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -169,5 +250,29 @@ mod tests {
         for k in &knots[1..8] {
             assert!((slope(k - 1e-9) - slope(k + 1e-9)).abs() < 1e-7);
         }
+    }
+
+    #[test]
+    fn spline_set_gives_each_splines_values_bit_for_bit() {
+        let knots = [8.0, 9.5, 11.0, 12.5, 14.0];
+        let a = Spline::natural(&knots, &[1.0, 2.0, 0.5, 3.0, 1.0]);
+        let b = Spline::natural(&knots, &[-0.3, 0.1, 0.7, 0.2, -0.9]);
+        let set = SplineSet::new([&a, &b]).expect("same knots");
+        // Below, on, between and above the knots, and NaN; with dual numbers too (the
+        // derivative parts take the same operations).
+        for v in [2.0, 8.0, 8.7, 9.5, 10.1, 12.49, 13.99, 14.0, 15.5, f64::NAN] {
+            let [ya, yb] = set.eval(v);
+            assert_eq!(ya.to_bits(), a.eval(v).to_bits(), "v = {v}");
+            assert_eq!(yb.to_bits(), b.eval(v).to_bits(), "v = {v}");
+            let d = Dual64::from(v).derivative();
+            let [da, _] = set.eval(d);
+            assert_eq!(da.eps.to_bits(), a.eval(d).eps.to_bits(), "v = {v}");
+        }
+        let constants = SplineSet::new([&Spline::constant(0.25), &Spline::constant(-1.0)]).unwrap();
+        assert_eq!(constants.eval(11.0), [0.25, -1.0]);
+        // Splines on other knots are no set.
+        let c = Spline::natural(&[8.0, 10.0, 14.0], &[1.0, 2.0, 3.0]);
+        assert!(SplineSet::new([&a, &c]).is_none());
+        assert!(SplineSet::new([&a, &Spline::constant(1.0)]).is_none());
     }
 }
