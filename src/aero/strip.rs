@@ -627,7 +627,7 @@ impl StripTheory {
                 };
                 // The default four-term lag unrolled; any other through the generic loops.
                 let (f, lag_in, rate) = match (
-                    <&[f64; 4]>::try_from(&*x),
+                    <&[f64; 4]>::try_from(x),
                     <&mut [f64; 4]>::try_from(&mut *dx),
                 ) {
                     (Ok(x4), Ok(dx4)) => self.section(&factors, &flow, |y, rate| {
