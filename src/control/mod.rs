@@ -20,6 +20,7 @@ pub mod lie;
 pub mod longitudinal;
 pub mod nid;
 pub mod predictor;
+pub mod ring;
 pub mod ripple_filter;
 pub mod spline;
 #[cfg(test)]

@@ -10,12 +10,12 @@
 use super::affine::{rk4_step, ControlAffine};
 use super::ripple_filter::{inline_sample, MAX_CHANNELS};
 use nalgebra::SVector;
-use std::collections::VecDeque;
+use super::ring::Ring;
 
 /// The controls applied over the recent past, newest first, as (duration, control).
 #[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ControlHistory {
-    samples: VecDeque<(f64, [f64; MAX_CHANNELS])>,
+    samples: Ring<(f64, [f64; MAX_CHANNELS])>,
 }
 
 impl Clone for ControlHistory {

@@ -10,7 +10,7 @@
 //!
 //! Both accept a variable step, since an FMU master may change the communication step.
 
-use std::collections::VecDeque;
+use super::ring::Ring;
 
 /// Which filter, with its time constant.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -49,7 +49,7 @@ pub struct RippleFilter {
     /// First order: the output. Cycle average: unused.
     output: Vec<f64>,
     /// Cycle average: (duration, values) of the samples in the window, newest first.
-    window: VecDeque<(f64, [f64; MAX_CHANNELS])>,
+    window: Ring<(f64, [f64; MAX_CHANNELS])>,
     /// Cycle average: Σ duration · values and Σ duration over `window`, kept as running sums
     /// (O(1) per sample instead of O(window)) and recomputed exactly once per window length
     /// of samples, so that their rounding cannot accumulate.
@@ -104,7 +104,7 @@ impl RippleFilter {
         Self {
             kind,
             output: vec![0.0; channels],
-            window: VecDeque::new(),
+            window: Ring::default(),
             sum: [0.0; MAX_CHANNELS],
             total: 0.0,
             since_exact: 0,
@@ -137,7 +137,7 @@ impl RippleFilter {
     fn resum(&mut self) {
         self.sum = [0.0; MAX_CHANNELS];
         self.total = 0.0;
-        for (w, v) in &self.window {
+        for (w, v) in self.window.iter() {
             self.total += w;
             for (a, b) in self.sum.iter_mut().zip(v) {
                 *a += w * b;
