@@ -441,18 +441,6 @@ impl SectionModel {
         }
     }
 
-    /// This model prepared for many lookups ([`SectionLookup`]).
-    pub fn lookup(&self) -> SectionLookup {
-        let inv_spacing = match &self.kind {
-            SectionKind::Table(cs) => cs.windows(2).map(|w| 1.0 / (w[1].re - w[0].re)).collect(),
-            SectionKind::FlatPlate => Vec::new(),
-        };
-        SectionLookup {
-            model: self.clone(),
-            inv_spacing,
-        }
-    }
-
     /// Tabulated Reynolds numbers (empty for the flat plate, whose friction is a formula).
     pub fn reynolds_numbers(&self) -> Vec<f64> {
         match &self.kind {
@@ -463,14 +451,46 @@ impl SectionModel {
 }
 
 /// [`SectionModel::at`] for the strip loop, which looks the section up once per strip and
-/// evaluation: the reciprocals of the table's Reynolds-number spacings are stored, so the
-/// interpolation weight is a product instead of a quotient (a division on the strip's critical
-/// path). The same constants as [`SectionModel::at`] up to the rounding of the weight.
+/// evaluation: per table interval the row at its start and the constants' slopes in Re are
+/// stored, so a lookup is one product per constant instead of a division (on the strip's
+/// critical path) and a difference. The same constants as [`SectionModel::at`] up to rounding.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SectionLookup {
     model: SectionModel,
-    /// 1 / (Re_{i+1} − Re_i) per table interval (empty for the flat plate).
-    inv_spacing: Vec<f64>,
+    /// Per table interval: its first Re, the constants there and their slopes d/dRe
+    /// (lift slope, zero-lift angle, cd0, cm_ac, stall_max, stall_min).
+    intervals: Vec<(f64, [f64; 6], [f64; 6])>,
+}
+
+impl SectionModel {
+    /// This model prepared for many lookups ([`SectionLookup`]).
+    pub fn lookup(&self) -> SectionLookup {
+        let values = |c: &SectionConstants| {
+            [
+                c.lift_slope,
+                c.zero_lift_angle,
+                c.cd0,
+                c.cm_ac,
+                c.stall_max,
+                c.stall_min,
+            ]
+        };
+        let intervals = match &self.kind {
+            SectionKind::Table(cs) => cs
+                .windows(2)
+                .map(|w| {
+                    let (a, b) = (values(&w[0]), values(&w[1]));
+                    let d = w[1].re - w[0].re;
+                    (w[0].re, a, std::array::from_fn(|k| (b[k] - a[k]) / d))
+                })
+                .collect(),
+            SectionKind::FlatPlate => Vec::new(),
+        };
+        SectionLookup {
+            model: self.clone(),
+            intervals,
+        }
+    }
 }
 
 impl SectionLookup {
@@ -480,29 +500,30 @@ impl SectionLookup {
         let SectionKind::Table(cs) = &self.model.kind else {
             return self.model.at(re);
         };
-        let n = cs.len();
-        // As `bracket`: the end rows exactly outside the table, NaN weights for a NaN.
-        let (i, j, w) = if n == 1 || re <= cs[0].re {
-            (0, 0, 0.0)
-        } else if re >= cs[n - 1].re {
-            (n - 1, n - 1, 0.0)
-        } else {
-            let mut i = 0;
-            while cs[i + 1].re < re {
-                i += 1;
-            }
-            (i, i + 1, (re - cs[i].re) * self.inv_spacing[i])
-        };
-        let (a, b) = (&cs[i], &cs[j]);
-        let l = |x: f64, y: f64| x + w * (y - x);
+        let n = self.intervals.len();
+        // As `bracket`: the end rows exactly outside the table (n = 0: the one row), NaN
+        // constants for a NaN.
+        if n == 0 || re <= cs[0].re {
+            return SectionConstants { re, ..cs[0] };
+        }
+        if re >= cs[n].re {
+            return SectionConstants { re, ..cs[n] };
+        }
+        let mut i = 0;
+        while i + 1 < n && self.intervals[i + 1].0 < re {
+            i += 1;
+        }
+        let (re0, v, s) = &self.intervals[i];
+        let dre = re - re0;
+        let l = |k: usize| v[k] + dre * s[k];
         SectionConstants {
             re,
-            lift_slope: l(a.lift_slope, b.lift_slope),
-            zero_lift_angle: l(a.zero_lift_angle, b.zero_lift_angle),
-            cd0: l(a.cd0, b.cd0),
-            cm_ac: l(a.cm_ac, b.cm_ac),
-            stall_max: l(a.stall_max, b.stall_max),
-            stall_min: l(a.stall_min, b.stall_min),
+            lift_slope: l(0),
+            zero_lift_angle: l(1),
+            cd0: l(2),
+            cm_ac: l(3),
+            stall_max: l(4),
+            stall_min: l(5),
         }
     }
 }
@@ -558,6 +579,38 @@ mod tests {
             n += 1;
         }
         assert_eq!(n, 183);
+    }
+
+    #[test]
+    fn lookup_is_the_section_model() {
+        // The strip loop's lookup against `SectionModel::at` (another formula for the same
+        // interpolation: weights vs slopes): equal to rounding inside the table, the end rows
+        // exactly outside it, NaN for NaN.
+        let s = SectionModel::clark_y().unwrap();
+        let lookup = s.lookup();
+        let res = s.reynolds_numbers();
+        let (lo, hi) = (res[0], res[res.len() - 1]);
+        for k in 0..=200 {
+            let re = lo * 0.5 + (hi * 1.5 - lo * 0.5) * k as f64 / 200.0;
+            let (a, b) = (s.at(re), lookup.at(re));
+            for (x, y) in [
+                (a.lift_slope, b.lift_slope),
+                (a.zero_lift_angle, b.zero_lift_angle),
+                (a.cd0, b.cd0),
+                (a.cm_ac, b.cm_ac),
+                (a.stall_max, b.stall_max),
+                (a.stall_min, b.stall_min),
+            ] {
+                assert!(
+                    (x - y).abs() <= 1e-13 * x.abs().max(1e-3),
+                    "Re {re}: {x} vs {y}"
+                );
+            }
+            if re <= lo || re >= hi {
+                assert_eq!(a, b, "Re {re}");
+            }
+        }
+        assert!(lookup.at(f64::NAN).lift_slope.is_nan());
     }
 
     #[test]

@@ -243,6 +243,12 @@ fn attached_share(angle: f64, lo: f64, hi: f64, w: f64, inv_band: f64) -> f64 {
     if w == 0.0 {
         return if angle >= lo && angle <= hi { 1.0 } else { 0.0 };
     }
+    let (rise, fall) = ((angle - lo + w) * inv_band, (hi + w - angle) * inv_band);
+    // Inside the band's inner edges (most strips, attached): 1 at once. Infinite stall angles
+    // (inviscid section) give ±∞ arguments, i.e. the share 1.
+    if rise >= 1.0 && fall >= 1.0 {
+        return 1.0;
+    }
     let step = |x: f64| {
         if x.is_nan() || x <= 0.0 {
             0.0
@@ -252,8 +258,7 @@ fn attached_share(angle: f64, lo: f64, hi: f64, w: f64, inv_band: f64) -> f64 {
             x * x * x * (10.0 + x * (6.0 * x - 15.0))
         }
     };
-    // Infinite stall angles (inviscid section) give ±∞ arguments, i.e. the share 1.
-    step((angle - lo + w) * inv_band) * step((hi + w - angle) * inv_band)
+    step(rise) * step(fall)
 }
 
 impl StripTheory {
@@ -561,7 +566,12 @@ impl StripTheory {
             && acc.linear.y == 0.0
             && acc.angular.x == 0.0
             && acc.angular.z == 0.0
-            && states[..half] == states[half..];
+            // Compared in full, no early exit: it vectorizes (an element-by-element `==` of
+            // the two halves cost a tenth of an evaluation).
+            && states[..half]
+                .iter()
+                .zip(&states[half..])
+                .fold(true, |same, (r, l)| same & (r == l));
         for (w, pose) in poses.iter().enumerate() {
             if mirrored && w == 1 {
                 let r = out[0];

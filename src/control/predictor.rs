@@ -8,9 +8,9 @@
 //! its model over the last T/2 from x̄ with that control history (a Smith-type predictor).
 
 use super::affine::{rk4_step, ControlAffine};
+use super::ring::Ring;
 use super::ripple_filter::{inline_sample, MAX_CHANNELS};
 use nalgebra::SVector;
-use super::ring::Ring;
 
 /// The controls applied over the recent past, newest first, as (duration, control).
 #[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
