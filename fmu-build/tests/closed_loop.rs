@@ -108,9 +108,9 @@ fn controls_stay_finite_and_within_the_limits() {
             ..Scenario::default()
         };
         let tr = master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap();
-        assert_eq!(tr.rows.len(), (sc.t_end / sc.h).round() as usize + 1);
+        assert_eq!(tr.rows().len(), (sc.t_end / sc.h).round() as usize + 1);
         assert!(
-            tr.rows.iter().flatten().all(|x| x.is_finite()),
+            tr.rows().flatten().all(|x| x.is_finite()),
             "{coupling:?}"
         );
         for (name, lo, hi) in [
@@ -192,9 +192,9 @@ fn parallel_master_is_bit_identical_to_the_serial_jacobi_master() {
     };
     let (serial, parallel) = (run(false), run(true));
     assert_eq!(serial.columns, parallel.columns);
-    assert_eq!(serial.rows.len(), 3001);
-    assert_eq!(serial.rows.len(), parallel.rows.len());
-    for (k, (a, b)) in serial.rows.iter().zip(&parallel.rows).enumerate() {
+    assert_eq!(serial.rows().len(), 3001);
+    assert_eq!(serial.rows().len(), parallel.rows().len());
+    for (k, (a, b)) in serial.rows().zip(parallel.rows()).enumerate() {
         for (j, (x, y)) in a.iter().zip(b).enumerate() {
             assert!(
                 x.to_bits() == y.to_bits(),
@@ -284,7 +284,7 @@ fn panel_plant_closed_loop_is_stable_and_finite() {
         ..Scenario::default()
     };
     let tr = master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap();
-    assert!(tr.rows.iter().flatten().all(|x| x.is_finite()));
+    assert!(tr.rows().flatten().all(|x| x.is_finite()));
     for (name, lo, hi) in [
         (
             "featherAmplitude",
@@ -328,7 +328,7 @@ fn panel_plant_closed_loop_is_stable_and_finite() {
     assert!(closed_v <= -sc.dv0 + 0.2);
     assert!(alpha < 5.0 / deg);
     assert!(altitude < 1.0);
-    let half = tr.rows.len() / 2;
+    let half = tr.rows().len() / 2;
     for name in ["theta", "altitude"] {
         let x = tr.col(name);
         let (first, second) = (span(&x[..half]), span(&x[half..]));

@@ -178,10 +178,30 @@ pub const CONTROLS: [&str; 2] = ["featherAmplitude", "tailDeflection"];
 /// A recorded run: one row per communication point.
 pub struct Trajectory {
     pub columns: Vec<String>,
-    pub rows: Vec<Vec<f64>>,
+    /// The rows one after the other, `columns.len()` values each (one buffer: a closed loop
+    /// records a row per communication step, and a `Vec` per row cost an allocation each).
+    values: Vec<f64>,
 }
 
 impl Trajectory {
+    /// An empty trajectory of `columns` with room for `rows` rows.
+    fn with_capacity(columns: Vec<String>, rows: usize) -> Self {
+        let values = Vec::with_capacity(rows * columns.len());
+        Self { columns, values }
+    }
+
+    /// Appends a row (as many values as columns).
+    fn push_row(&mut self, row: impl IntoIterator<Item = f64>) {
+        let before = self.values.len();
+        self.values.extend(row);
+        assert_eq!(self.values.len() - before, self.columns.len(), "row width");
+    }
+
+    /// The rows, in time order.
+    pub fn rows(&self) -> std::slice::ChunksExact<'_, f64> {
+        self.values.chunks_exact(self.columns.len())
+    }
+
     /// Column `name`.
     pub fn col(&self, name: &str) -> Vec<f64> {
         let j = self
@@ -189,14 +209,14 @@ impl Trajectory {
             .iter()
             .position(|c| c == name)
             .unwrap_or_else(|| panic!("no column {name}"));
-        self.rows.iter().map(|r| r[j]).collect()
+        self.rows().map(|r| r[j]).collect()
     }
 
     /// CSV with a header line, every number round-trip exact (shortest representation).
     pub fn write_csv(&self, path: &Path) -> Result<(), String> {
         let mut s = self.columns.join(",");
         s.push('\n');
-        for r in &self.rows {
+        for r in self.rows() {
             let line: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
             s.push_str(&line.join(","));
             s.push('\n');
@@ -241,14 +261,36 @@ fn set_integers(inst: &mut InstanceCS, fmu: &Fmu, params: &[(String, i32)]) -> R
 
 /// The commands at time `t`.
 pub fn references(sc: &Scenario, plant: &Fmu, t: f64) -> [f64; 2] {
-    let v = plant.start("V0") + if t >= sc.v_step.0 { sc.v_step.1 } else { 0.0 };
-    let h = plant.start("altitude0")
-        + if t >= sc.altitude_step.0 {
-            sc.altitude_step.1
-        } else {
-            0.0
-        };
-    [v, h]
+    Commands::of(plant).at(sc, t)
+}
+
+/// The commands' base values, the plant's `V0` and `altitude0` start values, looked up once
+/// (by name): the loops need the commands at every communication step.
+#[derive(Clone, Copy, Debug)]
+pub struct Commands {
+    airspeed: f64,
+    altitude: f64,
+}
+
+impl Commands {
+    pub fn of(plant: &Fmu) -> Self {
+        Self {
+            airspeed: plant.start("V0"),
+            altitude: plant.start("altitude0"),
+        }
+    }
+
+    /// `V_ref`, `altitude_ref` at time `t`: the base values plus the scenario's steps once due.
+    pub fn at(&self, sc: &Scenario, t: f64) -> [f64; 2] {
+        let v = self.airspeed + if t >= sc.v_step.0 { sc.v_step.1 } else { 0.0 };
+        let h = self.altitude
+            + if t >= sc.altitude_step.0 {
+                sc.altitude_step.1
+            } else {
+                0.0
+            };
+        [v, h]
+    }
 }
 
 /// The plant's Real parameters of the scenario: the perturbed start, then `sc.plant_params`.
@@ -277,18 +319,18 @@ pub fn open_loop(plant: &Fmu, sc: &Scenario, u: [f64; 2]) -> Result<Trajectory, 
     let mut columns = vec!["time".to_owned()];
     columns.extend(MEASURED.map(String::from));
     let n = (sc.t_end / sc.h).round() as usize;
-    let mut rows = Vec::with_capacity(n + 1);
+    let mut tr = Trajectory::with_capacity(columns, n + 1);
     let mut y = [0.0; 5];
     for k in 0..=n {
         let t = k as f64 * sc.h;
         ok(p.get_real(&y_vrs, &mut y), "plant y")?;
-        rows.push(std::iter::once(t).chain(y).collect());
+        tr.push_row(std::iter::once(t).chain(y));
         if k < n {
             ok_at(p.do_step(t, sc.h, true), "plant step", t)?;
         }
     }
     ok(p.terminate(), "terminate")?;
-    Ok(Trajectory { columns, rows })
+    Ok(tr)
 }
 
 /// Flies the scenario; `progress(t)` is called every 100 communication steps.
@@ -328,8 +370,8 @@ pub fn fly(
     ok(c.exit_initialization_mode(), "controller exit init")?;
 
     let n = (sc.t_end / sc.h).round() as usize;
-    let columns = trajectory_columns(plant);
-    let mut rows = Vec::with_capacity(n + 1);
+    let mut tr = Trajectory::with_capacity(trajectory_columns(plant), n + 1);
+    let commands = Commands::of(plant);
     let mut all = vec![0.0; all_y.len()];
     let t0 = 0.0;
     let mut t = t0;
@@ -337,7 +379,7 @@ pub fn fly(
     ok(p.get_real(&y_vrs, &mut y), "plant y")?;
     ok(c.get_real(&cu_out, &mut u), "controller u")?;
     for k in 0..=n {
-        let refs = references(sc, plant, t);
+        let refs = commands.at(sc, t);
         ok(c.set_real(&ref_vrs, &refs), "refs")?;
         match sc.coupling {
             Coupling::Ordered => {
@@ -360,7 +402,7 @@ pub fn fly(
             ok(p.get_real(&u_in, &mut held), "plant u")?;
             held
         };
-        rows.push(trajectory_row(t, &all, held, u[2], refs));
+        tr.push_row(trajectory_row(t, &all, held, u[2], refs));
         if k == n {
             break;
         }
@@ -378,7 +420,7 @@ pub fn fly(
     }
     ok(p.terminate(), "plant terminate")?;
     ok(c.terminate(), "controller terminate")?;
-    Ok(Trajectory { columns, rows })
+    Ok(tr)
 }
 
 /// The controller outputs the master reads: the controls and the commanded pitch.
@@ -412,20 +454,18 @@ fn trajectory_columns(plant: &Fmu) -> Vec<String> {
 /// One row of [`fly`]'s trajectory, in the order of [`trajectory_columns`]: the time, every
 /// Real output of the plant, the controls the plant holds over the step, theta_ref and the
 /// commands.
-fn trajectory_row(
+fn trajectory_row<'a>(
     t: f64,
-    outputs: &[f64],
+    outputs: &'a [f64],
     held: [f64; 2],
     theta_ref: f64,
     refs: [f64; 2],
-) -> Vec<f64> {
-    let mut row = Vec::with_capacity(outputs.len() + 6);
-    row.push(t);
-    row.extend_from_slice(outputs);
-    row.extend_from_slice(&held);
-    row.push(theta_ref);
-    row.extend_from_slice(&refs);
-    row
+) -> impl Iterator<Item = f64> + 'a {
+    std::iter::once(t)
+        .chain(outputs.iter().copied())
+        .chain(held)
+        .chain([theta_ref])
+        .chain(refs)
 }
 
 /// The plant instantiated with the scenario's parameters, before initialization mode.
@@ -601,11 +641,11 @@ pub fn fly_parallel(
             let mut buffer = first.all;
             y = first.y;
             ok(c.get_real(&cu_out, &mut u), "controller u")?;
-            let columns = trajectory_columns(plant);
-            let mut rows = Vec::with_capacity(n + 1);
+            let mut tr = Trajectory::with_capacity(trajectory_columns(plant), n + 1);
+            let commands = Commands::of(plant);
             for k in 0..=n {
                 let t = k as f64 * h;
-                let refs = references(sc, plant, t);
+                let refs = commands.at(sc, t);
                 ok(c.set_real(&ref_vrs, &refs), "refs")?;
                 to_plant
                     .send(Some(([u[0], u[1]], std::mem::take(&mut buffer))))
@@ -617,7 +657,7 @@ pub fn fly_parallel(
                     ok(c.get_real(&cu_out, &mut u), "controller u")?;
                 }
                 let report = recv_spin(&from_plant, "controller")??;
-                rows.push(trajectory_row(t, &report.all, report.held, theta_ref, refs));
+                tr.push_row(trajectory_row(t, &report.all, report.held, theta_ref, refs));
                 y = report.y;
                 buffer = report.all;
                 if (k + 1) % 100 == 0 && k < n {
@@ -628,7 +668,7 @@ pub fn fly_parallel(
                 .send(None)
                 .map_err(|_| "the plant's thread stopped")?;
             ok(c.terminate(), "controller terminate")?;
-            Ok(Trajectory { columns, rows })
+            Ok(tr)
         };
         let result = control();
         // On the controller's failure the plant's thread sees its channel close and stops.
