@@ -109,10 +109,7 @@ fn controls_stay_finite_and_within_the_limits() {
         };
         let tr = master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap();
         assert_eq!(tr.rows().len(), (sc.t_end / sc.h).round() as usize + 1);
-        assert!(
-            tr.rows().flatten().all(|x| x.is_finite()),
-            "{coupling:?}"
-        );
+        assert!(tr.rows().flatten().all(|x| x.is_finite()), "{coupling:?}");
         for (name, lo, hi) in [
             ("featherAmplitude", lo_f, hi_f),
             ("tailDeflection", lo_t, hi_t),

@@ -625,25 +625,40 @@ impl StripTheory {
                 .iter()
                 .zip(wing_states.chunks_exact(nl))
                 .zip(wing_dstates.chunks_exact_mut(nl));
-            for (j, ((strip, x), dx)) in strips.enumerate() {
-                let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
-                let flow = SectionFlow {
+            let flow_of = |strip: &Strip| {
+                let y = strip.eta * kin.span;
+                SectionFlow {
                     u: u0 + y * u1,
                     w_mid: w_mid0 + y * w_mid1,
                     w_34: w_340 + y * w_341,
                     w_mid_dot: w_dot0 + y * w_dot1,
                     theta_dot,
                     theta_ddot,
-                };
+                }
+            };
+            // The speed-dependent head of each strip's computation (a square root, the
+            // section lookup, a division: a long dependency chain) is computed for a group of
+            // strips ahead of the rest, so that the processor overlaps the groups' chains.
+            let mut ahead = [SpeedTerms::default(); AHEAD];
+            for (j, ((strip, x), dx)) in strips.enumerate() {
+                if j % AHEAD == 0 {
+                    let group = &self.strips[j..(j + AHEAD).min(self.strips.len())];
+                    for (a, strip) in ahead.iter_mut().zip(group) {
+                        *a = self.speed_terms(&factors, &flow_of(strip));
+                    }
+                }
+                let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
+                let flow = flow_of(strip);
+                let speed = &ahead[j % AHEAD];
                 // The default four-term lag unrolled; any other through the generic loops.
                 let (f, lag_in, rate) = match (
                     <&[f64; 4]>::try_from(x),
                     <&mut [f64; 4]>::try_from(&mut *dx),
                 ) {
-                    (Ok(x4), Ok(dx4)) => self.section(&factors, &flow, |y, rate| {
+                    (Ok(x4), Ok(dx4)) => self.section(&factors, &flow, speed, |y, rate| {
                         self.lag.output_and_derivatives(y, rate, x4, dx4)
                     }),
-                    _ => self.section(&factors, &flow, |y, rate| {
+                    _ => self.section(&factors, &flow, speed, |y, rate| {
                         self.lag.derivatives(y, rate, x, dx);
                         self.lag.output(y, x)
                     }),
@@ -708,24 +723,22 @@ impl StripTheory {
         &self,
         k: &SectionFactors,
         f: &SectionFlow,
+        speed: &SpeedTerms,
         lag: impl FnOnce(f64, f64) -> f64,
     ) -> (StripForce, f64, f64) {
         let p = &self.params;
         let c = k.c;
-        let v_hat = (f.u * f.u + f.w_mid * f.w_mid).sqrt();
-        let big_u = v_hat.max(1e-9);
-        let inv_u = 1.0 / big_u;
-        let sec = if p.viscous {
-            self.lookup.at(k.re_per_speed * big_u)
-        } else {
-            self.inviscid
-        };
+        let SpeedTerms {
+            v_hat,
+            big_u,
+            inv_u,
+            sec,
+            kappa,
+        } = *speed;
         let a = sec.lift_slope;
         let a0 = sec.zero_lift_angle;
         let y = f.w_34 * inv_u - a0;
         let rate = k.rate_per_speed * big_u;
-        let kappa = self.pi_ar / (self.pi_ar + a);
-        let kappa = if kappa.is_finite() { kappa } else { 1.0 };
         let alpha_e = kappa * lag(y, rate);
         // Effective geometric angle at ¾ chord: DeLaurier's α′ + θ̄.
         let g = alpha_e + a0;
@@ -775,6 +788,66 @@ impl StripTheory {
             StripForce::blend(&attached(), &separated(), s_att)
         };
         (force, y, rate)
+    }
+}
+
+/// Strips whose [`SpeedTerms`] the strip loop computes ahead of the rest of their sections.
+const AHEAD: usize = 4;
+
+/// The part of a strip's section computation that depends on its air speed alone
+/// ([`StripTheory::speed_terms`]).
+#[derive(Clone, Copy, Debug)]
+struct SpeedTerms {
+    /// Air speed |(u, w½)| (m/s), and the same floored at 1e-9 m/s.
+    v_hat: f64,
+    big_u: f64,
+    /// 1 / big_u (s/m).
+    inv_u: f64,
+    /// Section constants at the strip's Reynolds number.
+    sec: SectionConstants,
+    /// Finite-span factor κ = πAR / (πAR + a) (1 in 2-D).
+    kappa: f64,
+}
+
+impl Default for SpeedTerms {
+    fn default() -> Self {
+        Self {
+            v_hat: 0.0,
+            big_u: 0.0,
+            inv_u: 0.0,
+            sec: SectionConstants {
+                re: 0.0,
+                lift_slope: 0.0,
+                zero_lift_angle: 0.0,
+                cd0: 0.0,
+                cm_ac: 0.0,
+                stall_max: 0.0,
+                stall_min: 0.0,
+            },
+            kappa: 0.0,
+        }
+    }
+}
+
+impl StripTheory {
+    /// A strip's [`SpeedTerms`] for its flow `f`.
+    #[inline(always)]
+    fn speed_terms(&self, k: &SectionFactors, f: &SectionFlow) -> SpeedTerms {
+        let v_hat = (f.u * f.u + f.w_mid * f.w_mid).sqrt();
+        let big_u = v_hat.max(1e-9);
+        let sec = if self.params.viscous {
+            self.lookup.at(k.re_per_speed * big_u)
+        } else {
+            self.inviscid
+        };
+        let kappa = self.pi_ar / (self.pi_ar + sec.lift_slope);
+        SpeedTerms {
+            v_hat,
+            big_u,
+            inv_u: 1.0 / big_u,
+            sec,
+            kappa: if kappa.is_finite() { kappa } else { 1.0 },
+        }
     }
 }
 
