@@ -620,11 +620,6 @@ impl StripTheory {
             let (mut k0, mut k1, mut k2, mut k_couple) = (0.0, 0.0, 0.0, 0.0);
             let wing_states = &states[w * half..(w + 1) * half];
             let wing_dstates = &mut dstates[w * half..(w + 1) * half];
-            let strips = self
-                .strips
-                .iter()
-                .zip(wing_states.chunks_exact(nl))
-                .zip(wing_dstates.chunks_exact_mut(nl));
             let flow_of = |strip: &Strip| {
                 let y = strip.eta * kin.span;
                 SectionFlow {
@@ -636,48 +631,58 @@ impl StripTheory {
                     theta_ddot,
                 }
             };
-            // The speed-dependent head of each strip's computation (a square root, the
-            // section lookup, a division: a long dependency chain) is computed for a group of
-            // strips ahead of the rest, so that the processor overlaps the groups' chains.
-            let mut ahead = [SpeedTerms::default(); AHEAD];
-            for (j, ((strip, x), dx)) in strips.enumerate() {
-                if j % AHEAD == 0 {
-                    let group = &self.strips[j..(j + AHEAD).min(self.strips.len())];
-                    for (a, strip) in ahead.iter_mut().zip(group) {
-                        *a = self.speed_terms(&factors, &flow_of(strip));
-                    }
+            // In groups of strips, first the head of each strip's computation (a square root,
+            // the section lookup, a division, the lag: a long dependency chain), then the
+            // rest: the processor overlaps the group's chains.
+            let mut ahead = [(SpeedTerms::default(), 0.0, 0.0, 0.0); AHEAD];
+            let groups = self
+                .strips
+                .chunks(AHEAD)
+                .zip(wing_states.chunks(AHEAD * nl))
+                .zip(wing_dstates.chunks_mut(AHEAD * nl));
+            for (g, ((group, xs), dxs)) in groups.enumerate() {
+                let lagged = group
+                    .iter()
+                    .zip(xs.chunks_exact(nl))
+                    .zip(dxs.chunks_exact_mut(nl));
+                for (a, ((strip, x), dx)) in ahead.iter_mut().zip(lagged) {
+                    let speed = self.speed_terms(&factors, &flow_of(strip));
+                    let y = flow_of(strip).w_34 * speed.inv_u - speed.sec.zero_lift_angle;
+                    let rate = factors.rate_per_speed * speed.big_u;
+                    // The default four-term lag unrolled; any other through the generic loops.
+                    let out = match (
+                        <&[f64; 4]>::try_from(x),
+                        <&mut [f64; 4]>::try_from(&mut *dx),
+                    ) {
+                        (Ok(x4), Ok(dx4)) => self.lag.output_and_derivatives(y, rate, x4, dx4),
+                        _ => {
+                            self.lag.derivatives(y, rate, x, dx);
+                            self.lag.output(y, x)
+                        }
+                    };
+                    *a = (speed, y, rate, speed.kappa * out);
                 }
-                let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
-                let flow = flow_of(strip);
-                let speed = &ahead[j % AHEAD];
-                // The default four-term lag unrolled; any other through the generic loops.
-                let (f, lag_in, rate) = match (
-                    <&[f64; 4]>::try_from(x),
-                    <&mut [f64; 4]>::try_from(&mut *dx),
-                ) {
-                    (Ok(x4), Ok(dx4)) => self.section(&factors, &flow, speed, |y, rate| {
-                        self.lag.output_and_derivatives(y, rate, x4, dx4)
-                    }),
-                    _ => self.section(&factors, &flow, speed, |y, rate| {
-                        self.lag.derivatives(y, rate, x, dx);
-                        self.lag.output(y, x)
-                    }),
-                };
-                seen(w * self.strips.len() + j, lag_in, rate);
-                let (q, n, ch) = (f.n_quarter * dy, f.n_mid * dy, f.fx * dy);
-                nq += q;
-                nm += n;
-                fx += ch;
-                m += f.m * dy;
-                nq_y += q * y;
-                nm_y += n * y;
-                fx_y += ch * y;
-                if added.is_some() {
-                    let kn = f.apparent_share * factors.k_apparent * dy;
-                    k0 += kn;
-                    k1 += kn * y;
-                    k2 += kn * y * y;
-                    k_couple += f.couple_share * factors.k_pitch * dy;
+                for (i, strip) in group.iter().enumerate() {
+                    let j = g * AHEAD + i;
+                    let (speed, lag_in, rate, alpha_e) = ahead[i];
+                    let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
+                    let f = self.section(&factors, &flow_of(strip), &speed, alpha_e);
+                    seen(w * self.strips.len() + j, lag_in, rate);
+                    let (q, n, ch) = (f.n_quarter * dy, f.n_mid * dy, f.fx * dy);
+                    nq += q;
+                    nm += n;
+                    fx += ch;
+                    m += f.m * dy;
+                    nq_y += q * y;
+                    nm_y += n * y;
+                    fx_y += ch * y;
+                    if added.is_some() {
+                        let kn = f.apparent_share * factors.k_apparent * dy;
+                        k0 += kn;
+                        k1 += kn * y;
+                        k2 += kn * y * y;
+                        k_couple += f.couple_share * factors.k_pitch * dy;
+                    }
                 }
             }
             // Σ (p_q × F_q + p_m × F_m + e_p m) dy with p = p0 + y e_s, F_q = e_n nq − e_c fx.
@@ -713,19 +718,18 @@ impl StripTheory {
         out
     }
 
-    /// Section forces of one strip per unit span, the lag input y = α¾ − α_L0 and the
-    /// reduced-time rate 2U/c; `lag(y, 2U/c)` writes the strip's lag-state derivatives and
-    /// returns the lagged input. Inlined into the strip loop (the plant's innermost loop):
-    /// one division (1/U) and one square root on the way to the loads, the factors that do
-    /// not depend on the strip in `k`.
+    /// Section forces of one strip per unit span from its flow `f`, its [`SpeedTerms`] and
+    /// its effective angle α_e = κ·(lagged y), y = α¾ − α_L0 (the strip loop computes those
+    /// ahead). Inlined into the strip loop (the plant's innermost loop); the factors that do
+    /// not depend on the strip are in `k`.
     #[inline(always)]
     fn section(
         &self,
         k: &SectionFactors,
         f: &SectionFlow,
         speed: &SpeedTerms,
-        lag: impl FnOnce(f64, f64) -> f64,
-    ) -> (StripForce, f64, f64) {
+        alpha_e: f64,
+    ) -> StripForce {
         let p = &self.params;
         let c = k.c;
         let SpeedTerms {
@@ -733,13 +737,10 @@ impl StripTheory {
             big_u,
             inv_u,
             sec,
-            kappa,
+            ..
         } = *speed;
         let a = sec.lift_slope;
         let a0 = sec.zero_lift_angle;
-        let y = f.w_34 * inv_u - a0;
-        let rate = k.rate_per_speed * big_u;
-        let alpha_e = kappa * lag(y, rate);
         // Effective geometric angle at ¾ chord: DeLaurier's α′ + θ̄.
         let g = alpha_e + a0;
         let apparent = k.k_apparent * f.w_mid_dot;
@@ -787,7 +788,7 @@ impl StripTheory {
         } else {
             StripForce::blend(&attached(), &separated(), s_att)
         };
-        (force, y, rate)
+        force
     }
 }
 
