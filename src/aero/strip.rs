@@ -781,18 +781,18 @@ impl StripTheory {
             couple_share: 0.0,
         };
         // Outside the band one branch alone, exactly as the sharp switch computes it.
-        let force = if s_att == 1.0 {
+        if s_att == 1.0 {
             attached()
         } else if s_att == 0.0 {
             separated()
         } else {
             StripForce::blend(&attached(), &separated(), s_att)
-        };
-        force
+        }
     }
 }
 
-/// Strips whose [`SpeedTerms`] the strip loop computes ahead of the rest of their sections.
+/// Strips whose head ([`SpeedTerms`], lag) the strip loop computes ahead of the rest of
+/// their sections.
 const AHEAD: usize = 4;
 
 /// The part of a strip's section computation that depends on its air speed alone
