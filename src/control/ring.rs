@@ -116,9 +116,22 @@ impl<T: Copy> Clone for Ring<T> {
         }
     }
 
-    /// Into the storage of `self`: one copy of the buffer, no allocation once it is as large.
+    /// Into the storage of `self`: a storage of the same size receives the values alone (one
+    /// or two copies of contiguous slots, the spare slots left as they are), another one a
+    /// copy of the whole storage (no allocation once it is as large).
     fn clone_from(&mut self, source: &Self) {
-        self.buf.clone_from(&source.buf);
+        if self.buf.len() == source.buf.len() {
+            let cap = source.buf.len();
+            let end = source.head + source.len;
+            if end <= cap {
+                self.buf[source.head..end].copy_from_slice(&source.buf[source.head..end]);
+            } else {
+                self.buf[source.head..].copy_from_slice(&source.buf[source.head..]);
+                self.buf[..end - cap].copy_from_slice(&source.buf[..end - cap]);
+            }
+        } else {
+            self.buf.clone_from(&source.buf);
+        }
         self.head = source.head;
         self.len = source.len;
     }
