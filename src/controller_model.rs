@@ -139,22 +139,7 @@ pub fn controller_model_with(
 /// The model's 12 coefficients at airspeed `v` (m/s) in the fit's order (module docs): CL0,
 /// CLα, CL_γ0, CL_δH, CD0, k, CT_γ0, Cm0, Cmα, Cmq, Cm_γ0, Cm_δH.
 pub fn coefficient_columns(m: &LongitudinalModel, v: f64) -> [f64; 12] {
-    let a = &m.aero;
-    [
-        &a.cl0,
-        &a.cl_alpha,
-        &a.cl_gamma0,
-        &a.cl_delta_h,
-        &a.cd0,
-        &a.k_induced,
-        &a.ct_gamma0,
-        &a.cm0,
-        &a.cm_alpha,
-        &a.cm_q,
-        &a.cm_gamma0,
-        &a.cm_delta_h,
-    ]
-    .map(|s| s.eval(v))
+    m.aero.splines().map(|s| s.eval(v))
 }
 
 /// One held state of the fit: the body (level, at α, with pitch rate Q) and the controls.

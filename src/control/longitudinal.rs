@@ -255,8 +255,9 @@ impl<T: AdScalar> Coefficients<T> {
 }
 
 impl AeroCoefficients {
-    /// The twelve splines in field order.
-    fn splines(&self) -> [&Spline; 12] {
+    /// The twelve splines in field order (the order of the fit's columns,
+    /// [`crate::controller_model::coefficient_columns`]).
+    pub fn splines(&self) -> [&Spline; 12] {
         [
             &self.cl0,
             &self.cl_alpha,
