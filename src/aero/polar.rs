@@ -320,7 +320,7 @@ pub fn clark_y_polar_path() -> std::path::PathBuf {
 }
 
 /// The section constants the strip theory uses at one Reynolds number.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SectionConstants {
     /// Reynolds number these constants belong to.
     pub re: f64,

@@ -634,7 +634,7 @@ impl StripTheory {
             // In groups of strips, first the head of each strip's computation (a square root,
             // the section lookup, a division, the lag: a long dependency chain), then the
             // rest: the processor overlaps the group's chains.
-            let mut ahead = [(SpeedTerms::default(), 0.0, 0.0, 0.0); AHEAD];
+            let mut ahead = [StripHead::default(); AHEAD];
             let groups = self
                 .strips
                 .chunks(AHEAD)
@@ -645,9 +645,10 @@ impl StripTheory {
                     .iter()
                     .zip(xs.chunks_exact(nl))
                     .zip(dxs.chunks_exact_mut(nl));
-                for (a, ((strip, x), dx)) in ahead.iter_mut().zip(lagged) {
-                    let speed = self.speed_terms(&factors, &flow_of(strip));
-                    let y = flow_of(strip).w_34 * speed.inv_u - speed.sec.zero_lift_angle;
+                for (head, ((strip, x), dx)) in ahead.iter_mut().zip(lagged) {
+                    let flow = flow_of(strip);
+                    let speed = self.speed_terms(&factors, &flow);
+                    let y = flow.w_34 * speed.inv_u - speed.sec.zero_lift_angle;
                     let rate = factors.rate_per_speed * speed.big_u;
                     // The default four-term lag unrolled; any other through the generic loops.
                     let out = match (
@@ -660,14 +661,22 @@ impl StripTheory {
                             self.lag.output(y, x)
                         }
                     };
-                    *a = (speed, y, rate, speed.kappa * out);
+                    *head = StripHead {
+                        flow,
+                        speed,
+                        lag_in: y,
+                        rate,
+                        alpha_e: speed.kappa * out,
+                    };
                 }
-                for (i, strip) in group.iter().enumerate() {
-                    let j = g * AHEAD + i;
-                    let (speed, lag_in, rate, alpha_e) = ahead[i];
+                for (i, (strip, head)) in group.iter().zip(&ahead).enumerate() {
                     let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
-                    let f = self.section(&factors, &flow_of(strip), &speed, alpha_e);
-                    seen(w * self.strips.len() + j, lag_in, rate);
+                    let f = self.section(&factors, &head.flow, &head.speed, head.alpha_e);
+                    seen(
+                        w * self.strips.len() + g * AHEAD + i,
+                        head.lag_in,
+                        head.rate,
+                    );
                     let (q, n, ch) = (f.n_quarter * dy, f.n_mid * dy, f.fx * dy);
                     nq += q;
                     nm += n;
@@ -797,7 +806,7 @@ const AHEAD: usize = 4;
 
 /// The part of a strip's section computation that depends on its air speed alone
 /// ([`StripTheory::speed_terms`]).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct SpeedTerms {
     /// Air speed |(u, w½)| (m/s), and the same floored at 1e-9 m/s.
     v_hat: f64,
@@ -810,24 +819,16 @@ struct SpeedTerms {
     kappa: f64,
 }
 
-impl Default for SpeedTerms {
-    fn default() -> Self {
-        Self {
-            v_hat: 0.0,
-            big_u: 0.0,
-            inv_u: 0.0,
-            sec: SectionConstants {
-                re: 0.0,
-                lift_slope: 0.0,
-                zero_lift_angle: 0.0,
-                cd0: 0.0,
-                cm_ac: 0.0,
-                stall_max: 0.0,
-                stall_min: 0.0,
-            },
-            kappa: 0.0,
-        }
-    }
+/// A strip's head as the strip loop computes it ahead of the rest of its section: its flow,
+/// [`SpeedTerms`], the lag's input y = α¾ − α_L0 and rate 2U/c, and the effective angle
+/// α_e = κ·(lagged y).
+#[derive(Clone, Copy, Debug, Default)]
+struct StripHead {
+    flow: SectionFlow,
+    speed: SpeedTerms,
+    lag_in: f64,
+    rate: f64,
+    alpha_e: f64,
 }
 
 impl StripTheory {
@@ -894,7 +895,7 @@ impl SectionFactors {
 }
 
 /// The flow one strip sees (module docs, item 1): m/s, rad/s, m/s², rad/s².
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct SectionFlow {
     /// Chordwise air speed, positive from leading to trailing edge.
     u: f64,
