@@ -88,38 +88,92 @@ impl Spline {
     /// the controller's cost.
     #[inline(always)]
     pub fn eval<T: AdScalar>(&self, v: T) -> T {
-        let n = self.knots.len();
-        if n == 1 {
-            return T::from(self.coefs[0][0]);
-        }
-        let vr = v.re();
-        if vr.is_nan() {
-            // No interval to evaluate in: NaN propagates (the NID law then reports NonFinite
-            // and holds the control) instead of an index underflow below.
-            return v * f64::NAN;
-        }
-        let (i, t) = if vr <= self.knots[0] {
-            // Linear continuation below the first knot.
-            let [a, b, _, _] = self.coefs[0];
-            return (v - self.knots[0]) * b + a;
-        } else if vr >= self.knots[n - 1] {
-            let [a, b, c, d] = self.coefs[n - 2];
-            let hl = self.knots[n - 1] - self.knots[n - 2];
-            let y_end = a + hl * (b + hl * (c + hl * d));
-            let slope_end = b + hl * (2.0 * c + 3.0 * d * hl);
-            return (v - self.knots[n - 1]) * slope_end + y_end;
-        } else {
-            // knots[0] < vr < knots[n − 1]: i is the last knot not above vr. A linear scan:
-            // the tables have a handful of knots.
-            let i = self.knots[1..n - 1]
-                .iter()
-                .take_while(|&&k| k <= vr)
-                .count();
-            (i, v - self.knots[i])
-        };
-        let [a, b, c, d] = self.coefs[i];
-        ((t * d + c) * t + b) * t + a
+        let place = Piece::of(&self.knots, v.re());
+        let coefs = &self.coefs[place.interval()];
+        place.value(v, &self.knots, coefs, || end_line(&self.knots, &self.coefs))
     }
+}
+
+/// Where an argument falls on a spline's knots: which piece of the spline gives its value.
+#[derive(Clone, Copy, Debug)]
+enum Piece {
+    /// One knot: the spline is a constant.
+    Constant,
+    /// A NaN argument: no interval to evaluate in, so NaN propagates (the NID law then
+    /// reports NonFinite and holds the control) instead of an index underflow.
+    NotANumber,
+    /// Below the first knot: the first interval's line continued.
+    Below,
+    /// Above the last knot: the line of the end value and slope.
+    Above,
+    /// Inside, in interval i: i is the last knot not above the argument.
+    Interval(usize),
+}
+
+impl Piece {
+    #[inline(always)]
+    fn of(knots: &[f64], vr: f64) -> Self {
+        let n = knots.len();
+        if n == 1 {
+            Piece::Constant
+        } else if vr.is_nan() {
+            Piece::NotANumber
+        } else if vr <= knots[0] {
+            Piece::Below
+        } else if vr >= knots[n - 1] {
+            Piece::Above
+        } else {
+            // knots[0] < vr < knots[n − 1]. A linear scan: the tables have a handful of knots.
+            Piece::Interval(knots[1..n - 1].iter().take_while(|&&k| k <= vr).count())
+        }
+    }
+
+    /// The interval whose coefficients [`Self::value`] reads (0 where it reads the first or
+    /// none).
+    #[inline(always)]
+    fn interval(self) -> usize {
+        match self {
+            Piece::Interval(i) => i,
+            _ => 0,
+        }
+    }
+
+    /// A spline's value at `v` in this piece, from its `knots`, the coefficients of
+    /// [`Self::interval`] and, above the knots, its end value and slope.
+    #[inline(always)]
+    fn value<T: AdScalar>(
+        self,
+        v: T,
+        knots: &[f64],
+        &[a, b, c, d]: &[f64; 4],
+        end: impl FnOnce() -> (f64, f64),
+    ) -> T {
+        match self {
+            Piece::Constant => T::from(a),
+            Piece::NotANumber => v * f64::NAN,
+            Piece::Below => (v - knots[0]) * b + a,
+            Piece::Above => {
+                let (y_end, slope_end) = end();
+                (v - knots[knots.len() - 1]) * slope_end + y_end
+            }
+            Piece::Interval(i) => {
+                let t = v - knots[i];
+                ((t * d + c) * t + b) * t + a
+            }
+        }
+    }
+}
+
+/// Value and slope at the last knot of a spline of two or more knots with the interval
+/// coefficients `coefs`: the line it continues along above its knots.
+fn end_line(knots: &[f64], coefs: &[[f64; 4]]) -> (f64, f64) {
+    let n = knots.len();
+    let [a, b, c, d] = coefs[n - 2];
+    let hl = knots[n - 1] - knots[n - 2];
+    (
+        a + hl * (b + hl * (c + hl * d)),
+        b + hl * (2.0 * c + 3.0 * d * hl),
+    )
 }
 
 /// `K` splines on one knot vector, evaluated together: the interval is located once for all
@@ -148,15 +202,10 @@ impl<const K: usize> SplineSet<K> {
             .collect();
         let end = std::array::from_fn(|k| {
             if n == 1 {
-                return (0.0, 0.0);
+                (0.0, 0.0)
+            } else {
+                end_line(knots, &splines[k].coefs)
             }
-            // As in `Spline::eval`.
-            let [a, b, c, d] = splines[k].coefs[n - 2];
-            let hl = knots[n - 1] - knots[n - 2];
-            (
-                a + hl * (b + hl * (c + hl * d)),
-                b + hl * (2.0 * c + 3.0 * d * hl),
-            )
         });
         Some(Self {
             knots: knots.clone(),
@@ -168,38 +217,9 @@ impl<const K: usize> SplineSet<K> {
     /// The K splines at `v` ([`Spline::eval`] of each).
     #[inline(always)]
     pub fn eval<T: AdScalar>(&self, v: T) -> [T; K] {
-        let n = self.knots.len();
-        if n == 1 {
-            return std::array::from_fn(|k| T::from(self.coefs[0][k][0]));
-        }
-        let vr = v.re();
-        if vr.is_nan() {
-            return [v * f64::NAN; K];
-        }
-        if vr <= self.knots[0] {
-            let t = v - self.knots[0];
-            return std::array::from_fn(|k| {
-                let [a, b, _, _] = self.coefs[0][k];
-                t * b + a
-            });
-        }
-        if vr >= self.knots[n - 1] {
-            let t = v - self.knots[n - 1];
-            return std::array::from_fn(|k| {
-                let (y_end, slope_end) = self.end[k];
-                t * slope_end + y_end
-            });
-        }
-        let i = self.knots[1..n - 1]
-            .iter()
-            .take_while(|&&k| k <= vr)
-            .count();
-        let t = v - self.knots[i];
-        let c = &self.coefs[i];
-        std::array::from_fn(|k| {
-            let [a, b, c2, d] = c[k];
-            ((t * d + c2) * t + b) * t + a
-        })
+        let place = Piece::of(&self.knots, v.re());
+        let coefs = &self.coefs[place.interval()];
+        std::array::from_fn(|k| place.value(v, &self.knots, &coefs[k], || self.end[k]))
     }
 }
 
