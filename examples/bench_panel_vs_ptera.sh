@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Side-by-side benchmark of our unsteady vortex-lattice solver against PteraSoftware 5.1.0
-# on the reference case (shared/reference/ptera: paper's wing, 4 x 12 panels per wing,
+# on the reference case (tests/reference/ptera: paper's wing, 4 x 12 panels per wing,
 # 80 steps per cycle, 3 cycles, whole free wake, 8 m/s, 1 mm root gap).
 #
 # usage: examples/bench_panel_vs_ptera.sh [V] [extra run_ptera.py options, e.g. --prescribed]
@@ -17,8 +17,7 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 V=${1:-8}
 shift || true
-REF=$ROOT/../shared/reference/ptera
-[ -d "$REF" ] || REF=/work/shared/reference/ptera
+REF=$ROOT/tests/reference/ptera
 
 if [ ! -x .venv-ptera/bin/python ] || ! .venv-ptera/bin/python -c 'import pterasoftware' 2>/dev/null; then
     python3 -m venv .venv-ptera

@@ -1,5 +1,5 @@
-//! PteraSoftware reference histories (`shared/reference/ptera/`, see its README), read at run
-//! time: `../shared/reference` beside the crate, else `/work/shared/reference`.
+//! PteraSoftware reference histories (`tests/reference/ptera/`, see `tests/reference/README.md`),
+//! read at run time.
 //!
 //! Include from an example with `#[path = "support/ptera.rs"] mod ptera;`.
 #![allow(dead_code)] // each example uses part of the API
@@ -8,12 +8,9 @@ use animalopter::aero::strip::first_harmonic;
 use std::ops::Range;
 use std::path::PathBuf;
 
-/// The reference folder `ptera/`, if it is at hand.
-pub fn dir() -> Option<PathBuf> {
-    let local = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/ptera");
-    [local, PathBuf::from("/work/shared/reference/ptera")]
-        .into_iter()
-        .find(|d| d.is_dir())
+/// The reference folder `tests/reference/ptera/`.
+pub fn dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference/ptera")
 }
 
 /// One PteraSoftware run: time (s), CL and CD (S = 0.032 m², both wings) per step.
@@ -27,10 +24,7 @@ pub struct History {
 impl History {
     /// Reads `file` from [`dir`]; `None` (with a note on stderr) if it is not there.
     pub fn load(file: &str) -> Option<Self> {
-        let Some(path) = dir().map(|d| d.join(file)) else {
-            eprintln!("note: shared/reference/ptera not found; PteraSoftware data left out");
-            return None;
-        };
+        let path = dir().join(file);
         let text = match std::fs::read_to_string(&path) {
             Ok(t) => t,
             Err(e) => {

@@ -554,13 +554,9 @@ mod tests {
             .collect()
     }
 
+    /// The repository's reference data (`tests/reference/`, see its README).
     pub(crate) fn reference_dir() -> std::path::PathBuf {
-        let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference");
-        if local.exists() {
-            local
-        } else {
-            Path::new("/work/shared/reference").to_path_buf()
-        }
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference")
     }
 
     #[test]

@@ -1,14 +1,9 @@
-//! Where the shared reference data are: `../shared/reference` beside the checkout (as in CI),
-//! else the workplace's `/work/shared/reference`.
+//! The reference data of `tests/reference/` (see its README): results of PteraSoftware,
+//! Theodorsen/Garrick, NeuralFoil/XFOIL and SHARPy that the physics tests compare against.
 
 use std::path::PathBuf;
 
-/// The reference data directory (`shared/reference`, read-only).
+/// The folder `tests/reference` of this repository.
 pub fn reference_dir() -> PathBuf {
-    let local = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/reference");
-    if local.exists() {
-        local
-    } else {
-        PathBuf::from("/work/shared/reference")
-    }
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference")
 }
