@@ -1,4 +1,4 @@
-//! Where a fuzz input's time goes (docs/reliability.md, "Cost per input"): the harness of
+//! Where a fuzz input's time goes (docs/reliability.md, "Call-sequence fuzzing", cost pins): the harness of
 //! `tests/fmi_calls/mod.rs` over the committed seeds and random inputs, per model, and the
 //! parts of a lifecycle timed alone: the GUID, instantiation (the plant's polar load and fit),
 //! initialization (the plant's warm-up, the controller's strip-theory model).
@@ -117,11 +117,11 @@ fn main() {
             animalopter::fmi::description::guid::<Controller>()
         ))
     );
-    let polar = animalopter::aero::polar::clark_y_polar_path();
     println!(
-        "Clark Y polar: load {:.3} ms, load + fit {:.3} ms",
+        "Clark Y polar: parse {:.3} ms, parse + fit {:.3} ms",
         1e3 * per_call(50, || drop(
-            animalopter::aero::polar::PolarTable::load(&polar).unwrap()
+            animalopter::aero::polar::PolarTable::parse(animalopter::aero::polar::CLARK_Y_POLAR)
+                .unwrap()
         )),
         1e3 * per_call(50, || drop(
             animalopter::aero::polar::SectionModel::clark_y().unwrap()

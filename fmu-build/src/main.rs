@@ -1,6 +1,8 @@
 //! `cargo run --release -p fmu-build [-- OPTIONS]`: builds the two FMUs of this workspace.
 //!
-//! 1. builds both cdylib crates in release (`$CARGO build --release -p animalopter-fmu -p nid-controller-fmu`);
+//! 1. builds both cdylib crates in release for the host or `--target` (`$CARGO build --release --target
+//!    TRIPLE -p animalopter-fmu -p nid-controller-fmu`), with the build's folders remapped so that the
+//!    binaries are the same in every clone (see `cargo_build_release`);
 //! 2. generates each `modelDescription.xml` from the model tables (`animalopter::fmi::model_description_xml`)
 //!    and writes the committed copies (top-level `modelDescription.xml` = Animalopter,
 //!    `fmus/nid-controller/modelDescription.xml` = NidController), or with `--check` only compares them;
@@ -51,15 +53,22 @@ const FMUS: [FmuSpec; 2] = [
 ];
 
 const USAGE: &str = "\
-usage: cargo run --release -p fmu-build -- [--out DIR] [--check] [--skip-cargo]
-  --out DIR     write the .fmu files and their staged trees to DIR (default: <target>/fmu)
-  --check       do not rewrite the committed modelDescription.xml copies; fail if they are stale
-  --skip-cargo  package the cdylibs already in <target>/release instead of building them
-                (for the archive reproducibility test)";
+usage: cargo run --release -p fmu-build -- [--out DIR] [--check] [--target TRIPLE] [--skip-cargo]
+  --out DIR        write the .fmu files and their staged trees to DIR (default: <target>/fmu)
+  --check          do not rewrite the committed modelDescription.xml copies; fail if they are stale
+  --target TRIPLE  build the binaries for this Rust target (default: the host, e.g.
+                   x86_64-unknown-linux-gnu -> binaries/linux64); the target's standard library
+                   (`rustup target add TRIPLE`) and a linker for it must be installed
+  --workspace DIR  build and package the workspace in DIR (default: the one fmu-build was
+                   built from; the reproducibility test builds a copy in another folder)
+  --skip-cargo     package the cdylibs already in <target>/<TRIPLE>/release instead of building
+                   them (for the archive reproducibility test)";
 
 struct Options {
     out: Option<PathBuf>,
     check: bool,
+    target: Option<String>,
+    workspace: Option<PathBuf>,
     skip_cargo: bool,
 }
 
@@ -67,6 +76,8 @@ fn parse_args() -> Result<Options, String> {
     let mut options = Options {
         out: None,
         check: false,
+        target: None,
+        workspace: None,
         skip_cargo: false,
     };
     let mut args = std::env::args().skip(1);
@@ -77,6 +88,11 @@ fn parse_args() -> Result<Options, String> {
                 options.out = Some(PathBuf::from(dir));
             }
             "--check" => options.check = true,
+            "--workspace" => {
+                let dir = args.next().ok_or("--workspace needs a directory")?;
+                options.workspace = Some(PathBuf::from(dir));
+            }
+            "--target" => options.target = Some(args.next().ok_or("--target needs a triple")?),
             "--skip-cargo" => options.skip_cargo = true,
             "-h" | "--help" => {
                 println!("{USAGE}");
@@ -116,7 +132,12 @@ fn target_dir(root: &Path) -> PathBuf {
 
 /// Builds and packages every FMU. Returns Ok(false) when `--check` found a stale committed file.
 fn run(options: &Options) -> Result<bool, String> {
-    let root = workspace_root();
+    let root = match &options.workspace {
+        Some(dir) => std::env::current_dir()
+            .map_err(|e| e.to_string())?
+            .join(dir),
+        None => workspace_root(),
+    };
     let target = target_dir(&root);
     let out = match &options.out {
         Some(dir) => std::env::current_dir()
@@ -124,8 +145,12 @@ fn run(options: &Options) -> Result<bool, String> {
             .join(dir),
         None => target.join("fmu"),
     };
+    let platform = match &options.target {
+        Some(triple) => Platform::of(triple)?,
+        None => Platform::host()?,
+    };
     if !options.skip_cargo {
-        cargo_build_release(&root)?;
+        cargo_build_release(&root, &target, &platform)?;
     }
     fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
 
@@ -135,9 +160,10 @@ fn run(options: &Options) -> Result<bool, String> {
         let id = model_identifier(&xml)?;
         up_to_date &= sync_committed(&root.join(spec.committed_xml), &xml, options.check)?;
 
-        let so_name = format!("lib{}.so", spec.package.replace('-', "_"));
-        let so_path = target.join("release").join(&so_name);
-        let so = fs::read(&so_path).map_err(|e| format!("{}: {e}", so_path.display()))?;
+        let library = (platform.library)(&spec.package.replace('-', "_"));
+        let library_path = target.join(&platform.triple).join("release").join(&library);
+        let binary =
+            fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
 
         let mut entries = vec![
             Entry {
@@ -146,8 +172,8 @@ fn run(options: &Options) -> Result<bool, String> {
                 executable: false,
             },
             Entry {
-                path: format!("binaries/linux64/{id}.so"),
-                data: so,
+                path: format!("binaries/{}/{id}.{}", platform.fmi_dir, platform.extension),
+                data: binary,
                 executable: true,
             },
             Entry {
@@ -172,11 +198,103 @@ fn run(options: &Options) -> Result<bool, String> {
     Ok(up_to_date)
 }
 
-/// Runs cargo (the one that runs us, from `$CARGO`) to build both cdylibs in release.
-fn cargo_build_release(root: &Path) -> Result<(), String> {
+/// The platform the FMUs are built for: a Rust target triple and where FMI 2.0 (§2.3) puts its
+/// binaries inside the archive.
+struct Platform {
+    triple: String,
+    /// `binaries/<fmi_dir>/`: `linux64`, `win64`, `darwin64`, ...
+    fmi_dir: &'static str,
+    /// The cdylib's file name for a package name with `-` → `_`: `lib{}.so`, `{}.dll`, `lib{}.dylib`.
+    library: fn(&str) -> String,
+    /// The file name FMI 2.0 gives the library: `<modelIdentifier>` plus this extension.
+    extension: &'static str,
+}
+
+impl Platform {
+    /// The platform of a target triple, if FMI 2.0 names one for it.
+    fn of(triple: &str) -> Result<Self, String> {
+        let arch64 = triple.starts_with("x86_64-") || triple.starts_with("aarch64-");
+        let arch32 = triple.starts_with("i686-") || triple.starts_with("i586-");
+        let (fmi_dir, library, extension): (_, fn(&str) -> String, _) = match (
+            triple.contains("-linux-"),
+            triple.contains("-windows-"),
+            triple.contains("-apple-darwin"),
+        ) {
+            (true, _, _) if triple.starts_with("x86_64-") => {
+                ("linux64", |p| format!("lib{p}.so"), "so")
+            }
+            (true, _, _) if arch32 => ("linux32", |p| format!("lib{p}.so"), "so"),
+            (_, true, _) if triple.starts_with("x86_64-") => {
+                ("win64", |p| format!("{p}.dll"), "dll")
+            }
+            (_, true, _) if arch32 => ("win32", |p| format!("{p}.dll"), "dll"),
+            (_, _, true) if arch64 => ("darwin64", |p| format!("lib{p}.dylib"), "dylib"),
+            _ => {
+                return Err(format!(
+                    "FMI 2.0 names no platform for target {triple} (it has win32, win64, linux32, \
+                         linux64, darwin32, darwin64)"
+                ))
+            }
+        };
+        Ok(Self {
+            triple: triple.to_owned(),
+            fmi_dir,
+            library,
+            extension,
+        })
+    }
+
+    /// The platform of the Rust compiler's host (`rustc -vV`).
+    fn host() -> Result<Self, String> {
+        let rustc = std::env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
+        let output = Command::new(rustc)
+            .arg("-vV")
+            .output()
+            .map_err(|e| format!("cannot run rustc -vV: {e}"))?;
+        let text = String::from_utf8_lossy(&output.stdout);
+        let triple = text
+            .lines()
+            .find_map(|l| l.strip_prefix("host: "))
+            .ok_or("rustc -vV names no host")?;
+        Self::of(triple.trim())
+    }
+}
+
+/// Runs cargo (the one that runs us, from `$CARGO`) to build both cdylibs in release for
+/// `platform`, into `<target>/<triple>/release/`.
+///
+/// The build is the same wherever the sources and the target folder are: rustc remaps the
+/// workspace root, the target folder and cargo's home (registry sources) to fixed names, so no
+/// absolute path of this machine reaches the libraries, and the symbol hashes that depend on the
+/// code's text (ThinLTO's `.llvm.<hash>` suffixes) are the same in every clone. The remapping
+/// is passed in `CARGO_ENCODED_RUSTFLAGS` after the user's own flags. An explicit `--target`
+/// keeps these flags off the host artifacts (build scripts, proc macros, and everything that
+/// `cargo build`/`cargo test` build in `<target>/release`), so the two builds do not invalidate
+/// each other.
+fn cargo_build_release(root: &Path, target: &Path, platform: &Platform) -> Result<(), String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut flags: Vec<String> = match std::env::var("CARGO_ENCODED_RUSTFLAGS") {
+        Ok(encoded) if !encoded.is_empty() => encoded.split('\x1f').map(str::to_owned).collect(),
+        _ => std::env::var("RUSTFLAGS")
+            .map(|f| f.split_whitespace().map(str::to_owned).collect())
+            .unwrap_or_default(),
+    };
+    // rustc uses the last matching remapping, so the more specific folders come last.
+    let mut remaps = Vec::new();
+    if let Some(home) = cargo_home() {
+        remaps.push((home, "/cargo"));
+    }
+    remaps.push((root.to_path_buf(), "/animalopter"));
+    remaps.push((target.to_path_buf(), "/animalopter/target"));
+    for (from, to) in remaps {
+        flags.push(format!("--remap-path-prefix={}={to}", from.display()));
+    }
     let mut command = Command::new(cargo);
-    command.current_dir(root).args(["build", "--release"]);
+    command
+        .current_dir(root)
+        .args(["build", "--release", "--target", &platform.triple])
+        .env("CARGO_ENCODED_RUSTFLAGS", flags.join("\x1f"))
+        .env_remove("RUSTFLAGS");
     for spec in &FMUS {
         command.args(["-p", spec.package]);
     }
@@ -188,6 +306,13 @@ fn cargo_build_release(root: &Path) -> Result<(), String> {
     } else {
         Err(format!("cargo build failed: {status}"))
     }
+}
+
+/// Cargo's home folder (`$CARGO_HOME`, else `~/.cargo`), where the registry's sources are.
+fn cargo_home() -> Option<PathBuf> {
+    std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| Path::new(&h).join(".cargo")))
 }
 
 /// `CoSimulation@modelIdentifier`, which names the shared library inside the FMU.

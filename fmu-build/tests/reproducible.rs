@@ -1,10 +1,10 @@
-//! Packaging twice gives byte-identical .fmu files, and each archive holds exactly the staged tree
-//! the other tests load, with the layout FMI 2.0 prescribes.
-//!
-//! Runs the `fmu-build` binary with `--skip-cargo`: it packages the release cdylibs already built in
-//! `<target>/release` (by `cargo run --release -p fmu-build`, which `./run-tests` runs first), so the
-//! test checks the archive's determinism without paying for two release builds. Whether the `.so`
-//! itself is reproducible across rebuilds was checked by hand (see the fmu-pack report).
+//! The same sources give byte-identical `.fmu` files:
+//! - packaging twice (`fmu-build --skip-cargo`, on the cdylibs that `cargo run --release -p
+//!   fmu-build`, run first by `./run-tests`, built) gives the same archives, each holding exactly
+//!   the staged tree the other tests load, in the layout FMI 2.0 prescribes;
+//! - a copy of the sources in another folder, with a target folder of its own, built from cold,
+//!   gives the same archives as this checkout's build: no path of the folder the sources are in
+//!   reaches the binaries.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -104,4 +104,94 @@ fn two_packagings_are_byte_identical_and_match_the_staged_tree() {
             entries.len()
         );
     }
+}
+
+/// The files of this checkout that git knows (tracked, and untracked ones it does not ignore),
+/// relative to the workspace root, as they are in the working tree.
+fn source_files(root: &Path) -> Vec<PathBuf> {
+    let out = Command::new("git")
+        .args([
+            "ls-files",
+            "-z",
+            "--cached",
+            "--others",
+            "--exclude-standard",
+        ])
+        .current_dir(root)
+        .output()
+        .expect("running git ls-files");
+    assert!(out.status.success(), "git ls-files failed");
+    out.stdout
+        .split(|b| *b == 0)
+        .filter(|p| !p.is_empty())
+        .map(|p| PathBuf::from(String::from_utf8(p.to_vec()).unwrap()))
+        .filter(|p| root.join(p).is_file()) // deleted in the working tree
+        .collect()
+}
+
+#[test]
+fn a_build_in_another_folder_gives_the_same_fmus() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let here = root.join("target/fmu");
+    // A folder whose path differs from this checkout's in name and length.
+    let copy = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("another-folder/animalopter-copy");
+    let _ = std::fs::remove_dir_all(&copy);
+    for file in source_files(root) {
+        let to = copy.join(&file);
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        std::fs::copy(root.join(&file), &to).unwrap();
+    }
+    let out = copy.join("out-fmu");
+    let status = Command::new(env!("CARGO"))
+        .args([
+            "run",
+            "--offline",
+            "--release",
+            "-p",
+            "fmu-build",
+            "--",
+            "--check",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(&copy)
+        .env("CARGO_TARGET_DIR", copy.join("target"))
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .env_remove("RUSTFLAGS")
+        .status()
+        .expect("running cargo in the copy");
+    assert!(
+        status.success(),
+        "building the FMUs in {} failed",
+        copy.display()
+    );
+    for id in IDS {
+        let name = format!("{id}.fmu");
+        let a = std::fs::read(here.join(&name)).unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (run `cargo run --release -p fmu-build` first)",
+                here.display()
+            )
+        });
+        let b = std::fs::read(out.join(&name)).unwrap();
+        if a != b {
+            let differing: Vec<String> = tree(&here.join(id))
+                .into_iter()
+                .zip(tree(&out.join(id)))
+                .filter(|(x, y)| x != y)
+                .map(|(x, _)| x.0)
+                .collect();
+            panic!(
+                "{name} differs between {} and {}: {differing:?}",
+                here.display(),
+                out.display()
+            );
+        }
+        println!(
+            "{name}: {} bytes, identical when built in {}",
+            a.len(),
+            copy.display()
+        );
+    }
+    std::fs::remove_dir_all(&copy).unwrap();
 }

@@ -72,9 +72,9 @@ impl PolarTable {
         Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
 
-    /// The Clark Y table shipped with the plant FMU, read from the source tree.
+    /// The Clark Y table shipped with the plant FMU ([`CLARK_Y_POLAR`], built in).
     pub fn clark_y() -> Result<Self, String> {
-        Self::load(&clark_y_polar_path())
+        Self::parse(CLARK_Y_POLAR).map_err(|e| format!("the built-in Clark Y polar: {e}"))
     }
 
     /// Parses the text of a polar file. Lines starting with `#` and blank lines are ignored;
@@ -314,8 +314,15 @@ fn bracket(n: usize, x: impl Fn(usize) -> f64, v: f64) -> (usize, usize, f64) {
     (i, i + 1, (v - x(i)) / (x(i + 1) - x(i)))
 }
 
-/// Path of the Clark Y polar shipped with the plant FMU, in the source tree.
-pub fn clark_y_polar_path() -> std::path::PathBuf {
+/// The Clark Y polar shipped with the plant FMU (`fmus/animalopter/resources/clarky_polar.csv`),
+/// built into the library: tests, examples and [`Trim::at`](crate::trim::Trim::at) need no file
+/// at run time, and no path of the build machine reaches the binaries.
+pub const CLARK_Y_POLAR: &str = include_str!("../../fmus/animalopter/resources/clarky_polar.csv");
+
+/// Path of the Clark Y polar shipped with the plant FMU, in the source tree (the unit tests
+/// instantiate the FMUs with its folder as their resources).
+#[cfg(test)]
+pub(crate) fn clark_y_polar_path() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/animalopter/resources/clarky_polar.csv")
 }
 
