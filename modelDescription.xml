@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Animalopter" guid="{f3973287-64c5-7ef5-1607-e74ba63d57ce}" description="Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Animalopter" guid="{4d2c8f3a-171f-4afe-9802-be2d11b73f0c}" description="Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Animalopter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -121,7 +121,7 @@
       <Integer min="1" max="500" start="20"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="strip.stallBlend" valueReference="11" description="Half-width of the stall band: within it of either static stall angle a strip&apos;s loads blend smoothly from attached to DeLaurier&apos;s separated flow (0: his sharp switch). Real sections do not stall instantaneously, and the smooth blend keeps the RK4 integration fourth-order accurate" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="strip.stallBlend" valueReference="11" description="Half-width of the stall band: within this angle of either static stall angle a strip&apos;s loads blend smoothly from attached to DeLaurier&apos;s separated flow. 0 gives his sharp switch" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0" max="0.17453292519943295" start="0.02617993877991494"/>
     </ScalarVariable>
     <!-- index 13 -->

@@ -1,16 +1,14 @@
-//! The controller's internal model against the resolution of its cycle averages (steps per
-//! cycle; the lag states on their periodic orbit, `controller_model_at`), and the former
-//! construction with 3 warm cycles from equilibrium (`controller_model_with`): build time, the
-//! model's level trim at 10 m/s and the largest change of each of the 12 coefficients (at the
-//! 5 airspeeds, relative to the column's largest value) against a fine fit (T/400, periodic).
-//! The table in `docs/nid-controller.md`, "Cost of the internal model".
+//! The controller's internal model (`controller_model_at`, the lag states on their periodic
+//! orbit) against the resolution of its cycle averages, T/400 … T/25 (RK4 steps per flapping
+//! cycle; the controller's default is `controller_model::STEPS_PER_CYCLE`, its FMU parameter
+//! `model.stepsPerCycle`): for each, the build time, the model's level trim at 10 m/s and the
+//! three largest changes of the 12 coefficients (at the 5 airspeeds of the controller's grid,
+//! relative to the column's largest value) against the finest fit, T/400.
 //!
 //! Run: `cargo run --release --example ctrl_model_resolution`
 use animalopter::aero::polar::SectionModel;
 use animalopter::control::longitudinal::LongitudinalModel;
-use animalopter::controller_model::{
-    coefficient_columns, controller_model_at, controller_model_with,
-};
+use animalopter::controller_model::{coefficient_columns, controller_model_at};
 use animalopter::flight::{FlightConfig, FlightSim};
 
 const NAMES: [&str; 12] = [
@@ -19,6 +17,8 @@ const NAMES: [&str; 12] = [
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut cfg = FlightConfig::trimmed_default();
+    // The model holds the body and solves the lag states' orbits itself: the plant's warm-up
+    // at construction would only cost time.
     cfg.warm_cycles = 0;
     let sim = FlightSim::new(cfg, SectionModel::clark_y()?)?;
     let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
@@ -57,18 +57,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             u[1].to_degrees()
         );
     };
-    let t0 = std::time::Instant::now();
-    let former = controller_model_with(&sim, &speeds, 100, 3)?;
-    report(
-        "100, 3 warm cycles (former)".into(),
-        &former,
-        t0.elapsed().as_secs_f64(),
-    );
     for steps in [400, 200, 100, 80, 64, 50, 40, 32, 25] {
         let t0 = std::time::Instant::now();
         match controller_model_at(&sim, &speeds, steps) {
-            Ok(m) => report(format!("{steps}, orbit"), &m, t0.elapsed().as_secs_f64()),
-            Err(e) => println!("{steps}: {e}"),
+            Ok(m) => report(format!("T/{steps}"), &m, t0.elapsed().as_secs_f64()),
+            Err(e) => println!("T/{steps}: {e}"),
         }
     }
     Ok(())

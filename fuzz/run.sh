@@ -3,9 +3,9 @@
 # toolchain (RUSTC_BOOTSTRAP=1 unlocks the -Z flags cargo-fuzz passes).
 #   fuzz/run.sh [RUNS] [TARGET...]      default: 1000000 runs of each of plant, controller
 #   FUZZ_SECONDS=N fuzz/run.sh ...      also stop each target after N seconds
-#   FUZZ_CARGO_FLAGS="--no-trace-compares" fuzz/run.sh ...   extra cargo-fuzz flags (comparison
-#                                        tracing is ~35 % of an input's time; a rebuild follows;
-#                                        the 2026-12-12 campaigns ran with it)
+#   FUZZ_CARGO_FLAGS="--no-trace-compares" fuzz/run.sh ...   extra cargo-fuzz flags (without
+#                                        comparison tracing an input runs faster, libFuzzer
+#                                        sees fewer comparisons; a rebuild follows)
 #   FUZZ_ASAN_OPTIONS=...               AddressSanitizer options (default below:
 #                                        malloc_context_size=0 records no allocation stacks, which
 #                                        halves ASan's malloc/free cost; errors are still detected,

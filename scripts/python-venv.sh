@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Makes sure .venv (at the repository root) has the pinned Python tools of tests/python/requirements.txt:
-# creates it if it is missing, installs the requirements again into one that lacks any of them (e.g. a venv
-# from before the sweep tool). Used by ./run-tests and ./run-sweep.
+# creates it if it is missing, installs the requirements again into one that lacks any of them (e.g. after a
+# package was added to requirements.txt). Used by ./run-tests and ./run-sweep.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

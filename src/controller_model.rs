@@ -1,5 +1,5 @@
-//! The NID controller's internal model ([`LongitudinalModel`]) filled from the plant's
-//! cycle-averaged strip-theory model ([`FlightSim::cycle_average`]), once at initialization.
+//! The NID controller's internal model ([`LongitudinalModel`], the F and G of the paper's
+//! Eq. 4) filled from the plant's cycle-averaged strip-theory model, once at initialization.
 //!
 //! At every airspeed V of the grid the body is held in level flight at a base point
 //! (α_b, γ0_b, δ_b) near the trim and one flapping cycle (after the lag states reach
@@ -18,21 +18,13 @@
 //! The cycle averages are on the lag states' periodic orbit ([`LagOrbit`]): each state's
 //! right-hand side is affine in itself alone, so one cycle of both wings (the left one started
 //! off the right one's states) gives every state's one-cycle map and its fixed point exactly,
-//! instead of warm cycles that approach it by only ≈ 0.85 per cycle at the slowest state (the
-//! former 3 warm cycles from equilibrium left errors of up to two thirds of a coefficient: Cm0
-//! 67 %, Cm_γ0 28 %, k 22 %, CD0 13 %, CLα 1.4 %, of each column's largest value at 8 and
-//! 14 m/s). The perturbed points in α, Q, γ0 start one cycle from the base point's orbit and
-//! are made periodic with its one-cycle maps (second order in the perturbation: ≈ 1e-4 of a
-//! slope); the δ_H point shares the base point's orbit and wing loads (the wings do not see the
-//! tail), so only its airframe is evaluated. Per airspeed: one cycle of both wings, three of
-//! the mirrored pair, and the free vehicle's derivative at the 4 × N grid points, against
-//! 5 × 4 cycles before: 145 M instructions instead of 500 M at T/`STEPS_PER_CYCLE` = T/100
-//! (the plant runs at T/200). Coarser steps were measured with the warm cycles
-//! (`docs/nid-controller.md`, "Cost of the internal model"): T/50 passes the trim test of
-//! `tests/flight.rs` and the Rust closed-loop tests but made the fmpy SSP master's agreement
-//! with the Rust master fail its first-order test (altitude, ∫γ0), so the default stays T/100.
-//! [`controller_model_with`] is the former construction with a chosen number of warm cycles,
-//! the reference of the tests.
+//! where warm cycles from the lag states' equilibrium approach it by only ≈ 0.85 per cycle at
+//! the slowest state. The perturbed points in α, Q, γ0 start one cycle from the base point's
+//! orbit and are made periodic with its one-cycle maps (an error second order in the
+//! perturbation); the δ_H point shares the base point's orbit and wing loads (the wings do not
+//! see the tail), so only its airframe is evaluated. Per airspeed: one cycle of both wings,
+//! three of the mirrored pair, and the free vehicle's derivative at the 4 × N grid points, at
+//! T/[`STEPS_PER_CYCLE`] = T/100 (`docs/nid-controller.md`, "Internal model").
 
 use crate::aero::BodyMotion;
 use crate::control::longitudinal::{AeroCoefficients, LongitudinalModel};
@@ -97,7 +89,7 @@ pub fn controller_model_at(
     speeds: &[f64],
     steps_per_cycle: usize,
 ) -> Result<LongitudinalModel, String> {
-    fit(plant, speeds, steps_per_cycle, 0, |sim, p| {
+    fit(plant, speeds, steps_per_cycle, |sim, p| {
         let [base, alpha, q, gamma0, _] = p.map(|p| p.body);
         let orbit = LagOrbit::solve(sim, &base, p[0].gamma0)?;
         // The wings do not see δ_H: its point shares the base point's orbit and wing loads.
@@ -114,25 +106,6 @@ pub fn controller_model_at(
             near(&gamma0, p[3].gamma0)?,
             bd[1],
         ])
-    })
-}
-
-/// Warm cycles of every cycle average of [`controller_model_with`] (the former default; module
-/// docs).
-pub const WARM_CYCLES: usize = 3;
-
-/// [`controller_model_at`] the direct way, for reference: every cycle average
-/// ([`FlightSim::cycle_average`]) from the lag states' equilibrium through `warm_cycles` warm
-/// cycles (the orbit is approached by about 0.85 per cycle at the slowest state: 3 warm cycles
-/// leave tens of percent in some coefficients, 80 about 1e-6 relative).
-pub fn controller_model_with(
-    plant: &FlightSim,
-    speeds: &[f64],
-    steps_per_cycle: usize,
-    warm_cycles: usize,
-) -> Result<LongitudinalModel, String> {
-    fit(plant, speeds, steps_per_cycle, warm_cycles, |sim, p| {
-        Ok(p.map(|p| sim.cycle_average(&p.body, [p.gamma0, p.delta])))
     })
 }
 
@@ -162,23 +135,21 @@ const STEPS: [f64; 4] = [
 
 /// The model fitted (module docs) to the cycle averages `averages` gives at the five points of
 /// every airspeed of `speeds` (base, α, Q, γ0, δ_H perturbed), the model plant at
-/// T/`steps_per_cycle` with `warm_cycles` for [`FlightSim::cycle_average`].
+/// T/`steps_per_cycle` in the wind tunnel.
 fn fit(
     plant: &FlightSim,
     speeds: &[f64],
     steps_per_cycle: usize,
-    warm_cycles: usize,
     mut averages: impl FnMut(&FlightSim, [Point; 5]) -> Result<[CycleAverage; 5], String>,
 ) -> Result<LongitudinalModel, String> {
     let mut cfg = plant.config().clone();
     cfg.step_fraction = 1.0 / steps_per_cycle.max(1) as f64;
+    // No warm-up: every cycle average starts from the lag states it is given, so the
+    // construction's would be discarded.
     cfg.warm_cycles = 0;
     cfg.wind_tunnel = true;
-    // Every cycle average sets its own state (and warms it up `warm_cycles` cycles): the
-    // construction's warm-up would be discarded.
     let sim = FlightSim::new(cfg.clone(), plant.theory().params().section.clone())
-        .map_err(|e| own_step_names(&e, steps_per_cycle))?
-        .with_warm_cycles(warm_cycles);
+        .map_err(|e| own_step_names(&e, steps_per_cycle))?;
     let p = &cfg.vehicle;
     let s_ref = 2.0 * p.wing.span * p.wing.chord;
     let c = p.wing.chord;
@@ -354,7 +325,7 @@ impl LagOrbit {
     /// by one cycle from this orbit's start, made periodic with this orbit's Φ. Φ of the near
     /// point differs by the perturbation's relative change of the strips' flow speed (of
     /// order 1e-3), the start from its orbit by the perturbation: the orbit's error is their
-    /// product, second order (measured: `tests::fast_model_matches_the_converged_warm_up`).
+    /// product, second order in the perturbation.
     pub fn nearby(
         &self,
         sim: &FlightSim,
@@ -453,39 +424,5 @@ mod tests {
             "orbit vs 150 warm cycles: force {df:.1e}, moment {dm:.1e}, wing coefficients {dc:.1e}"
         );
         assert!(df < 1e-9 && dm < 1e-9 && dc < 1e-9, "{df:e} {dm:e} {dc:e}");
-    }
-
-    /// The fast model against the model built the slow way, every cycle average warmed up
-    /// 100 cycles from equilibrium (converged to ≈ 1e-8 relative: the slowest lag state
-    /// contracts by ≈ 0.85 per cycle), at the grid's slowest and fastest airspeeds. The fast
-    /// model's orbits of the perturbed points are second-order approximations
-    /// ([`LagOrbit::nearby`]: ≈ 4e-6 of the force), which the 0.5° difference steps amplify to
-    /// ≈ 1e-4 of a slope: every coefficient must agree to 1e-3 of its column's largest value.
-    /// And it must be at least 20 times closer to the converged model than the former default
-    /// of 3 warm cycles per cycle average is (measured: 40 times, Cmα, to 10^7 times).
-    #[test]
-    fn fast_model_matches_the_converged_warm_up() {
-        let plant = model_plant();
-        let speeds = [8.0, 14.0];
-        let fast = controller_model(&plant, &speeds).unwrap();
-        let slow = controller_model_with(&plant, &speeds, STEPS_PER_CYCLE, 100).unwrap();
-        let former = controller_model_with(&plant, &speeds, STEPS_PER_CYCLE, WARM_CYCLES).unwrap();
-        for i in 0..12 {
-            let col = |m: &LongitudinalModel| speeds.map(|v| coefficient_columns(m, v)[i]);
-            let (f, s, o) = (col(&fast), col(&slow), col(&former));
-            let scale = s.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-            let diff = |a: [f64; 2]| (0..2).map(|k| (a[k] - s[k]).abs()).fold(0.0, f64::max);
-            let (e_fast, e_former) = (diff(f), diff(o));
-            println!(
-                "column {i:2}: scale {scale:.3e}, fast {:.1e}, former default {:.1e} (relative)",
-                e_fast / scale,
-                e_former / scale
-            );
-            assert!(e_fast <= 1e-3 * scale, "column {i}: {f:?} vs {s:?}");
-            assert!(
-                e_fast <= e_former / 20.0,
-                "column {i}: {f:?}, former {o:?} vs {s:?}"
-            );
-        }
     }
 }

@@ -9,8 +9,9 @@
 //! between grid points is reached by a shortened step and the next call first completes the
 //! interrupted grid interval. Time is kept as (grid index, offset past it), so it never drifts.
 //! A communication point within 1e-9·h0 of a grid point snaps onto it: communication steps that
-//! are multiples of h0 (1 ms, 10 ms with h0 = 0.5 ms) then see the *same* internal steps and give
-//! bit-identical states; other step sizes agree to the integrator's tolerance.
+//! are multiples of h0 (1 ms, 10 ms with the default h0 = T/100 = 1 ms at 10 Hz) then see the
+//! *same* internal steps and give bit-identical states; other step sizes agree to the
+//! integrator's tolerance.
 //!
 //! # Apparent mass (algebraic loop)
 //! The strip theory's apparent-mass loads depend on the body's accelerations, which the loads
@@ -19,8 +20,9 @@
 //! depend on them), so at every evaluation the 6×6 added-mass matrix `A` is obtained by
 //! summing each strip's rank-one apparent-mass term in the same pass over the strips that gives the
 //! loads ([`StripTheory::evaluate_with_added_mass`]; equal to the loads' changes at the six unit
-//! accelerations to ~1e-12, which [`FlightSim::set_unit_acceleration_added_mass`] computes for
-//! reference), and `(M + A)(v̇, ω̇) = (F', M')` is solved exactly ([`crate::dynamics::eom::accelerations_with_added_mass`]). Lagging the
+//! accelerations to ~1e-12, the construction [`FlightSim::set_unit_acceleration_added_mass`]
+//! selects as the baseline of `examples/bench_plant.rs`), and `(M + A)(v̇, ω̇) = (F', M')` is
+//! solved exactly ([`crate::dynamics::eom::accelerations_with_added_mass`]). Lagging the
 //! accelerations instead would be cheaper but is unstable in roll: the air's apparent roll
 //! inertia of the two wings (2 ∫ρπc²/4 y² dy ≈ 3.3e-5 kg·m²) exceeds the vehicle's own
 //! (≈ 2.7e-5 kg·m²), a loop gain above one. So no accelerations are carried in the state: the
@@ -48,12 +50,13 @@
 //! the acceleration the step saw, solved as above, plus `L_qs(m(t)) − L_qs(m_k)`, the
 //! quasi-steady change of the loads with the motion since the panel step (the roll damping is
 //! as fast as a coarse panel step). The predictor is the *inviscid* strip theory: no stall
-//! switching, so the right-hand side stays smooth. `docs/flight.md` has analysis and numbers.
+//! switching, so the right-hand side stays smooth. `docs/flight.md`, "Panel method", has the
+//! analysis and the tests that check it.
 //!
 //! # Outputs
 //! `Fx … Mz` are the total aerodynamic load about O in body axes: both wings (including their
 //! apparent mass at the current accelerations), both tails and the body drag; no gravity, no
-//! inertial loads. `CL`, `CD`, `Cm` are the wings' alone (`interface.md`). `power` is the
+//! inertial loads. `CL`, `CD`, `Cm` are the wings' alone (`docs/interface.md`). `power` is the
 //! wings' aerodynamic power plus the actuators' power against the wings' inertia and weight.
 
 use crate::aero::panel::{Camber, PanelConfig, PanelSolver, StepLoads};
@@ -194,13 +197,14 @@ pub struct FlightConfig {
     /// Initial controls (γ0, δ_H) (rad).
     pub controls: [f64; 2],
     /// Upper bound of the internal RK4 step as a fraction of the flapping period. Default
-    /// 1/100 (1 ms at 10 Hz): with the strip theory's stall band RK4 is fourth order, and T/100
-    /// is within 4e-6 m/s of T/800 over 5 s (`docs/flight.md`, "Internal step").
+    /// 1/100 (1 ms at 10 Hz): with the strip theory's stall band the right-hand side is smooth
+    /// and RK4 fourth order; `examples/step_fraction.rs` measures T/50 … T/400 against T/800
+    /// (`docs/flight.md`, "Internal step").
     pub step_fraction: f64,
     /// Cycles over which the lag states and the downwash mean are relaxed before t = 0
-    /// (`warm_up`). The slowest lag state and the downwash feedback relax by about e^-0.5 per
-    /// cycle at 10 m/s: 20 cycles (≈ 1 s of computing) start the default plant within ~1e-4
-    /// of its periodic orbit; 6 leave a kick of ~5e-3 rad/s in Q.
+    /// (`warm_up`). At a periodic trim point the relaxation converges to the orbit's lag
+    /// states; the slowest lag term decays over several cycles, so too few cycles start the
+    /// plant off its orbit (a kick in Q at t = 0).
     pub warm_cycles: usize,
     /// Airspeed below which free flight is declared divergent (m/s).
     pub min_speed: f64,
@@ -351,7 +355,7 @@ impl std::fmt::Display for FlightError {
 
 impl std::error::Error for FlightError {}
 
-/// The plant outputs of `interface.md` (SI, rad).
+/// The plant outputs of `docs/interface.md` (SI, rad).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[allow(missing_docs, non_snake_case)]
 pub struct Outputs {
@@ -629,8 +633,8 @@ pub struct FlightSim {
     panel_substeps: u64,
     h0: f64,
     state: FlightState,
-    /// Reference path: the added mass from six more strip evaluations at unit accelerations
-    /// instead of the one-pass analytic one (benchmark baseline, tests).
+    /// The added mass from six more strip evaluations at unit accelerations instead of the
+    /// one-pass analytic one: the baseline of `examples/bench_plant.rs`.
     unit_acceleration_added_mass: bool,
     /// The last evaluation at a step start ([`EvaluationCache`]); interior mutability because
     /// [`Self::outputs`] takes `&self`.
@@ -909,11 +913,11 @@ impl FlightSim {
     pub fn set_controls(&mut self, feather_amplitude: f64, tail_deflection: f64) {
         self.state.controls = [feather_amplitude, tail_deflection];
     }
-    /// true: the pre-optimisation evaluation, for reference (benchmarks, tests): the added-mass
-    /// matrix by six extra strip evaluations at unit body accelerations (7 evaluations per
-    /// right-hand side) instead of in the one pass of [`StripTheory::evaluate_with_added_mass`],
-    /// and both wings evaluated also in symmetric flight ([`StripTheory::set_mirror`]). Equal
-    /// to round-off (≈1e-12 relative); not a model option.
+    /// true: the baseline evaluation of `examples/bench_plant.rs`: the added-mass matrix by
+    /// six extra strip evaluations at unit body accelerations (7 evaluations per right-hand
+    /// side) instead of in the one pass of [`StripTheory::evaluate_with_added_mass`], and both
+    /// wings evaluated also in symmetric flight ([`StripTheory::set_mirror`]). Equal to
+    /// round-off (≈1e-12 relative); not a model option.
     pub fn set_unit_acceleration_added_mass(&mut self, on: bool) {
         self.unit_acceleration_added_mass = on;
         self.cache = Default::default();
@@ -1308,8 +1312,8 @@ impl FlightSim {
             .as_ref()
             .filter(|_| self.config.aero_model == AeroModel::Panel);
         // Strip theory: the loads at zero body acceleration and the added-mass matrix, in one
-        // pass (or by the unit-acceleration reference construction). Panel method: the loads
-        // held over the panel step, no lag states.
+        // pass (or, as the benchmark baseline, by six more evaluations at unit accelerations).
+        // Panel method: the loads held over the panel step, no lag states.
         let (wings_held, strip_added) = match panel {
             Some(ps) => (ps.loads.total(), None),
             None if held => (
@@ -1403,7 +1407,8 @@ impl FlightSim {
         }
     }
 
-    /// The plant outputs at the current time (`interface.md`; module docs for Fx … Mz, power).
+    /// The plant outputs at the current time (`docs/interface.md`; module docs for Fx … Mz,
+    /// power).
     pub fn outputs(&self) -> Outputs {
         let s = &self.state;
         let t = self.time();
@@ -1605,7 +1610,6 @@ impl FlightSim {
     }
 }
 
-/// (v, ω) of a motion as one array (m/s, rad/s).
 /// Real stability limit of classic RK4, rounded inwards: |R(z)| ≤ 1 on the negative real
 /// axis for z ∈ [−2.78529…, 0] (R(z) = 1 + z + z²/2 + z³/6 + z⁴/24).
 pub const RK4_REAL_STABILITY: f64 = 2.785;
@@ -1645,6 +1649,7 @@ fn check_lag_stability(
     ))
 }
 
+/// (v, ω) of a motion as one array (m/s, rad/s).
 fn motion6(m: &BodyMotion) -> [f64; 6] {
     let (v, w) = (m.velocity, m.rates);
     [v.x, v.y, v.z, w.x, w.y, w.z]

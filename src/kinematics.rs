@@ -1,4 +1,5 @@
-//! Prescribed wing kinematics (paper, Section 3; `shared/design/model.md`).
+//! Prescribed wing kinematics (paper, Section 3: δ = δ0 sin ωt, γ = γ0 sin(ωt + λ), here with
+//! a mean feathering angle γm; frames and signs in `docs/conventions.md`).
 //!
 //! Each rigid wing **flaps** `δ(t) = δ0 sin ωt` about the body-x line through its root leading
 //! edge (positive tip up, both wings mirror images) and **feathers**

@@ -20,7 +20,8 @@ use crate::flight::{FlightConfig, FlightSim};
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
-/// Limits of the controls (model.md): |δ_H| ≤ 15°, 0 ≤ γ0 ≤ 25°.
+/// Limits of the controls within which a trim is accepted, leaving the controller room to
+/// move about it: |δ_H| ≤ 15°, 0 ≤ γ0 ≤ 25°. Limit of |δ_H| (rad).
 pub const TAIL_LIMIT: f64 = 15.0 * std::f64::consts::PI / 180.0;
 /// Upper limit of γ0 (rad).
 pub const FEATHER_LIMIT: f64 = 25.0 * std::f64::consts::PI / 180.0;
@@ -46,10 +47,10 @@ pub struct TrimPoint {
     pub tail_deflection: f64,
 }
 
-/// The committed start values of the default plant (periodic trim at 10 m/s), as printed by
-/// `examples/trim_table.rs` (converged with a 5× tighter tolerance than [`Trim::periodic`]'s:
-/// 2e-5 m/s, 1e-4 rad/s, 2e-6 rad per cycle); `tests/flight.rs` checks them against a fresh
-/// [`Trim::at`].
+/// The committed start values of the default plant: its periodic trim at 10 m/s, which the
+/// plant FMU takes as the start values of `V0`, `alpha0`, `theta0`, `q0`, `featherAmplitude`
+/// and `tailDeflection`. `examples/trim_table.rs` prints them from a fresh shooting;
+/// `tests/flight.rs` checks them against a fresh [`Trim::at`].
 pub const DEFAULT_TRIM: TrimPoint = TrimPoint {
     speed: 10.0,
     initial_speed: 9.977_252_3,
@@ -158,8 +159,9 @@ fn residual(sim: &FlightSim, speed: f64, z: &Vector3<f64>) -> Vector3<f64> {
 }
 
 /// Converged when the mean accelerations are below 2e-4 m/s² (2e-5 g) and 2e-3 rad/s²
-/// (8e-7 N·m about the CG): the strip theory's stall switching makes the means non-smooth at
-/// about that level, below which Newton cannot go.
+/// (8e-7 N·m about the CG): the cycle means are only piecewise smooth in the unknowns (strips
+/// entering and leaving the stall band, the polar interpolated linearly in Re), which bounds
+/// how far Newton can reduce them.
 const TOL: [f64; 3] = [2e-4, 2e-4, 2e-3];
 
 impl Trim {
@@ -335,8 +337,8 @@ const RELAX_CYCLES: usize = 4;
 
 /// Periodic trim tolerance: periodicity 1e-4 m/s, 1e-3 rad/s, 1e-5 rad per cycle (the stable
 /// modes damp such a mismatch; it is 1e-5 of V), mean speed 1e-4 m/s, climb rate 1e-4 m/s (1 mm
-/// in 10 s). The strip theory's stall switching makes the cycle map non-smooth at about
-/// 1e-5, where Newton stalls.
+/// in 10 s). The cycle map is only piecewise smooth (as the means of [`TOL`]), which bounds
+/// how far Newton can reduce the residual.
 const PERIODIC_TOL: [f64; 6] = [1e-4, 1e-4, 1e-3, 1e-5, 1e-4, 1e-4];
 
 impl Trim {
@@ -348,7 +350,7 @@ impl Trim {
     /// downwash mean are carried from one iterate's end to the next (they relax within about
     /// a cycle). Starts from the cycle-averaged trim near `guess` unless `guess` is already a
     /// periodic point (θ ≠ α). This is the trim the free plant holds: the cycle-averaged one
-    /// neglects the body's own ripple, which at 10 m/s makes about 1° of climb angle.
+    /// neglects the body's own ripple, so the free plant started there does not fly level.
     pub fn periodic(sim: &FlightSim, speed: f64, guess: &TrimPoint) -> Result<Trim, TrimError> {
         let start = if guess.theta == guess.alpha {
             Self::averaged(sim, speed, guess)?.point

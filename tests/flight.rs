@@ -6,7 +6,9 @@ use animalopter::flight::{AeroModel, FlightConfig, FlightError, FlightSim, Fligh
 use animalopter::trim::{longitudinal_jacobian, Trim, DEFAULT_TRIM};
 
 fn clark() -> SectionModel {
-    SectionModel::clark_y().expect("Clark Y polar (shared/reference/polar)")
+    SectionModel::clark_y().expect(
+        "Clark Y polar fmus/animalopter/resources/clarky_polar.csv (from tests/reference/polar)",
+    )
 }
 
 fn trimmed() -> FlightSim {
@@ -278,8 +280,8 @@ fn the_phugoid_decays_as_the_linearizations_predict() {
     // both within 15 % (extrema of a signal sampled once per cycle are off by up to half a
     // cycle, ≈ 3 % of σ over the 8 s measured, plus the linearizations' finite differences).
     // ω is printed, not asserted: with the smooth stall band (±1.5°) the measured 1.41 rad/s
-    // is within 4 % of both linearizations (1.35, 1.45); with DeLaurier's sharp switch it was
-    // 1.21 against 1.42–1.46. Both linearizations treat the lag states as relaxed within a
+    // is within 4 % of both linearizations (1.35, 1.45), while DeLaurier's sharp switch
+    // (`strip.stallBlend = 0`) shifts the measured one further from them. Both linearizations treat the lag states as relaxed within a
     // cycle, but the slowest term of the Theodorsen fit decays at (2U/c)·0.0069 ≈ 1.7 1/s at
     // 10 m/s, as slow as the phugoid itself (docs/vehicle.md).
     let sim0 = trimmed();

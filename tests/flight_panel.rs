@@ -8,7 +8,9 @@ use animalopter::aero::BodyMotion;
 use animalopter::flight::{AeroModel, FlightConfig, FlightSim, FlightState};
 
 fn clark() -> SectionModel {
-    SectionModel::clark_y().expect("Clark Y polar (shared/reference/polar)")
+    SectionModel::clark_y().expect(
+        "Clark Y polar fmus/animalopter/resources/clarky_polar.csv (from tests/reference/polar)",
+    )
 }
 
 /// Trimmed default plant on a coarse lattice (2 × 6 panels, 20 steps per cycle, 2 wake
@@ -269,15 +271,15 @@ fn communication_steps_on_the_grid_do_not_change_the_result() {
         c.advance((0.1 - c.time()).min(7e-4)).unwrap();
     }
     assert_eq!(a.outputs(), b.outputs());
-    // The integrator's error scale: the same run on the twice finer grid T/400 (same panel
-    // steps, 20 instead of 10 RK4 steps per panel step).
+    // The integrator's error scale: the same run on the four times finer grid T/400 (same
+    // panel steps, 20 instead of 5 RK4 steps per panel step).
     let mut fine_cfg = cfg;
     fine_cfg.step_fraction = 1.0 / 400.0;
     let mut d = FlightSim::new(fine_cfg, clark()).unwrap();
     d.advance(0.1).unwrap();
     let (oa, oc, od) = (a.outputs(), c.outputs(), d.outputs());
     println!(
-        "at 0.1 s: 0.7 ms vs 10 ms steps ΔV {:.1e}, Δq {:.1e}; T/400 vs T/200 grid ΔV {:.1e}, Δq {:.1e}",
+        "at 0.1 s: 0.7 ms vs 10 ms steps ΔV {:.1e}, Δq {:.1e}; T/400 vs T/100 grid ΔV {:.1e}, Δq {:.1e}",
         oa.V - oc.V,
         oa.q - oc.q,
         oa.V - od.V,

@@ -181,10 +181,10 @@ fn dive_into_the_ground_master_retries_with_smaller_steps() {
     assert_eq!(m.free_state(&mut saved), fmi2OK);
 }
 
-/// Fuzz finding (docs/reliability.md, fixed): the campaign of `tests/fmi_fuzz_smoke.rs` found a
-/// call sequence (`fuzz/findings/plant-cl-nan-in-initialization-mode`) after which fmi2GetReal
-/// in initialization mode returned CL = NaN. The harness replays it with its oracle (every
-/// Real output finite in initialization mode and after every good step).
+/// A call sequence found by the fuzz harness (`fuzz/findings/plant-cl-nan-in-initialization-mode`,
+/// docs/reliability.md) whose fmi2GetReal in initialization mode must not return CL = NaN. The
+/// harness replays it with its oracle (every Real output finite in initialization mode and
+/// after every good step).
 #[test]
 fn replay_cl_nan_finding() {
     let data = std::fs::read(
@@ -196,10 +196,10 @@ fn replay_cl_nan_finding() {
     fmi_calls::run::<Plant>(&target, &data);
 }
 
-/// The finding above, minimized: one strip per wing, 4 internal steps per flapping cycle
-/// (25 ms at 10 Hz, the fuzz harness's former pins) and `aero.viscous = false`. The lag
-/// states' fastest decay rate (2U/c)·b_max makes 25 ms unstable for RK4, and the warm-up's
-/// 20 cycles grew them until the loads overflowed. Now the parameters are refused: the
+/// The sequence above, minimized: one strip per wing, 4 internal steps per flapping cycle
+/// (25 ms at 10 Hz) and `aero.viscous = false`. The lag states' fastest decay rate
+/// (2U/c)·b_max makes 25 ms unstable for RK4, and the warm-up's 20 cycles would grow them
+/// until the loads overflow. So the parameters are refused: the
 /// outputs in initialization mode are the initial condition (finite), ExitInitializationMode
 /// returns fmi2Error naming the parameter, the internal step, the limit and the largest
 /// fraction that works, and a fraction below that initializes and flies with finite outputs.

@@ -1,15 +1,15 @@
-//! Resident memory over many instance lifecycles through the C entry points: 10^4 cycles of
-//! instantiate / initialize / step / get / FMU state / free (5000 of each FMU, alternating) (the plant loads its polar
-//! from resources/ in every tenth cycle and runs the flat plate without resources in the
-//! others, for time), and the resident set
-//! (`/proc/self/statm`) must not grow. One test in its own binary, so that no other test's
-//! allocations run in parallel with the measurement.
+//! Resident memory over many instance lifecycles through the C entry points: 5000 plant
+//! lifecycles and one controller lifecycle in every [`CONTROLLER_EVERY`] of them (instantiate /
+//! initialize / step / get / FMU state / free; the plant loads its polar from resources/ in
+//! every tenth cycle and runs the flat plate without resources in the others, for time), and
+//! the resident set (`/proc/self/statm`) must not grow. One test in its own binary, so that no
+//! other test's allocations run in parallel with the measurement.
 //!
-//! Threshold: growth below 2 MiB over the 10^4 cycles measured, after 2 × 200 warm-up cycles
-//! (allocator pools and one-time tables such as the variable tables settle there). A leak of
-//! anything an instance owns, even one 256-byte allocation per cycle (the smallest structure of
-//! an instance is larger: the value store alone is ~100 values), would add ≥ 2.4 MiB; the
-//! allocator's own drift between equal cycles is far below that (measured: see the printout).
+//! Threshold: growth below 2 MiB over the measured cycles, after a warm-up of 200 plant cycles
+//! (allocator pools and one-time tables such as the variable tables settle there). Losing the
+//! value store of each plant instance (~80 values of 32 bytes) would add over 12 MiB, and even
+//! one lost 512-byte allocation per plant cycle 2.4 MiB; the allocator's own drift between
+//! equal cycles is far below that (see the printout).
 
 #[path = "fmi_calls/mod.rs"]
 mod fmi_calls;
@@ -23,7 +23,7 @@ use std::ffi::CString;
 use std::path::Path;
 use std::ptr::null_mut;
 
-/// Cycles of each FMU (10^4 lifecycles in all).
+/// Plant lifecycles measured (and CYCLES / CONTROLLER_EVERY controller lifecycles).
 const CYCLES: usize = 5_000;
 const WARM_UP: usize = 200;
 /// One controller lifecycle in this many plant lifecycles (see the loop).
@@ -81,7 +81,7 @@ fn lifecycles_do_not_grow_resident_memory() {
     // owns does not depend on the resolution except for the strip arrays, which are freed the
     // same way.
     let pins = [("strip.count", 1.0), ("integrator.maxStepFraction", 0.125)];
-    // Loading and fitting the Clark Y polar costs ~7 ms, 2/3 of a plant cycle: every tenth
+    // Loading and fitting the Clark Y polar is slow next to a cheap plant cycle: every tenth
     // cycle loads it from resources/, the others run the flat plate without a resource
     // location (the instance then owns the same structures minus the polar).
     let flat = [pins[0], pins[1], ("wing.section", 2.0)];

@@ -1,5 +1,5 @@
 //! C-ABI misuse suite: what a careless or hostile master can do to our FMUs through the plain C
-//! interface, and what the FMI 2.0 standard says must happen (shared/design/fmi2-checklist.md §3).
+//! interface, and what the FMI 2.0 standard says must happen (§4.2.4; docs/fmi-layer.md).
 //!
 //! The test loads each built `.so` with `dlopen`/`dlsym` and shares none of the crate's Rust types:
 //! every signature below is written from the FMI 2.0 headers (fmi2Functions.h, fmi2FunctionTypes.h),
@@ -15,7 +15,7 @@
 //!   after any outcome (fmi2Reset then a complete short run; an instance in the Error state may only
 //!   be reset, freed, restored from an FMU state, or read for debugging).
 //!
-//! States: StepFailed is reached only if something makes DoStep return fmi2Discard (tried first: a
+//! States: StepFailed is reached only if something makes DoStep return fmi2Discard (in this order: a
 //! dive into the ground, `altitude0` = 0.02 m and `theta0` = -0.5 rad set in Instantiated, then
 //! default steps until one is discarded; then each Real input at NaN and ±1e30 after a first
 //! step, each Real parameter at NaN and ±1e30 set in Instantiated); otherwise it is skipped, and
@@ -625,7 +625,7 @@ impl Fmu {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The state table (checklist §3), for the states this suite reaches.
+// The state table (FMI 2.0 §4.2.4), for the states this suite reaches.
 
 use State::*;
 
@@ -677,7 +677,7 @@ fn read_expect(s: State) -> Expect {
     }
 }
 
-/// Settability of a variable in a state (FMI 2.0 §4.2.4 / checklist §3): inputs and tunable
+/// Settability of a variable in a state (FMI 2.0 §4.2.4): inputs and tunable
 /// parameters in Instantiated, InitializationMode and StepComplete; fixed parameters (initial exact)
 /// only before initialization ends; outputs, calculated parameters and the independent variable never.
 fn settable(var: &Var, s: State) -> bool {
@@ -1284,7 +1284,7 @@ impl Fmu {
                 "instanceName=NULL",
             ),
             _ => {
-                // Resource locations masters really send (checklist §2), plus NULL and a non-URI:
+                // Resource locations masters really send, plus NULL and a non-URI:
                 // the first must all work; NULL and garbage may be refused but must not crash.
                 let dir = staged(self.id).join("resources");
                 let dir = dir.to_str().unwrap();

@@ -1,4 +1,4 @@
-//! The shared libraries export exactly the 34 FMI 2.0 co-simulation functions (checklist §1):
+//! The shared libraries export exactly the 34 FMI 2.0 co-simulation functions:
 //! fmpy and fmusim refuse a .so missing any of them, and anything else exported is namespace
 //! pollution a master's process has to live with (e.g. fmi-sys's `callback_log`).
 //!

@@ -1,5 +1,5 @@
 //! The unsteady vortex-lattice solver against independent results: PteraSoftware 5.1.0
-//! histories of the same lattice (read from `shared/reference/ptera` at test time),
+//! histories of the same lattice (read from `tests/reference/ptera` at test time),
 //! Theodorsen's exact 2-D theory, Kelvin's theorem and mirror symmetry.
 
 use animalopter::aero::panel::{Camber, PanelConfig, PanelSolver, TREE_THETA};
@@ -107,7 +107,7 @@ fn cycle_stats(cl: &[f64], cd: &[f64], n: usize) -> (f64, f64, f64) {
     (trap(cl), a.hypot(b), trap(&medfilt5(cd)))
 }
 
-/// Compare with a PteraSoftware history at the brief's tolerances: mean CL within 2 %,
+/// Compare with a PteraSoftware history within these tolerances: mean CL within 2 %,
 /// CL first harmonic within 3 %, median-filtered mean CD within ±0.005. These are the
 /// agreement one expects between two implementations of the same discrete model that
 /// differ in second-order details (core handling, the order of convection).
@@ -299,7 +299,8 @@ fn mean_sd(x: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
 }
 
 /// The free-wake comparison: the ensemble mean of `members` runs (see [`ensemble`])
-/// against PteraSoftware's history at the brief's tolerances, with the spread printed.
+/// against PteraSoftware's history within the tolerances of [`compare_with_ptera`], with the
+/// spread printed.
 fn compare_free_wake_with_ptera(
     file: &str,
     cfg: PanelConfig,
@@ -351,7 +352,7 @@ fn compare_free_wake_with_ptera(
 // harmonic 0.427 ± 0.012 over 10 runs, against 0.449 ± 0.003 over PteraSoftware's 5), so
 // these comparisons solve both wings, as PteraSoftware does.
 //
-// Tolerances: the brief's, on the ensemble mean of M members against the reference, itself
+// Tolerances: those of `compare_with_ptera`, on the ensemble mean of M members against the reference, itself
 // a single draw. Its scatter (standard deviation over PteraSoftware's 5 runs: 0.7 % of mean
 // CL, 0.7 % of the first harmonic, 0.0011 in CD) and that of our mean (our runs' spread /
 // √M; 2-cycle case, 8 members: 1.8 %, 1.7 %, 0.0026 → 0.6 %, 0.6 %, 0.0009) add to about

@@ -116,9 +116,9 @@ fn wrap_deg(d: f64) -> f64 {
 
 #[test]
 fn two_d_limit_reproduces_theodorsen_lift_and_garrick_thrust() {
-    // Tolerances: lift amplitude 2 %, phase 2 deg, pure-plunge mean thrust 3 % (the brief's
-    // floor). The lag fit itself is good to 0.16 % in C(k); the rest is the O(ε²)
-    // nonlinearity of the model at ε = 0.1 and the RK4 step.
+    // Tolerances: lift amplitude 2 %, phase 2 deg, pure-plunge mean thrust 3 %, well above
+    // what the model's approximations cost: the lag fit is good to 0.16 % in C(k); the rest
+    // is the O(ε²) nonlinearity of the model at ε = 0.1 and the RK4 step.
     let eps = 0.1;
     let mut worst = (0.0f64, 0.0f64, 0.0f64);
     let mut n = 0;
@@ -151,7 +151,7 @@ fn two_d_limit_reproduces_theodorsen_lift_and_garrick_thrust() {
         assert!(e_ph.abs() < 2.0, "lift phase off by {e_ph} deg");
         worst.0 = worst.0.max(e_amp.abs());
         worst.1 = worst.1.max(e_ph.abs());
-        // Mean thrust: 3 % of Garrick for pure plunge (the brief's floor), and the same
+        // Mean thrust: 3 % of Garrick for pure plunge, and the same
         // tolerance for plunge with pitch, where the suction includes the −¼cθ̇ term.
         let ct = num(&r, "CT_mean_garrick");
         let e = (h.ct_mean - ct) / ct;

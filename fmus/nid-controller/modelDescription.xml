@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{b5bd5e03-98d3-7c64-6f9c-b01098019340}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{aef5bb2c-f0ce-cc5c-be3e-132532eccf66}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -157,7 +157,7 @@
       <Real unit="1/s2" min="0" max="1000" start="2.25"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="nid.pitchIntegralTime" valueReference="18" description="Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by (1/T_I) times the error integral; stable above 1/P1_theta; 0 turns it off" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="nid.pitchIntegralTime" valueReference="18" description="Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by the error integral divided by T_I. Stable for T_I above 1/P1_theta; 0 turns it off" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="100000" start="1.8"/>
     </ScalarVariable>
     <!-- index 20 -->
@@ -229,7 +229,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control (prediction, NID law, altitude loop command) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter and the integrators (with their anti-windup decisions) take every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0: update at every communication point; the default 0.005 (200 Hz) is far above the loops&apos; bandwidths (pitch 6 rad/s, short period 22 rad/s) and makes the controller about 5 times cheaper at 1 ms steps" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="control.samplePeriod" valueReference="36" description="Control update period Ts: the control is recomputed at the first communication point at or after each instant k Ts from the first one, or at a command change, and held in between; the filter and integrators take every point. 0: every point" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="1" start="0.005"/>
     </ScalarVariable>
     <!-- index 38 -->

@@ -45,7 +45,8 @@ def variable_units(fmu_dir):
 def run_design(points, scenario, args):
     """Rows of the design on the chosen engine: serial, a LocalCluster, or the scheduler at args.scheduler."""
     if args.serial:
-        rows, stats = runner.run_serial(points, scenario, args.fmu_dir, progress=print_progress)
+        rows, stats = runner.run_serial(points, scenario, args.fmu_dir,
+                                        progress=None if args.quiet else print_progress)
         return rows, {"serial": stats}
     from distributed import Client
     cluster = None
@@ -137,32 +138,39 @@ def cmd_bench(args):
 
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m animalopter_sweep", description=__doc__)
-    p.add_argument("--fmu-dir", default=str(REPO / "target" / "fmu"), help="where Animalopter.fmu and "
+    p.add_argument("--fmu-dir", default=str(REPO / "target" / "fmu"), metavar="DIR", help="where Animalopter.fmu and "
                    "NidController.fmu are (default target/fmu)")
-    sub = p.add_subparsers(dest="command", required=True)
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                         help="run (a sweep) or bench (points per second); COMMAND --help for its options")
     r = sub.add_parser("run", help="run a sweep")
-    r.add_argument("--scenario", choices=list(scenarios.SCENARIOS), default="wind-tunnel")
-    r.add_argument("--design", choices=["grid", "lhs", "uniform"], default="grid")
+    r.add_argument("--scenario", choices=list(scenarios.SCENARIOS), default="wind-tunnel",
+                   help="what each point runs (default wind-tunnel; see docs/sweeps.md)")
+    r.add_argument("--design", choices=["grid", "lhs", "uniform"], default="grid",
+                   help="grid: full factorial; lhs: Latin hypercube; uniform: uniform random (default grid)")
     r.add_argument("--vary", action="append", default=[], metavar="NAME=SPEC",
                    help="a factor: grid a,b,c or lo:hi:n; lhs/uniform lo:hi (SI, as declared in the FMU)")
     r.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a fixed value for every point")
     r.add_argument("--setting", action="append", default=[], metavar="NAME=VALUE",
                    help="a scenario setting, e.g. cycles=3 (wind-tunnel), settle=6 (trim), t_end=4 (closed-loop)")
-    r.add_argument("--samples", type=int, help="number of points of a random design")
-    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--samples", type=int, metavar="N", help="number of points of a random design (needed by lhs and uniform)")
+    r.add_argument("--seed", type=int, default=0, metavar="S", help="random seed of an lhs or uniform design (default 0)")
     engine = r.add_mutually_exclusive_group()
-    engine.add_argument("--workers", type=int, default=runner.default_workers(), help="LocalCluster size")
-    engine.add_argument("--scheduler", help="address of a running dask scheduler, e.g. tcp://host:8786")
+    engine.add_argument("--workers", type=int, default=runner.default_workers(), metavar="N", help="LocalCluster size "
+                        "(default: the CPUs this process may use)")
+    engine.add_argument("--scheduler", metavar="ADDRESS", help="address of a running dask scheduler, e.g. tcp://host:8786")
     engine.add_argument("--serial", action="store_true", help="no dask: all points in this process")
     r.add_argument("--map", metavar="X,Y", help="the plot's axes (default: the first two varied factors)")
-    r.add_argument("--out", help="output directory (default out/sweep/<scenario>)")
+    r.add_argument("--out", metavar="DIR", help="output directory (default out/sweep/<scenario>)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--strict", action="store_true", help="exit 1 if any point failed")
     b = sub.add_parser("bench", help="points per second of a wind-tunnel sweep on 1 and 2 local workers")
-    b.add_argument("--points", type=int, default=32)
-    b.add_argument("--cycles", type=int, default=3)
-    b.add_argument("--workers", type=lambda s: [int(x) for x in s.split(",")], default=[1, 2])
-    b.add_argument("--repeats", type=int, default=3)
+    b.add_argument("--points", type=int, default=32, metavar="N",
+                   help="grid size: 4 airspeeds (8-16 m/s) x N/4 flapping frequencies (3-8 Hz) (default 32)")
+    b.add_argument("--cycles", type=int, default=3, metavar="N", help="flapping cycles per point (default 3)")
+    b.add_argument("--workers", type=lambda s: [int(x) for x in s.split(",")], default=[1, 2], metavar="N,N,...",
+                   help="LocalCluster sizes to time; the speed-ups are against the first (default 1,2)")
+    b.add_argument("--repeats", type=int, default=3, metavar="N",
+                   help="runs per cluster size, taking turns; each keeps its best time (default 3)")
     args = p.parse_args(argv)
     if args.command == "bench":
         return cmd_bench(args)

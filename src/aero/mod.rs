@@ -67,9 +67,10 @@ impl AddAssign for Loads {
     }
 }
 
-/// Lift, drag and pitching-moment coefficients as defined in `interface.md`: reference area
-/// `s_ref` (both wings at rest), dynamic pressure ½ρV², lift ⟂ and drag ∥ to the free stream in
-/// the plane of symmetry (CD > 0 is drag), Cm about O with reference length `c_ref`.
+/// Lift, drag and pitching-moment coefficients in the paper's Eq. 3 form, as defined in
+/// `docs/conventions.md`: reference area `s_ref` (both wings at rest), dynamic pressure ½ρV²,
+/// lift ⟂ and drag ∥ to the free stream in the plane of symmetry (CD > 0 is drag), Cm about O
+/// with reference length `c_ref`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Coefficients {
     /// Lift coefficient.

@@ -1,5 +1,6 @@
-//! Modified unsteady strip theory of the flapping wing pair, after DeLaurier (1993), in the
-//! time domain (paper, Section 5; `shared/design/strip-theory-notes.md`).
+//! Modified unsteady strip theory of the flapping wing pair (the paper's Section 4 method,
+//! compared with the panel method in Section 5), after DeLaurier (1993), in the time domain.
+//! The equations (S1)-(S12) cited below are those of `docs/strip-theory.md`.
 //!
 //! Each wing is cut into `strip.count` spanwise strips of equal width (uniform spacing; the
 //! strips do not interact, so the span integral is a midpoint rule of a smooth integrand
@@ -13,55 +14,54 @@
 //!    mid-chord (spanwise flow is ignored, as in any strip theory). The pitch rate
 //!    θ̇ = (Ω + ω_rel)·e_p, e_p = e_n × e_c, is positive leading edge up.
 //! 2. **Quasi-steady angle** at ¾ chord, α¾ = w¾/U (the sine of the flow angle: Γ = πcU sin α
-//!    is the exact flat-plate circulation), so y = α¾ − α_L0 is the angle above zero lift.
-//!    This is DeLaurier's α + θ̄ + α0 (his α0 = −α_L0) for any motion: pitch-rate, plunge,
-//!    body-rate and flapping contributions all come in through w¾.
-//! 3. **Circulatory lag**: y passes through the indicial model of [`super::wagner`]
+//!    is the exact flat-plate circulation), so y = α¾ − α_L0 is the angle above zero lift
+//!    (S1). This is DeLaurier's α + θ̄ + α0 (his α0 = −α_L0) for any motion: pitch-rate,
+//!    plunge, body-rate and flapping contributions all come in through w¾.
+//! 3. **Circulatory lag** (S2): y passes through the indicial model of [`super::wagner`]
 //!    (states per strip, in reduced time of the strip's own U), giving ỹ; the finite-aspect-ratio
 //!    factor κ = πAR/(πAR + a) (= AR/(2 + AR) for the lift slope a = 2π) turns it into the
-//!    effective angle α_e = κ ỹ. Multiplying the *total* angle by κ is DeLaurier's
+//!    effective angle α_e = κ ỹ (S3). Multiplying the *total* angle by κ is DeLaurier's
 //!    AR/(2+AR) factor on the oscillating part together with his mean-downwash term
-//!    w0/U = 2(α0 + θ̄)/(2 + AR) on the mean (notes, item 3): the two are the same for a
-//!    steady mean plus harmonics, and the product form needs no "mean" in arbitrary motion.
+//!    w0/U = 2(α0 + θ̄)/(2 + AR) on the mean: the two are the same for a steady mean plus
+//!    harmonics, and the product form needs no "mean" in arbitrary motion.
 //!    Lag by default: the four-term fit to Theodorsen's C(k) ([`IndicialLag::theodorsen_fit`]),
 //!    so that the 2-D limit (`aspect_ratio = None`, κ = 1) is Theodorsen's theory and the
 //!    finite wing is its Jones-type AR/(2+AR) correction. DeLaurier's own lag, Scherer's fit
 //!    of Jones's finite-span C′(k) (one term, [`IndicialLag::scherer`]), is an option; at
-//!    AR = 5 it lags much less (C′ = 0.94 − 0.13i against C = 0.77 − 0.19i at k = 0.157) and
-//!    gives a CL amplitude 22 % (8 m/s) to 14 % (16 m/s) above PteraSoftware's free-wake UVLM
-//!    in the reference flapping case, where the default is within 3 %
-//!    (`examples/strip_wind_tunnel.rs`). It tends to a one-term 2-D lag 3–7 % off Theodorsen
-//!    as AR → ∞, so it cannot give the 2-D limit either.
-//! 4. **Normal force**: circulatory dNc = ½ρ U V¼ c a α_e dy at ¼ chord, with
-//!    V¼ = (u² + (U(α_e + α_L0) − ½cθ̇)²)^½ the relative speed at ¼ chord (notes, item 4);
-//!    apparent mass dNa = (ρπc²/4) ẇ½ dy at mid-chord (item 5), ẇ½ the rate of change of
+//!    AR = 5 it lags much less (C′ = 0.94 − 0.13i against C = 0.77 − 0.19i at k = 0.157), and
+//!    as AR → ∞ it tends to a one-term 2-D lag that misses Theodorsen's C by several per cent
+//!    in F and more in G, so it cannot give the 2-D limit (`examples/strip_wind_tunnel.rs`
+//!    compares both lags with PteraSoftware's UVLM in the reference flapping case).
+//! 4. **Normal force**: circulatory dNc = ½ρ U V¼ c a α_e dy at ¼ chord (S5), with
+//!    V¼ = (u² + (U(α_e + α_L0) − ½cθ̇)²)^½ the relative speed at ¼ chord (S4);
+//!    apparent mass dNa = (ρπc²/4) ẇ½ dy at mid-chord (S6), ẇ½ the rate of change of
 //!    the mid-chord upwash, computed analytically from the kinematics (it contains DeLaurier's
 //!    Uα̇ − ¼cθ̈, and Theodorsen's ḧ + Uα̇ − baα̈). Body translational and angular
 //!    accelerations enter ẇ½ only when passed ([`BodyAcceleration`]); [`StripTheory::evaluate`]
 //!    neglects them (zero in the wind tunnel).
-//! 5. **Chordwise force** (positive forward): leading-edge suction
+//! 5. **Chordwise force** (positive forward, S7): leading-edge suction
 //!    ηs a (α_e + α_L0 − ¼cθ̇/U)² ½ρUV¼ c dy, camber −a α_L0 (α_e + α_L0) ½ρUV¼ c dy and
-//!    profile (friction) drag cd0(Re) ½ρu² c dy (item 6).
-//! 6. **Moments**: Cm_ac ½ρUV¼c² dy and the apparent-mass couple about mid-chord
-//!    −(ρπc³Uθ̇/16 + ρπc⁴θ̈/128) dy (item 7; = Theodorsen's non-circulatory moment).
-//! 7. **Stall**: if the flow angle at the leading edge, α_e + α_L0 − ¾cθ̇/U, leaves the
-//!    section's static stall range, the strip is separated: normal force
+//!    profile (friction) drag cd0(Re) ½ρu² c dy.
+//! 6. **Moments** (S8): Cm_ac ½ρUV¼c² dy and the apparent-mass couple about mid-chord
+//!    −(ρπc³Uθ̇/16 + ρπc⁴θ̈/128) dy (= Theodorsen's non-circulatory moment).
+//! 7. **Stall** (S10, S11): if the flow angle at the leading edge, α_e + α_L0 − ¾cθ̇/U, leaves
+//!    the section's static stall range, the strip is separated: normal force
 //!    Cd,cf ½ρ V̂ Vn c dy (Cd,cf = 1.98, Vn = w½, V̂ = (u² + Vn²)^½) at mid-chord plus half
 //!    the apparent mass, no chordwise force (DeLaurier's separated branch, no dynamic-stall
 //!    delay). The lag states keep following y, so reattachment is continuous in them.
-//!    **Stall band** (a departure from DeLaurier, [`StripParams::stall_blend`], default ±1.5°):
-//!    within w of either stall angle the strip is a fraction s attached, s rising from 0 at
-//!    `stall_min − w` to 1 at `stall_min + w` and falling back to 0 from `stall_max − w` to
-//!    `stall_max + w` (quintic smootherstep, C²), and every load is s times the attached
+//!    **Stall band** (S12; a departure from DeLaurier, [`StripParams::stall_blend`], default
+//!    ±1.5°): within w of either stall angle the strip is a fraction s attached, s rising from
+//!    0 at `stall_min − w` to 1 at `stall_min + w` and falling back to 0 from `stall_max − w`
+//!    to `stall_max + w` (quintic smootherstep, C²), and every load is s times the attached
 //!    branch plus (1 − s) times the separated one: the forces, the couple, the apparent-mass
 //!    share (1 → ½) and the apparent-mass couple (1 → 0) in the added-mass matrix, hence the
 //!    power. Why: the sharp switch makes the strip loads jump in time whenever a strip stalls
 //!    or reattaches, and RK4 then converges at first order only (the step straddling a jump
-//!    errs by O(h)); in free flight that made the internal step T/200 too coarse for a 4 %
-//!    change of the phugoid damping. With the band the loads are C² in time and RK4 is
-//!    fourth order again; real sections do not stall instantaneously either (the Clark Y
-//!    polar rounds off over a few degrees before CL_max). `w = 0` is the sharp switch, and
-//!    outside the band exactly the sharp switch's arithmetic.
+//!    errs by O(h)), so in free flight the internal step, not the model, sets the accuracy of
+//!    slow modes such as the phugoid (`examples/step_fraction.rs` measures it). With the band
+//!    the loads are C² in time and RK4 is fourth order again; real sections do not stall
+//!    instantaneously either (the Clark Y polar rounds off over a few degrees before CL_max).
+//!    `w = 0` is the sharp switch, and outside the band exactly the sharp switch's arithmetic.
 //!
 //! Forces act in body axes (N along e_n, chordwise force along −e_c) at the points named;
 //! moments are summed about O. Power per wing is what the actuators deliver against the air:
@@ -71,22 +71,22 @@
 //! `aero.viscous = false` ([`StripParams::viscous`]): section lift slope 2π, the mean line's
 //! thin-airfoil α_L0 and Cm_ac, no friction, no stall, ηs = 1.
 //!
-//! # Verification (`tests/strip_theory.rs`)
+//! # Verification (`tests/strip_theory.rs`, tolerances asserted; the tests print the errors)
 //! * 2-D limit, small-amplitude plunge and plunge + pitch (a = −1, −½) at all 48 reference
-//!   stations/speeds: lift amplitude within 0.13 %, phase within 0.05 deg of exact
-//!   Theodorsen; mean thrust within 0.3 % of Garrick; flapping efficiency T·U/P within 0.2 %
-//!   of Garrick's (F² + G²)/F.
-//! * Steady wing: CL within 0.7 % of lifting line 2πAR/(2+AR)(α − α_L0), CD within 2 % of
+//!   stations/speeds (`tests/reference/theodorsen/`): lift amplitude within 2 %, phase within
+//!   2 deg of exact Theodorsen; mean thrust within 3 % of Garrick; flapping efficiency T·U/P
+//!   within 1 % of Garrick's (F² + G²)/F.
+//! * Steady wing: CL within 1 % of lifting line 2πAR/(2+AR)(α − α_L0), CD within 3 % of
 //!   CL²/(πAR), Cm_O = Cm_ac − CL/4.
 //! * Step in feathering: lift builds up along Wagner's φ(s) (within 0.012 of R.T. Jones's).
-//! * Symmetric motion: mirrored loads to 1e-12; 20 → 40 strips changes the means < 0.1 %.
+//! * Symmetric motion: mirrored loads to 1e-12; 20 → 40 strips changes the means < 0.5 %.
 //!
 //! # Limits
 //! Strips do not interact: no spanwise flow and a uniform finite-span factor κ instead of a
 //! lifting-line solution (no tip loss at the root gap, elliptic loading assumed). Static
 //! stall (sharp or over the ±w band) without dynamic-stall delay; the band's width is a
-//! numerical choice of the right order for a real section, not fitted to data. Profile drag is the polar's minimum CD (no drag
-//! rise with angle below stall).
+//! numerical choice of the right order for a real section, not fitted to data. Profile drag
+//! is the polar's minimum CD (no drag rise with angle below stall).
 
 use super::polar::{SectionConstants, SectionLookup, SectionModel};
 use super::wagner::IndicialLag;
@@ -111,26 +111,27 @@ pub struct StripParams {
     pub section: SectionModel,
     /// false: inviscid (no friction, no stall, ηs = 1, thin-airfoil camber).
     pub viscous: bool,
-    /// Leading-edge suction efficiency ηs in viscous flow (DeLaurier's sample value 0.98).
+    /// Leading-edge suction efficiency ηs in viscous flow, (S7) (DeLaurier's sample value
+    /// 0.98).
     pub suction_efficiency: f64,
     /// Aspect ratio AR = b²/S of the whole wing for the finite-span correction; `None` is the
     /// 2-D limit ("2-D strip theory": κ = 1, no downwash).
     pub aspect_ratio: Option<f64>,
-    /// Circulatory lag; `None` is the four-term fit to Theodorsen's C(k) (module docs, item 3;
+    /// Circulatory lag (S2); `None` is the four-term fit to Theodorsen's C(k) (module docs, item 3;
     /// DeLaurier's own finite-span lag is `Some(IndicialLag::scherer(ar))`).
     pub lag: Option<IndicialLag>,
     /// Half-width w of the stall band (rad, `strip.stallBlend`): within w of either static
     /// stall angle the strip's loads are a smooth blend of the attached and the separated
-    /// branch (module docs, item 7). 0 is DeLaurier's sharp switch.
+    /// branch (module docs, item 7; (S12)). 0 is DeLaurier's sharp switch.
     pub stall_blend: f64,
 }
 
-/// Default half-width of the stall band (rad): 1.5°. Chosen by measurement
-/// (`examples/step_fraction.rs`, `docs/flight.md` "Internal step"): at ±0.5° RK4 at T/100
-/// still errs 5–10× more than at ±1–3°, where the errors are alike and fall steadily with
-/// the step; 1.5° is in the middle of the physically plausible 1–3° (a real section's lift
-/// curve rounds off over a few degrees before CL_max) and leaves the strip theory's
-/// validation cases (attached flow, or fully separated at 20°) untouched.
+/// Default half-width of the stall band (rad): 1.5°, in the middle of the physically
+/// plausible 1–3° (a real section's lift curve rounds off over a few degrees before CL_max).
+/// A narrower band is crossed within one or two internal steps and RK4 loses its order again;
+/// `examples/step_fraction.rs -- --stall-blend DEG` measures the step error for any width.
+/// 1.5° leaves the strip theory's validation cases (attached flow, or fully separated at 20°)
+/// untouched.
 pub const DEFAULT_STALL_BLEND: f64 = 1.5 * PI / 180.0;
 
 impl StripParams {
@@ -233,7 +234,7 @@ impl StripForce {
 }
 
 /// Attached share s ∈ [0, 1] of a strip whose leading-edge flow angle is `angle` (rad), for
-/// the static stall range [`lo`, `hi`] and the band half-width `w` (module docs, item 7;
+/// the static stall range [`lo`, `hi`] and the band half-width `w` ((S12), module docs, item 7;
 /// `inv_band` = 1/(2w), precomputed):
 /// the product of a rise from 0 at lo − w to 1 at lo + w and a fall from 1 at hi − w to 0 at
 /// hi + w, each the quintic smootherstep (C², so that RK4's local error where a strip
@@ -445,7 +446,7 @@ impl StripTheory {
     /// `(F, M)(a) = (F, M) − A·a`, the power `P(a) = P + p·a` ([`AddedMass`]).
     ///
     /// Per strip, the apparent-mass normal force s·(ρπc²/4)ẇ½ dy at mid-chord p (s = 1
-    /// attached, ½ separated, blended in the stall band: module docs, items 5 and 7) depends
+    /// attached, ½ separated, blended in the stall band: (S6), (S11), (S12)) depends
     /// on a through
     /// ẇ½ = … − (a_O + ω̇ × p)·e_n = … − Jᵀa with J = (e_n, p × e_n), and its load on the body
     /// is J times the force: a rank-one term s(ρπc²/4)dy J Jᵀ of A. Attached strips (in the
@@ -648,6 +649,7 @@ impl StripTheory {
                 for (head, ((strip, x), dx)) in ahead.iter_mut().zip(lagged) {
                     let flow = flow_of(strip);
                     let speed = self.speed_terms(&factors, &flow);
+                    // (S1); the lag (S2) below, then κ (S3).
                     let y = flow.w_34 * speed.inv_u - speed.sec.zero_lift_angle;
                     let rate = factors.rate_per_speed * speed.big_u;
                     // The default four-term lag unrolled; any other through the generic loops.
@@ -755,6 +757,7 @@ impl StripTheory {
         let apparent = k.k_apparent * f.w_mid_dot;
         // θ̇ c / U: the pitch rate's angle change across the chord.
         let pitch = f.theta_dot * c * inv_u;
+        // (S10): the flow angle at the leading edge decides attachment.
         let le_angle = g - 0.75 * pitch;
         let s_att = attached_share(
             le_angle,
@@ -763,6 +766,7 @@ impl StripTheory {
             p.stall_blend,
             k.inv_band,
         );
+        // (S4)-(S8).
         let attached = || {
             let v14 = (f.u * f.u + (big_u * (g - 0.5 * pitch)).powi(2)).sqrt();
             let q_uv = k.half_rho_c * big_u * v14;
@@ -781,6 +785,7 @@ impl StripTheory {
                 couple_share: 1.0,
             }
         };
+        // (S11): cross-flow drag and half the apparent mass at mid-chord.
         let separated = || StripForce {
             n_quarter: 0.0,
             n_mid: CROSS_FLOW_DRAG * k.half_rho_c * v_hat * f.w_mid + 0.5 * apparent,
@@ -789,7 +794,7 @@ impl StripTheory {
             apparent_share: 0.5,
             couple_share: 0.0,
         };
-        // Outside the band one branch alone, exactly as the sharp switch computes it.
+        // (S12). Outside the band one branch alone, exactly as the sharp switch computes it.
         if s_att == 1.0 {
             attached()
         } else if s_att == 0.0 {

@@ -1,4 +1,5 @@
-//! Indicial (Wagner-type) lag of the circulatory lift, as a state-space model.
+//! Indicial (Wagner-type) lag of the circulatory lift, as a state-space model: equations (S2)
+//! and (S9) of `docs/strip-theory.md`.
 //!
 //! Wagner's function φ(s) is the circulatory lift after a step in angle of attack, as a
 //! fraction of its final value, against the reduced time s = 2Ut/c (chords/2 travelled). A
@@ -14,17 +15,18 @@
 //! fit is good. The states integrate in physical time with dxᵢ/dt = (2U/c) dxᵢ/ds, so U may
 //! vary (arbitrary motion, closed loop).
 //!
-//! Three sets of coefficients are provided:
-//! * [`IndicialLag::theodorsen_fit`]: four terms fitted to the exact C(k) (Hankel functions),
+//! Three sets of coefficients are provided (errors against the exact C(k) as printed by
+//! `python3 src/aero/wagner_fit.py`):
+//! * [`IndicialLag::theodorsen_fit`]: four terms fitted to the exact C(k) (Hankel functions)
 //!   by `wagner_fit.py` next to this file: max |C_fit − C|/|C| = 0.16 % for k ∈ [0.002, 4],
-//!   0.10–0.12 % at the animalopter's k = 0.08–0.16, phase error < 0.05 deg. φ(0) = ½ exactly.
+//!   0.08–0.12 % at the animalopter's k = 0.08–0.16, phase error < 0.05 deg. φ(0) = ½ exactly.
 //! * [`IndicialLag::rt_jones`]: R.T. Jones (1938), 1 − 0.165e^{−0.0455s} − 0.335e^{−0.3s}:
 //!   1.1–1.5 % error in |C| and 0.3–0.6 deg in phase at k = 0.08–0.16 (2.3 % max), which is
 //!   too coarse for a 2 % lift / 3 % thrust comparison with Theodorsen–Garrick (thrust goes
 //!   as |C|²), hence the fit.
 //! * [`IndicialLag::scherer`]: the one-term finite-aspect-ratio lag C′(k) DeLaurier (1993)
 //!   uses, after Jones's finite-span theory in Scherer's (1968) fit: A = ½AR/(2.32 + AR),
-//!   b = 0.181 + 0.772/AR (`shared/design/strip-theory-notes.md`, item 2).
+//!   b = 0.181 + 0.772/AR.
 
 /// Most exponential terms any lag here has.
 pub const MAX_TERMS: usize = 4;

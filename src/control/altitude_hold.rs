@@ -1,4 +1,4 @@
-//! Outer loop: altitude error → commanded pitch angle (`design/model.md`, Controller).
+//! Outer loop: altitude error → commanded pitch angle.
 //!
 //! `θ_cmd = θ_ff + k_p e + k_i ∫e dt − k_d ḣ`, e = h_ref − h, limited to [θ_min, θ_max].
 //! The climb rate ḣ = V sin(θ − α) is computed from measured quantities (no differentiation).

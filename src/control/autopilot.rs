@@ -1,6 +1,6 @@
-//! The longitudinal NID autopilot of the `NidController` FMU (paper, Section 7;
-//! `design/interface.md`, Controller): measurements → ripple filter → altitude loop (θ_ref) →
-//! NID law on the cycle-averaged model (γ0, δ_H) with limits.
+//! The longitudinal NID autopilot of the `NidController` FMU (paper, Section 7):
+//! measurements → ripple filter → altitude loop (θ_ref) → NID law (Eqs. 6-9) on the
+//! cycle-averaged model (Eq. 4) → (γ0, δ_H) with limits.
 //!
 //! The FMU owns one [`LongitudinalAutopilot`], calls [`LongitudinalAutopilot::step`] once per
 //! communication step with the plant's outputs, and logs [`AutopilotOutput::inversion`] when
@@ -69,21 +69,22 @@ pub struct AutopilotParams {
     pub relative_degree_threshold: f64,
     /// Control update period T_s (s); 0 updates at every call. The ripple filter and the
     /// integrators (with their anti-windup decisions) take every sample; the control (the
-    /// prediction, the NID law, the altitude loop's command) is updated at the sample instants
-    /// k·T_s after the first call and held between them (zero-order hold): see
-    /// [`LongitudinalAutopilot::step`].
+    /// prediction, the NID law of Eqs. 6-8, the altitude loop's command) is updated at the
+    /// first call at or after each instant k·T_s from the first call and held in between
+    /// (zero-order hold): see [`LongitudinalAutopilot::step`].
     pub sample_period: f64,
 }
 
 impl AutopilotParams {
     /// Defaults for flapping at `flap_frequency` (Hz): error dynamics well inside the
     /// bandwidth the cycle average leaves (its lag is half a period, 0.1 s at 5 Hz), an
-    /// altitude loop a decade slower than pitch, limits from `design/model.md`.
+    /// altitude loop a decade slower than pitch, γ0 in [0, 25] deg and δ_H in ±15 deg.
     pub fn defaults(flap_frequency: f64) -> Self {
         Self {
-            // Tuned through the FMUs against the flying plant (docs/closed-loop.md, "Tuning"):
-            // airspeed error poles s² + 3 s + 2.25 = (s + 1.5)², fast enough to remove the bias of
-            // the cycle-averaged model (≈ 0.7° of γ0) within 3 s of a step.
+            // Chosen on the flying plant through the FMUs (docs/nid-controller.md, "Default
+            // gains"): airspeed error poles s² + 3 s + 2.25 = (s + 1.5)² (P_0 = 3 of Eq. 8 and
+            // the integral gain), fast enough to remove the cycle-averaged model's bias in γ0
+            // within about 3 s of a step.
             airspeed_time_constant: 1.0 / 3.0,
             airspeed_integral_gain: 2.25,
             pitch_frequency: 6.0,
@@ -91,7 +92,8 @@ impl AutopilotParams {
             pitch_integral_gain: 20.0,
             altitude: AltitudeHoldParams {
                 // For the placeholder vehicle; the NID controller FMU's defaults (outer.*) are
-                // tuned for the flying one (docs/closed-loop.md, "Tuning"): those oscillate here.
+                // chosen for the flying one (docs/nid-controller.md, "Default gains") and
+                // oscillate here.
                 kp: 0.05,
                 ki: 0.005,
                 kd: 0.0,
@@ -120,10 +122,8 @@ impl AutopilotParams {
 /// Default control update period (s): 5 ms, 200 Hz, a digital flight controller's rate far
 /// above the loops it closes (pitch 6 rad/s, short period ≈ 22 rad/s; Nyquist 630 rad/s) and
 /// 1/20 of a flapping period; the hold adds 2.5 ms of mean delay to the 50 ms the prediction
-/// removes. It cuts the controller's cost per 1 ms step about 5 times. The fmpy SSP master's
-/// agreement with the Rust master halves with the communication step with it
-/// (`docs/nid-controller.md`, "Sampling": integrators at every call, the plant's stall band).
-/// 0 updates at every call.
+/// removes. At 1 ms communication steps the prediction and the NID law run at one step in
+/// five (`docs/nid-controller.md`, "Sampling"). 0 updates at every call.
 pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.005;
 
 /// Relative tolerance on the sample instants: a call within `SAMPLE_TOLERANCE · T_s` before an
@@ -691,8 +691,8 @@ mod tests {
     /// A 40 m climb command is beyond the authority of the altitude loop: its pitch command
     /// sits at the 12 deg limit for most of the climb. With conditional integration the
     /// altitude overshoot stays below 2 % of the step (the PI loop's own overshoot from the
-    /// linear range, ≈ 1 %); a plain integrator winds up during the climb and overshoots by
-    /// more than five times as much (≈ 75 %, saturating the feathering on the way back).
+    /// linear range); a plain integrator winds up during the climb and overshoots by more than
+    /// five times as much, saturating the feathering on the way back (both printed).
     #[test]
     fn altitude_step_beyond_authority_recovers_without_windup() {
         let r = Reference {
@@ -734,7 +734,7 @@ mod tests {
 
     /// Measurements carrying a 5 Hz ripple (±0.3 m/s, ±2 deg in α, ±1 deg in θ and the
     /// matching ±0.55 rad/s in q) sampled 20 times per period, on the model as the plant.
-    /// * Unfiltered, the ripple goes straight into the tail (≈ 9 deg peak to peak) and biases
+    /// * Unfiltered, the ripple goes straight into the tail (peak to peak printed) and biases
     ///   the airspeed.
     /// * The one-period average removes the ripple exactly (the samples of every harmonic
     ///   below the 20th sum to zero over a period), and with the delay prediction the loop
@@ -832,8 +832,8 @@ mod tests {
     /// the commands (|ΔV| < 0.01 m/s, |θ_ref − θ| < 1e-3, |Δh| < 0.05 m after 120 s) and the
     /// tail stays free of ripple (< 0.01 deg peak to peak). The 20 % error in Cmα is what
     /// makes the pitch bandwidth matter: the law cancels Cmα q̄Sc/I_yy ≈ 500 rad/s², so a 20 %
-    /// error is an unmodelled 100 rad/s² per rad, far beyond ω² = 9 at ω = 3 rad/s (which
-    /// diverged when tried without the filter) but tolerated at the default 6 rad/s.
+    /// error is an unmodelled 100 rad/s² per rad, far beyond ω² = 9 at ω = 3 rad/s but
+    /// tolerated at the default 6 rad/s.
     #[test]
     fn integral_action_removes_the_model_mismatch_error() {
         let mut plant = LongitudinalModel::placeholder();
@@ -971,7 +971,7 @@ mod tests {
     /// protection's dead zone is left at a call that is not an update, and the altitude loop's
     /// pitch command leaves its limit). With the integrators on the T_s grid, a decision taken
     /// at an instant instead of at the call where it changed would differ by a period's e·T_s,
-    /// which is what made two masters whose trajectories differ by O(h) differ by O(T_s)
+    /// and two masters whose trajectories differ by O(h) would differ by O(T_s)
     /// (`docs/nid-controller.md`, "Sampling"). The controls stay off their limits (checked),
     /// so both see the same saturation flags.
     #[test]

@@ -1,6 +1,5 @@
 //! The controller's internal model of the vehicle: cycle-averaged longitudinal point-mass and
-//! pitch dynamics, affine in the controls (paper, Section 7, Eq. 4; `design/model.md`,
-//! Controller).
+//! pitch dynamics, affine in the controls (paper, Section 7, Eq. 4).
 //!
 //! Averaged over one flapping cycle, the wings act like a fixed wing whose lift and drag
 //! coefficients depend on the feathering amplitude γ0; the paper assumes the forces linear in
@@ -29,8 +28,9 @@
 //! affine in u (Eq. 4).
 //!
 //! Every coefficient is a [`Spline`] in airspeed, so cycle-averaged strip-theory runs on a
-//! small grid of V (and γ0, fitted affinely by [`fit_affine_in_control`]) can fill the model at
-//! initialization.
+//! small grid of V can fill the model at initialization ([`crate::controller_model`]: forward
+//! differences at a base point per airspeed). [`fit_affine_in_control`] measures how far
+//! coefficients tabulated over γ0 are from the affine-in-γ0 assumption.
 
 use super::affine::{AdScalar, ControlAffine};
 use super::spline::{Spline, SplineSet};
@@ -104,8 +104,9 @@ pub struct LongitudinalModel {
 impl LongitudinalModel {
     /// A placeholder vehicle around the paper's wing (0.2 m × 0.08 m per wing): 30 g,
     /// I_yy = 1e-4 kg m² (a 0.2 m body), aspect ratio 5 lift slope, tail-sized stability and
-    /// control derivatives. **Not** from strip theory: it stands in until the coefficients are
-    /// filled from cycle-averaged plant runs, and gives a trim near 8 m/s with γ0 ≈ 14 deg.
+    /// control derivatives, with a trim near 8 m/s at γ0 ≈ 14 deg. **Not** from strip theory:
+    /// the test vehicle of the control library; the FMU's model is filled from cycle-averaged
+    /// strip theory ([`crate::controller_model`]).
     pub fn placeholder() -> Self {
         let k = Spline::constant;
         Self {
@@ -428,7 +429,7 @@ mod tests {
     }
 
     /// The trim really is an equilibrium of the full x' = F + G u, level (θ = α), with the
-    /// controls inside the limits model.md asks for (γ0 ≤ 25 deg, |δ_H| ≤ 15 deg).
+    /// controls inside the controller's default limits (γ0 ≤ 25 deg, |δ_H| ≤ 15 deg).
     #[test]
     fn placeholder_trims_in_level_flight() {
         let m = LongitudinalModel::placeholder();

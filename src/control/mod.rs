@@ -9,9 +9,9 @@
 //! * [`ripple_filter`], [`predictor`]: removing the flapping ripple from the measurements and
 //!   compensating the delay that costs;
 //! * [`altitude_hold`]: the outer altitude → pitch loop with anti-windup;
-//! * [`autopilot`]: all of it assembled as the `NidController` FMU will run it.
+//! * [`autopilot`]: all of it assembled as the `NidController` FMU runs it.
 //!
-//! Design notes and the proposed FMU parameter names: `docs/nid-controller.md`.
+//! The design, the FMU's variables and the tests' numbers: `docs/nid-controller.md`.
 
 pub mod affine;
 pub mod altitude_hold;

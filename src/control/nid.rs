@@ -482,8 +482,8 @@ mod tests {
     /// Exact linearization of the vehicle model: closing the law around its own model, the
     /// airspeed error follows ė = −P_0 e and the pitch error ë + P_1 ė + P_0 e = 0. The law is
     /// applied continuously (at every RK4 stage), so the only error is RK4's (O(dt⁴) ≈ 1e-12
-    /// here): tolerance 1e-6 of each error's peak, far inside the 1 % the design asks for, so
-    /// that any slip in a Lie derivative, a relative degree or D⁻¹ shows.
+    /// here): tolerance 1e-6 of each error's peak, far inside 1 %, so that any slip in a Lie
+    /// derivative, a relative degree or D⁻¹ shows.
     #[test]
     fn vehicle_errors_follow_the_designed_linear_dynamics() {
         let (law, x_trim, _) = vehicle_law();
@@ -518,8 +518,8 @@ mod tests {
     /// while RK4 integrates the model in 0.1 ms steps. The hold delays the control by half a
     /// sample, which matters in proportion to the fastest dynamics the law cancels: the
     /// placeholder's pitch damping (Cmq q̄Sc²/(2V I_yy) ≈ 40 1/s) gives ≈ 40·dt/2 ≈ 2 % of the
-    /// control's transient, ≈ 0.9 % of the pitch error (printed). The design's 1 % of each
-    /// error's peak holds at 1 ms; a lighter or faster vehicle needs a shorter step.
+    /// control's transient, ≈ 0.9 % of the pitch error (printed). The bound, 1 % of each
+    /// error's peak, holds at 1 ms; a lighter or faster vehicle needs a shorter step.
     #[test]
     fn sampled_law_follows_the_designed_dynamics_within_one_percent() {
         let (law, x_trim, _) = vehicle_law();

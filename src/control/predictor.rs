@@ -150,9 +150,9 @@ mod tests {
     /// off the trim with the placeholder's fast pitch dynamics (short period ≈ 22 rad/s, pitch
     /// damping ≈ 40 1/s): the error of the prediction step, relative to the state's change over
     /// the horizon (what the prediction adds to x̄), printed for 5 and 10 ms. The autopilot's
-    /// 5 ms must stay below 1 % (seen 1.6e-3); 10 ms, which would halve the cost, merges two
-    /// held controls into their mean and is off by more than the change itself (seen 1.2), so
-    /// it is printed, not used.
+    /// 5 ms must stay below 1 %; 10 ms, which would halve the cost, merges two held controls
+    /// into their mean and is off by more than the change itself, so it is printed, not
+    /// asserted.
     #[test]
     fn prediction_step_error() {
         let m = LongitudinalModel::placeholder();

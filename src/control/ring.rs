@@ -198,7 +198,7 @@ mod tests {
             copy.clone_from(&ring);
             assert_eq!(copy, ring);
         }
-        // Serialized as the VecDeque is (the FMU state's format is unchanged), and back.
+        // Serialized as the VecDeque is (the same FMU-state format), and back.
         let bytes = postcard::to_stdvec(&ring).unwrap();
         assert_eq!(bytes, postcard::to_stdvec(&reference).unwrap());
         let back: Ring<u32> = postcard::from_bytes(&bytes).unwrap();

@@ -30,10 +30,10 @@ pub enum RippleFilterKind {
 }
 
 /// Most channels a [`RippleFilter`] or a [`super::predictor::ControlHistory`] carries. Samples
-/// are stored inline in fixed arrays of this length, not in a `Vec` each: the FMU copies the
-/// controller's state at every communication step (FMU-state semantics of `fmi2DoStep`), and a
-/// heap allocation per stored sample made that copy the controller's dominant cost. Five: the
-/// autopilot's measurements (its control history has two), and no padding to copy.
+/// are stored inline in fixed arrays of this length, not in a `Vec` each: the controller FMU
+/// copies the autopilot's state at every output calculation (its trial sample), and a heap
+/// allocation per stored sample would dominate that copy. Five: the autopilot's measurements
+/// (its control history has two), and no padding to copy.
 pub const MAX_CHANNELS: usize = 5;
 
 /// One stored sample: its duration (s) and its values (first `channels` entries used).

@@ -165,8 +165,8 @@ pub fn accelerations<T: RealField + Copy>(
 
 /// As [`accelerations`], with external loads that depend linearly on the accelerations:
 /// `ext_total = ext − A [v̇; ω̇]` with the (6×6, body axes, about O) added-mass matrix `A` of,
-/// e.g., the wings' apparent mass. Solves `(M + A) [v̇; ω̇] = [F'; M']` by LU (A need not be
-/// symmetric). Returns NaNs if singular.
+/// e.g., the wings' apparent mass. Solves `(M + A) [v̇; ω̇] = [F'; M']` by Cholesky, with LU
+/// where that fails (A need not be symmetric). Returns NaNs if singular.
 pub fn accelerations_with_added_mass<T: RealField + Copy>(
     parts: &[PartMotion<T>],
     v: &Vector3<T>,

@@ -146,8 +146,8 @@ impl<T: RealField + Copy> RigidBodyState<T> {
 
     /// Pack into `[x, y, z, q0, q1, q2, q3, u, v, w, p, q, r]`.
     pub fn to_vector(&self) -> StateVector<T> {
-        // Element by element: a chain of iterators here did not optimize (≈ 40 times the
-        // cost; the evaluation cache packs the state at every right-hand side).
+        // Element by element: an iterator chain here does not optimize as well, and the
+        // evaluation cache packs the state at every right-hand side.
         let (x, q, v, w) = (&self.position, &self.attitude, &self.velocity, &self.rates);
         StateVector::<T>::from([
             x[0], x[1], x[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], w[0], w[1], w[2],

@@ -6,7 +6,7 @@
 //! term `p h_v / V` appear to first order automatically. Dynamic pressure at the tail is
 //! `η ½ρ|v_t|²` with the tail efficiency η (wake and fuselage losses).
 //!
-//! Horizontal tail (model.md: lift with its own slope, α, q, δ_H and the wings' downwash):
+//! Horizontal tail (lift with its own slope, from α, q, δ_H and the wings' downwash):
 //! ```text
 //! α_t  = atan2(w_t, u_t) + i_t + τ δ_H − ε,     ε = (dε/dC_L) C_L,wing
 //! C_Lt = C_L,max tanh(a_t α_t / C_L,max)          (linear for small α_t, bounded in stall)

@@ -75,9 +75,9 @@ fn initial_state() -> RigidBodyState<f64> {
 #[test]
 fn vacuum_flapping_conserves_momenta_and_moves_cg_uniformly() {
     // Gravity and aerodynamics off; wings 5 g each (20 × the paper's) flapping and feathering.
-    // RK4 at 1000 steps per cycle (h = 0.2 ms, ωh = 0.03): the local error ~(ωh)⁵ ≈ 3e-8 of
-    // the wings' share is mostly periodic and cancels over a cycle; 10 cycles keep the
-    // conserved quantities to ~1e-11 (printed), tolerance 1e-9 relative as the brief asks.
+    // RK4 at 1000 steps per cycle (h = 0.2 ms, ωh = 0.006): the local error ~(ωh)⁵ ≈ 1e-11 of
+    // the wings' share is mostly periodic and cancels over a cycle; tolerance 1e-9 relative
+    // (the errors are printed).
     let kin = flapping_kin();
     let mm = heavy_wing_model(&kin, 0.005);
     let parts = |t: f64| mm.parts(&kin.poses(t));

@@ -49,8 +49,8 @@ pub struct Controls<T> {
 impl Default for VehicleParams {
     /// A 55.5 g MAV around the paper's wing (see `docs/vehicle.md` for every number). The
     /// flapping is 10 Hz, ±30 deg rather than the paper's 5 Hz, ±20 deg, with which no
-    /// plausible vehicle of this wing flies level: with the strip theory it trims at 9–12 m/s
-    /// (at 10 m/s: α = θ ≈ −8.7°, δ_H ≈ 3.9°, γ0 ≈ 17.5°; `examples/trim_estimate.rs`).
+    /// plausible vehicle of this wing flies level. Its level-flight trim at 10 m/s is
+    /// [`crate::trim::DEFAULT_TRIM`] (trims at other speeds: `docs/flight.md`).
     fn default() -> Self {
         let wing = WingKinematics {
             frequency: 10.0,
@@ -173,8 +173,8 @@ mod tests {
     use crate::dynamics::SystemMass;
 
     /// Stand-in cycle-averaged wing: CL = a_w (α + γm + α0), a_w = 2πA/(A+2) (A = 5), camber
-    /// α0 = 1.7° (Clark Y at Re 8e4, `shared/reference/polar`), CD = 0.03 + CL²/(0.9πA),
-    /// Cm,c/4 = −0.05; force at the quarter chord.
+    /// α0 = 1.7° (Clark Y at Re 8e4, `tests/reference/polar/clarky_polar_summary.csv`),
+    /// CD = 0.03 + CL²/(0.9πA), Cm,c/4 = −0.05; force at the quarter chord.
     fn stand_in_wing(p: &VehicleParams, v: &Vector3<f64>) -> (Wrench<f64>, f64, f64) {
         let aspect = 2.0 * p.wing.span / p.wing.chord;
         let a_w = 2.0 * std::f64::consts::PI * aspect / (aspect + 2.0);
@@ -228,8 +228,9 @@ mod tests {
 
     #[test]
     fn default_vehicle_trims_inside_the_control_limits_and_is_statically_stable() {
-        // model.md: level trim between 6 and 12 m/s with |δ_H| ≤ 15°, and dCm/dα < 0 about the
-        // CG. With the stand-in wing; the thrust printed is what the flapping must deliver.
+        // Design targets (`docs/vehicle.md`): level trim between 6 and 12 m/s with |δ_H| ≤ 15°,
+        // and dCm/dα < 0 about the CG. With the stand-in wing; the thrust printed is what the
+        // flapping must deliver.
         let p = VehicleParams::default();
         println!("total mass {:.4} kg", p.total_mass());
         for speed in [6.0, 7.0, 8.0, 10.0, 12.0] {

@@ -1,5 +1,5 @@
 //! `modelDescription.xml`, `documentation/index.html` and the GUID, generated from a model's
-//! variable table (checklist §4-§6). The output is deterministic: no clock, no map ordering.
+//! variable table (FMI 2.0 §2.2 and §4.3). The output is deterministic: no clock, no map ordering.
 
 use super::hash::guid_of;
 use super::logger::Category;
@@ -459,7 +459,8 @@ mod tests {
         s.split_whitespace().map(|i| i.parse().unwrap()).collect()
     }
 
-    /// The rules of checklist §4-§6, checked on the XML text.
+    /// The standard's rules for the variables, ModelStructure and the CoSimulation element,
+    /// checked on the XML text.
     fn check<M: FmuModel>() {
         let xml = model_description_xml::<M>();
         assert_eq!(xml, model_description_xml::<M>(), "deterministic");

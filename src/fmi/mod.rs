@@ -3,7 +3,7 @@
 //! A model implements [`FmuModel`] (its variable table, its start-up and its step) and a cdylib
 //! crate exports it with one line, `animalopter::export_fmi2!(Model);`, which defines exactly
 //! the 34 `fmi2*` C functions of FMI 2.0 CS. Everything an FMU must get right regardless of the
-//! model (`shared/design/fmi2-checklist.md`) lives here once:
+//! model (docs/fmi-layer.md, "FMI 2.0 rules the layer enforces") lives here once:
 //! * [`ffi`]: the C entry points: pointer checks, panic containment, the state mask;
 //! * [`instance`]: the state machine, value get/set with validation, steps, FMU states;
 //! * [`variables`]: the declarative variable table and the value store;

@@ -1,4 +1,4 @@
-//! The FMI 2.0 co-simulation state machine (`shared/design/fmi2-checklist.md` §3): the states
+//! The FMI 2.0 co-simulation state machine (FMI 2.0 §4.2.4; docs/fmi-layer.md): the states
 //! and, for every exported function, the mask of states it may be called in.
 
 use serde::{Deserialize, Serialize};
@@ -121,7 +121,7 @@ pub enum Call {
 }
 
 impl Call {
-    /// All of them, in the order of the checklist.
+    /// All of them, in the order of `fmi2Functions.h`.
     pub const ALL: [Call; 34] = [
         Call::GetTypesPlatform,
         Call::GetVersion,
@@ -199,7 +199,7 @@ impl Call {
         }
     }
 
-    /// The states this function may be called in (checklist §3).
+    /// The states this function may be called in (FMI 2.0 §4.2.4).
     pub fn allowed(self) -> Mask {
         match self {
             Call::GetTypesPlatform | Call::GetVersion => ANY,

@@ -388,7 +388,7 @@ impl<M: FmuModel> Fmu<M> {
 
 const MASK_MSG: &str = "not allowed in state";
 
-/// Checklist §3: every entry point, called in every state, is refused exactly when its mask
+/// FMI 2.0 §4.2.4: every entry point, called in every state, is refused exactly when its mask
 /// says so (fmi2Error with the function and state named, then the Error state), and runs
 /// otherwise.
 #[test]

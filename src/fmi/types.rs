@@ -2,8 +2,7 @@
 //! definitions on `libc`, for the export side only.
 //!
 //! Written by hand instead of using `fmi-sys`: that crate runs bindgen on every build, leaks a
-//! `callback_log` symbol into the shared object and drags FMI 3 along
-//! (`shared/design/dependencies.md`).
+//! `callback_log` symbol into the shared object and drags FMI 3 along.
 #![allow(non_camel_case_types, non_snake_case)]
 
 use libc::{c_char, c_int, c_uint, c_void, size_t};

@@ -1,6 +1,6 @@
 //! `fmuResourceLocation`: a `file:` URI of the unpacked `resources/` directory.
 //!
-//! Masters differ (checklist §2): fmpy sends `file:///dir/resources`, fmusim adds a trailing
+//! Masters differ: fmpy sends `file:///dir/resources`, fmusim adds a trailing
 //! slash, others send `file:/dir/resources` or `file://localhost/dir/...`. All are accepted and
 //! percent-decoded.
 

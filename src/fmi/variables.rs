@@ -407,7 +407,7 @@ impl Variable {
         matches!(self.initial, Some(Initial::Exact | Initial::Approx))
     }
 
-    /// Whether the master may set this variable in `state` (checklist §3); `Err` says why not.
+    /// Whether the master may set this variable in `state` (FMI 2.0 §4.2.4); `Err` says why not.
     ///
     /// Outputs, calculated parameters, locals and the independent variable are never set by
     /// the master: the FMU calculates them.
@@ -435,7 +435,7 @@ impl Variable {
         }
     }
 
-    /// Whether this variable is an initial unknown (checklist §5; no states in CS).
+    /// Whether this variable is an initial unknown (FMI 2.0 §2.2.8; no states in CS).
     pub fn is_initial_unknown(&self) -> bool {
         (self.causality == Causality::Output
             && matches!(self.initial, Some(Initial::Approx | Initial::Calculated)))
@@ -559,7 +559,7 @@ impl VariableTable {
         Ok(())
     }
 
-    /// Checks the table against FMI 2.0 (checklist §4 and §5): legal causality / variability /
+    /// Checks the table against FMI 2.0 (§2.2.7 and §2.2.8): legal causality / variability /
     /// initial combinations, start values present exactly where required, unique structured
     /// names, declared units and types, limits that contain the start values, and dependency
     /// lists that reference legal variables. Returns every problem found.
@@ -679,7 +679,7 @@ impl VariableTable {
     }
 }
 
-/// FMI 2.0 Table of legal combinations (checklist §4).
+/// FMI 2.0's table of legal causality / variability / initial combinations (§2.2.7).
 fn legal_combination(v: &Variable) -> Result<(), String> {
     use Causality as C;
     use Initial as I;
@@ -851,7 +851,7 @@ mod tests {
         assert_eq!(problems_with(|_| None), Vec::<String>::new());
     }
 
-    /// Each rule of checklist §4 is enforced: break one at a time and the validator names it.
+    /// Each rule of that table is enforced: break one at a time and the validator names it.
     #[test]
     fn illegal_tables_are_rejected() {
         type Alteration = Box<dyn Fn(T) -> Option<Variable>>;

@@ -10,11 +10,12 @@
 //! master must read them after setting the inputs — and `fmi2DoStep(t, h)` commits that sample
 //! (filter, integrators, control history) as the one that holds over [t, t + h]. The outputs
 //! are computed on a copy of the committed state, so reading them any number of times, with
-//! any inputs, changes nothing until the step. The ripple filter and the integrators take every sample; the
-//! control itself is updated only at the samples at or first after the instants k·Ts
-//! (`control.samplePeriod`; default 0: every sample) and held in between, as a digital flight controller
-//! would run ([`LongitudinalAutopilot::step`]); the held output and the update clock are part
-//! of the FMU state.
+//! any inputs, changes nothing until the step. The ripple filter and the integrators take every
+//! sample; the control itself is updated only at the first sample at or after each instant k·Ts
+//! after the first sample (`control.samplePeriod`, default 5 ms) and at a change of the
+//! commands, and held in between, as a digital flight controller runs
+//! ([`LongitudinalAutopilot::step`]); the held output and the update clock are part of the FMU
+//! state.
 
 use super::vehicle::WingSection;
 use super::vehicle::{
@@ -124,7 +125,7 @@ vehicle_param_list!(model_variables! {
         P0Theta => r("nid.P0_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: stiffness (natural frequency squared)").parameter(36.0).unit("1/s2").range(1e-3, 1.0e5),
         P1Theta => r("nid.P1_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: damping (2 zeta omega)").parameter(9.6).unit("1/s").range(0.0, 1.0e3),
         AirspeedIntegral => r("nid.airspeedIntegralGain", "Integral gain on the airspeed error (beyond Eq. 8, against model mismatch); 0 turns it off").parameter(2.25).unit("1/s2").range(0.0, 1.0e3),
-        PitchIntegral => r("nid.pitchIntegralTime", "Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by (1/T_I) times the error integral; stable above 1/P1_theta; 0 turns it off").parameter(1.8).unit("s").range(0.0, 1.0e4).range(0.0, 1.0e5),
+        PitchIntegral => r("nid.pitchIntegralTime", "Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by the error integral divided by T_I. Stable for T_I above 1/P1_theta; 0 turns it off").parameter(1.8).unit("s").range(0.0, 1.0e4).range(0.0, 1.0e5),
         MinInverseCondition => r("nid.minInverseCondition", "Smallest accepted inverse condition number of the row-scaled D(x); below it a damped inverse is used and a warning logged").parameter(1e-3).dimensionless().range(0.0, 1.0),
         TrimV => r("trim.V", "Airspeed of the model trim that gives the pitch feed-forward and where the relative degrees are checked; 0: V_ref at initialization").parameter(0.0).unit("m/s").range(0.0, 100.0),
 
@@ -150,7 +151,7 @@ vehicle_param_list!(model_variables! {
         FilterPredict => Variable::boolean("filter.predictDelay", "Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)").parameter(true),
 
         // Sampling of the control law.
-        SamplePeriod => r("control.samplePeriod", "Control update period Ts: the control (prediction, NID law, altitude loop command) is recomputed at the first communication point and then at the first communication point at or after each instant k Ts after it, and held between updates (zero-order hold); the ripple filter and the integrators (with their anti-windup decisions) take every communication point. A change of V_ref or altitude_ref, and the point after an update without a control (non-finite model), update at once. A communication step of Ts or longer updates at every point; 0: update at every communication point; the default 0.005 (200 Hz) is far above the loops' bandwidths (pitch 6 rad/s, short period 22 rad/s) and makes the controller about 5 times cheaper at 1 ms steps").parameter(crate::control::autopilot::DEFAULT_SAMPLE_PERIOD).unit("s").range(0.0, 1.0),
+        SamplePeriod => r("control.samplePeriod", "Control update period Ts: the control is recomputed at the first communication point at or after each instant k Ts from the first one, or at a command change, and held in between; the filter and integrators take every point. 0: every point").parameter(crate::control::autopilot::DEFAULT_SAMPLE_PERIOD).unit("s").range(0.0, 1.0),
 
         // Resolution of the internal model's strip-theory cycle averages (built at initialization).
         ModelStripCount => Variable::integer("model.stripCount", "Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant's default); fewer build it faster and coarser").parameter(DEFAULT_MODEL_RESOLUTION.strips as i32).range(1.0, 500.0),
@@ -215,11 +216,9 @@ pub fn controller_model(
             warm_cycles: 0,
             strip: StripSettings {
                 count: resolution.strips,
-                // The sharp stall switch the gains were tuned on: fitted to the plant's stall
-                // band (±1.5°) the model changes enough that the closed loop's 2 m altitude
-                // step (`closed_loop` example) overshoots by 1.21 m instead of 0.37 m
-                // (docs/flight.md, "Internal step"): moving the model to the band needs a
-                // retune of the gains first.
+                // The model is fitted with the sharp stall switch, not the plant's stall band:
+                // the default gains are chosen on this model, and a model fitted to the band
+                // differs enough to need other gains (docs/nid-controller.md, "Internal model").
                 stall_blend: 0.0,
                 ..FlightConfig::trimmed_default().strip
             },
@@ -380,8 +379,8 @@ struct Pending {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(into = "Snapshot", try_from = "Snapshot")]
 pub struct Controller {
-    // Shared (`Arc`): the layer clones the model before every step (FMU-state semantics of
-    // fmi2DoStep), and the polar and the models are large and fixed after initialization.
+    // Shared (`Arc`): fmi2GetFMUstate and the instance's pristine copy for fmi2Reset clone the
+    // controller, and the polar and the models are large and fixed after initialization.
     /// The Clark Y section from the resources (`None` without a resource location).
     clark_y: Option<Arc<SectionModel>>,
     models: Arc<ModelCache>,
@@ -522,22 +521,25 @@ impl FmuModel for Controller {
     const DESCRIPTION: &'static str =
         "Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop";
     const DOCUMENTATION: &'static str = "<p>The controller of the animalopter study (paper Section 7). It owns a \
-control-affine model x' = F(x) + G(x) u of the vehicle's cycle-averaged longitudinal motion, computes the Lie derivatives and \
-relative degrees of the tracked outputs (Eqs. 7, 9), inverts the decoupling matrix D(x) (Eq. 6) and imposes linear error \
-dynamics with the diagonal gains P<sub>j</sub> (Eq. 8), with integral action against model mismatch. Tracked: airspeed through \
+control-affine model x' = F(x) + G(x) u (Eq. 4) of the vehicle's cycle-averaged longitudinal motion, computes the Lie derivatives \
+(Eqs. 7, 9) and relative degrees of the tracked outputs y = h(x) (Eq. 5), inverts the decoupling matrix D(x) (Eq. 7) in the law \
+u = D<sup>-1</sup>(v - N) (Eq. 6) and imposes linear error dynamics with the diagonal gains P<sub>j</sub> (Eq. 8), with integral \
+action against model mismatch. Tracked: airspeed through \
 the feathering amplitude, pitch attitude through the elevator; an outer loop turns altitude error into the pitch command \
-<code>theta_ref</code>. The measurements are averaged over one flapping cycle and the half-period delay of the average is \
-predicted with the model.</p>\n<p>It implements M. Lasek, J. Pietrucha, K. Sibilski, M. Z&#322;ocka, <em>A study of flight \
+<code>theta_ref</code>. By default the measurements are averaged over one flapping cycle and the half-period delay of the \
+average is predicted with the model.</p>\n<p>It implements M. Lasek, J. Pietrucha, K. Sibilski, M. Z&#322;ocka, <em>A study of flight \
 dynamics and automatic control of an animalopter</em>. Its vehicle parameters carry the plant's names and defaults, so a \
 controller whose model differs from the plant can be studied. Connect <code>V</code>, <code>alpha</code>, <code>theta</code>, \
 <code>q</code>, <code>altitude</code> to the <code>Animalopter</code> outputs of the same names, and \
 <code>featherAmplitude</code>, <code>tailDeflection</code> to its inputs.</p>\n<p>Timing: the outputs at a communication point \
 are the control for the inputs set at that point (direct feedthrough: set the inputs, then read the outputs); \
 <code>fmi2DoStep</code> commits that sample, which holds over the step. The measurement filter and the integrators take every communication point; \
-the control is recomputed at the first communication point and then at the first point at or after each instant k \
-<code>control.samplePeriod</code> after it (default 0: at every point), and held in between (zero-order hold); a change of \
-the commands updates at once. D(x) warnings are logged in \
-<code>logStatusWarning</code> when they begin and end.</p>";
+the control is recomputed at the first communication point at or after each instant k \
+<code>control.samplePeriod</code> after the first communication point (default 0.005 s; 0: at every point) and held in between \
+(zero-order hold); a change of the commands updates at once. D(x) warnings are logged in \
+<code>logStatusWarning</code> when they begin and end.</p>\n<p>The internal model is built at the end of initialization \
+from cycle-averaged strip-theory runs of the controller's own vehicle parameters (resolution <code>model.stripCount</code>, \
+<code>model.stepsPerCycle</code>), with the Clark Y polar of the FMU's <code>resources/</code>.</p>";
 
     fn variables() -> &'static VariableTable {
         Self::table()
@@ -885,7 +887,7 @@ mod tests {
 
     /// The default gains are the autopilot's defaults (P0 = 1/tau, omega^2, 2 zeta omega),
     /// except the altitude loop's: tuned through the FMUs for the flying vehicle
-    /// (docs/closed-loop.md, "Tuning"), where the library's are for the placeholder.
+    /// (docs/nid-controller.md, "Default gains"), where the library's are for the placeholder.
     #[test]
     fn default_parameters_are_the_autopilot_defaults() {
         let values = Controller::table().start_values();
@@ -923,7 +925,7 @@ mod tests {
     }
 
     /// The controller's measured inputs are plant outputs of the same name and unit, and its
-    /// outputs are plant inputs of the same name and unit (interface.md, "Wiring a closed loop").
+    /// outputs are plant inputs of the same name and unit (docs/interface.md).
     #[test]
     fn it_wires_to_the_plant() {
         let (c, p) = (Controller::table(), crate::models::Plant::table());

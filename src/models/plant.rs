@@ -1,5 +1,5 @@
 //! The `Animalopter` plant FMU: the flapping-wing vehicle (paper Sections 2-6) behind the FMI
-//! interface of `shared/design/interface.md`.
+//! interface of `docs/interface.md`.
 //!
 //! The variable table below is the complete interface; the physics is [`FlightSim`] (strip
 //! theory, 6-DOF with wing inertia, tails), which this file only feeds with parameters and
@@ -80,7 +80,7 @@ vehicle_param_list!(model_variables! {
         // Aerodynamic model options.
         AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(true),
         StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(20).range(1.0, 500.0),
-        StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within it of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow (0: his sharp switch). Real sections do not stall instantaneously, and the smooth blend keeps the RK4 integration fourth-order accurate").parameter(crate::aero::strip::DEFAULT_STALL_BLEND).angle().range(0.0, 10.0 * DEG),
+        StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within this angle of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow. 0 gives his sharp switch").parameter(crate::aero::strip::DEFAULT_STALL_BLEND).angle().range(0.0, 10.0 * DEG),
         PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(4).range(1.0, 50.0),
         PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(12).range(1.0, 200.0),
         PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(80).range(8.0, 5000.0),
@@ -517,7 +517,8 @@ mod tests {
             .unwrap_or_else(|p| panic!("{}", p.join("\n")));
     }
 
-    /// Every name of interface.md is in the table with the causality it promises.
+    /// Every name of the interface (`docs/interface.md`) is in the table with the causality it
+    /// promises.
     #[test]
     fn the_interface_contract_is_declared() {
         let t = Plant::table();

@@ -1,6 +1,6 @@
 //! The vehicle's parameters, declared once and shared by the plant and by the controller's
-//! internal model (`shared/design/interface.md`: the controller's model parameters are "named as
-//! in the plant, with the plant's defaults").
+//! internal model: the controller's model parameters carry the plant's names and defaults
+//! (`docs/interface.md`).
 //!
 //! Each parameter names one field of [`VehicleParams`] ([`VehicleParam::slot`]); its start
 //! value is that field of `VehicleParams::default()`, so the physics' default vehicle

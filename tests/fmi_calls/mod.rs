@@ -183,7 +183,7 @@ pub struct Target {
 /// The panel method (`aeroModel` = panel, which the fuzzer sets often) is pinned to a 1 × 2
 /// lattice per wing, 8 steps per cycle and one cycle of free wake: its initialization grows
 /// the wake over warm-up cycles, which at the default 4 × 12 lattice and 80 steps costs
-/// seconds under AddressSanitizer (a slow unit of the 2026-12-12 campaign) and here a few ms.
+/// seconds under AddressSanitizer and here a few ms.
 pub fn plant_target(manifest_dir: &str) -> Target {
     Target {
         resources: CString::new(format!("file://{manifest_dir}/fmus/animalopter/resources"))
@@ -204,8 +204,7 @@ pub fn plant_target(manifest_dir: &str) -> Target {
 /// few ms instead of ~0.1 s at the default 20 strips and 100 steps; `docs/reliability.md`).
 /// The model is coarser, the code paths are the same. 10, not the parameter's minimum 8: the
 /// default vehicle's model is stable at 8 (RK4 on the lag states at 14 m/s, the grid's top),
-/// and 10 leaves a margin for the vehicle parameters the fuzzer sets; the model build was 57 %
-/// of an input's time at 20.
+/// and 10 leaves a margin for the vehicle parameters the fuzzer sets.
 pub fn controller_target(manifest_dir: &str) -> Target {
     Target {
         resources: CString::new(format!(
@@ -272,7 +271,7 @@ impl<'a> Bytes<'a> {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The shadow state machine (FMI 2.0 §4.2.4, Fig. 7; shared/design/fmi2-checklist.md §3),
+// The shadow state machine (FMI 2.0 §4.2.4, Fig. 7),
 // written here independently of `animalopter::fmi::state_machine`.
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,4 +1,4 @@
-"""The closed loop (plant + NID controller) in four masters, and the closed-loop requirements of issue 6.
+"""The closed loop (plant + NID controller) in four masters, and the closed-loop requirements.
 
 Masters: the Rust master (fmu-build/examples/closed_loop.rs, rust-fmi), fmpy's FMU2Slave with the same
 coupling, fmpy's SSP simulator on examples/ssp/SystemStructure.ssd, and a container FMU made by
@@ -181,11 +181,11 @@ def test_container_fmu_runs_in_fmpy_and_matches_the_rust_master(rust, container)
     assert_first_order("container FMU (fmucontainer)", rust, coarse, fine)
 
 
-# --- issue 6: closed-loop requirements on the real plant ---------------------------------------------------
+# --- closed-loop requirements on the real plant -----------------------------------------------------------
 
 def flight_physics_or_skip(run):
-    """Skips (visibly) while the Animalopter FMU is the placeholder that holds its state: the requirements
-    below are about flight, and a plant that does not move would make them meaningless."""
+    """Skips (visibly) if the Animalopter FMU holds its state: the requirements below are about flight, and a
+    plant that does not move would make them meaningless."""
     v, h = run["V"], run["altitude"]
     if np.all(v == v[0]) and np.all(h == h[0]):
         pytest.skip("the Animalopter FMU is still the placeholder without flight physics (state held)")

@@ -1,11 +1,11 @@
 """The plant's physics through the FMU, as a user of fmpy would run it.
 
-- Wind tunnel (issue 3): the paper's case (5 Hz, +-20 deg flapping, 10 deg mean feathering) at 8, 12, 14
+- Wind tunnel: the paper's case (5 Hz, +-20 deg flapping, 10 deg mean feathering) at 8, 12, 14
   and 16 m/s runs to the end with finite outputs, and CL_mean (the mean over the last complete flapping
   cycle) has become periodic: its change from one cycle to the next is below 0.5 % after the first
   cycles. The strip theory's lag states start in equilibrium with the flow (FlightSim's warm-up), so
-  what is left is the decay of the slowest lag state; 0.5 % is the issue's criterion.
-- Free flight (issue 5): the default experiment (the trimmed default vehicle) gives finite outputs that
+  what is left is the decay of the slowest lag state; the criterion is 0.5 %.
+- Free flight: the default experiment (the trimmed default vehicle) gives finite outputs that
   oscillate with the flapping frequency around a steady mean (periodic-looking: the cycle means of V and
   theta move by less than 1 % over the run), and the results do not depend on the communication step
   beyond the integrator's tolerance: 1 ms and 10 ms steps both land on the 0.5 ms internal grid, so the

@@ -1,4 +1,4 @@
-"""The sweep tool (python/animalopter_sweep, issue 8) on a dask LocalCluster of 2 worker processes.
+"""The sweep tool (python/animalopter_sweep, docs/sweeps.md) on a dask LocalCluster of 2 worker processes.
 
 - Distribution changes nothing: a 12-point wind-tunnel grid on the cluster gives the same rows, float for
   float (tolerance 0: the FMUs are deterministic and every run starts from fmi2Reset or a fresh instance), as

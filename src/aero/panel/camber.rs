@@ -6,7 +6,7 @@ pub enum Camber {
     /// Flat plate (zero camber).
     Flat,
     /// Clark Y mean line from the UIUC/aerosandbox coordinates (shipped as `clarky.dat`, the
-    /// same file as `shared/reference/polar/clarky.dat`): the average of upper and lower
+    /// same file as `tests/reference/polar/clarky.dat`): the average of upper and lower
     /// surfaces at equal chord fraction, as PteraSoftware builds its mean camber line.
     ClarkY,
 }

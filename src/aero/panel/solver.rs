@@ -21,9 +21,11 @@
 //! velocity `−(v_O + ω × x)`; the wing's motion relative to the body enters through
 //! backward differences of the lattice points over one step (as PteraSoftware does).
 //!
-//! Symmetric flight (no sideslip, roll or yaw rate) is solved for the right wing only, with
-//! the left wing and its wake as mirror images: half the unknowns and half the evaluation
-//! points at the same accuracy. An asymmetric step turns the mirror off for good.
+//! With [`PanelConfig::mirror`], symmetric flight (no sideslip, roll or yaw rate) is solved
+//! for the right wing only, with the left wing and its wake as mirror images: half the
+//! unknowns and half the evaluation points, and an exactly symmetric flow (where a chaotic
+//! free wake would break the symmetry, see [`PanelConfig::mirror`]). An asymmetric step turns
+//! the mirror off for good.
 
 use super::biot_savart::{CoreModel, Field, Segments};
 use super::camber::Camber;
@@ -89,19 +91,18 @@ pub struct PanelConfig {
     /// Vortex core regularisation of wake filaments.
     pub core: CoreModel,
     /// Core radius of the bound filaments (m). PteraSoftware 5.1.0 regularises its bound
-    /// rings exactly as its wake rings, with `r_c0 = 0.03 × standard mean chord` (its
-    /// `_collapse_geometry`: `_currentStackBoundRc0s = wing_r_c0`, age 0), i.e. 2.4 mm for
-    /// the 80 mm chord; zero reproduces its *steady* ring VLM (`steady_ref.csv`, 0.2 %),
-    /// which has no core. The core matters where the two wing roots interpenetrate (1 mm
-    /// root gap, bottom of the stroke): there the root filaments of the wing and its mirror
-    /// image cross, and a smaller core lets them induce large spurious root forces.
+    /// rings exactly as its wake rings, with `r_c0 = 0.03 × standard mean chord` (age 0),
+    /// i.e. 2.4 mm for the 80 mm chord; zero gives its *steady* ring VLM, which has no core
+    /// (`tests/reference/ptera/steady_ref.csv`). The core matters where the two wing roots
+    /// interpenetrate (1 mm root gap, bottom of the stroke): there the root filaments of the
+    /// wing and its mirror image cross, and a smaller core lets them induce large spurious
+    /// root forces.
     pub bound_core: f64,
     /// Wake filaments ring by ring, each ring's four legs with that ring's own core (age and
     /// |Γ| in the Squire term), as PteraSoftware sums them (true); or each shared edge once
     /// with its net circulation and the mean core of the rings it borders (false: half the
-    /// wake filaments, loads within 0.1 % with the prescribed wake). With true the
-    /// prescribed-wake histories of the reference case agree with PteraSoftware's to four
-    /// digits.
+    /// wake filaments). With true the prescribed-wake histories of the reference case agree
+    /// with PteraSoftware's to four digits (`docs/panel-method.md`).
     #[serde(default)]
     pub ring_cores: bool,
     /// Barnes–Hut opening parameter θ for the wake's induced velocities (0 = direct sums).
@@ -111,17 +112,17 @@ pub struct PanelConfig {
     /// Solve symmetric flight with a mirror image of the right wing (half the cost). The
     /// flow is then exactly symmetric; with a free wake through interpenetrating wing roots
     /// (1 mm root gap) the two-wing flow breaks that symmetry by round-off growth, and its
-    /// loads differ from the mirrored ones (first harmonic of CL 5 % higher:
-    /// docs/panel-method.md).
+    /// loads differ from the mirrored ones (`docs/panel-method.md`, "Free wake").
     pub mirror: bool,
 }
 
 impl PanelConfig {
-    /// PteraSoftware's set-up of the reference case (`shared/reference/ptera`): 4 × 12
+    /// PteraSoftware's set-up of the reference case (`tests/reference/ptera/`): 4 × 12
     /// panels, Clark Y mean line, 80 steps per cycle, whole free wake, ρ = 1.225,
     /// ν = 1.5e-5, Squire 1e-4; initial wake core 2.4 mm (3 % of the 80 mm chord, the value
     /// PteraSoftware uses after Ramasamy & Leishman), the same 2.4 mm for the bound rings
-    /// (see [`PanelConfig::bound_core`]).
+    /// (see [`PanelConfig::bound_core`]); direct sums on one thread, mirror image in
+    /// symmetric flight.
     pub fn reference() -> Self {
         Self {
             chordwise: 4,

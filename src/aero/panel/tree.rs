@@ -6,18 +6,19 @@
 //! `α = Σ Γ_i (b_i − a_i)` at its centre, inducing `α × r / (4π |r|³)`, corrected by the
 //! next two terms of the multipole expansion (the first and second moments of the
 //! filaments about the centre, exact for straight filaments): the error of a far box is
-//! then of relative order θ³. Closer boxes are opened; leaves are summed exactly. The accuracy parameter is checked against the direct sum on
-//! the solver's loads (`tests/panel_method.rs`).
+//! then of relative order θ³. Closer boxes are opened; leaves are summed exactly. The
+//! opening parameter's effect on the solver's loads is checked against the direct sum
+//! (`tests/panel_method.rs`).
 
 use super::biot_savart::{induce_block, Field, Segments};
 
-/// The opening parameter θ of the benchmark, the free-wake tests and the figures: it moves
-/// the prescribed-wake loads of the reference case by 0.01 % (the check in
-/// `tests/panel_method.rs` allows 0.2 %; θ = 0.5 moves them by 0.14 %).
+/// The opening parameter θ of the benchmark, the free-wake tests and the figures. On the
+/// reference case with the prescribed wake it moves the last cycle's loads by a small
+/// fraction of the 0.2 % the check in `tests/panel_method.rs` allows (`docs/panel-method.md`).
 pub const TREE_THETA: f64 = 0.4;
 
-/// Filaments per leaf (8 and 16 target points per block: the fewest kernel evaluations
-/// on the reference case's free wake, 1.1–1.2× faster than 16 and 32).
+/// Filaments per leaf. With [`TARGETS`] it trades direct kernel evaluations against tree
+/// overhead; `examples/bench_panel.rs` times the reference case when changing either.
 const LEAF: usize = 8;
 
 /// Target points per block.
@@ -106,8 +107,9 @@ impl Moments {
 
 /// Binary k-d split of `pts`: boxes halved at the median of their longest side until they
 /// hold at most `leaf` points (with `even`, at an even index: the target blocks then hold
-/// an even number of points, two per vector register in the kernel, but the last). Returns the permutation that makes every box a contiguous
-/// range, and the boxes as (start, end, first child or 0 for a leaf), root first.
+/// an even number of points, two per vector register in the kernel, but the last). Returns
+/// the permutation that makes every box a contiguous range, and the boxes as (start, end,
+/// first child or 0 for a leaf), root first.
 fn kd_split(pts: &[[f64; 3]], leaf: usize, even: bool) -> (Vec<usize>, Vec<(usize, usize, usize)>) {
     let n = pts.len();
     let mut order: Vec<usize> = (0..n).collect();
