@@ -11,8 +11,8 @@
 //!        mean and spread (the free wake is chaotic: docs/panel-method.md); `--lattice CxS`
 //!        sets the panels per wing.
 //!
-//! PteraSoftware 5.1.0 takes 120 s for this case (4 × 12, 80 steps/cycle, 3 cycles, free
-//! wake, 8 m/s) on a quiet machine of this class (`shared/reference/README.md`).
+//! `examples/bench_panel_vs_ptera.sh` times PteraSoftware 5.1.0 and this solver on the same
+//! case side by side.
 
 use animalopter::aero::panel::{PanelConfig, PanelSolver};
 use animalopter::aero::strip::first_harmonic;
@@ -152,7 +152,7 @@ fn main() {
 
 /// Last-cycle statistics of a run of `cycles` cycles with the free stream `v (1 + eps)`:
 /// mean CL (trapezoid, both end points), first-harmonic amplitude of CL, mean of the 5-point
-/// median-filtered CD (as `shared/reference/ptera/analyze_ptera.py`), and the largest side
+/// median-filtered CD (as `tests/reference/ptera/analyze_ptera.py`), and the largest side
 /// force coefficient |CY| (coefficients with the dynamic pressure of `v`).
 fn run_stats(
     cfg: PanelConfig,

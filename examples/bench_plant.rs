@@ -2,7 +2,7 @@
 //! FMU): 20 s of free flight from the default trim at 1 ms communication steps
 //! (`FlightSim::advance(1e-3)` 20 000 times), with the baseline measured in the same run:
 //! the same flight with the added-mass matrix from six extra strip evaluations at unit body
-//! accelerations (`FlightSim::set_unit_acceleration_added_mass`, the pre-optimisation path:
+//! accelerations (`FlightSim::set_unit_acceleration_added_mass`, the direct construction:
 //! 7 strip evaluations per right-hand side instead of 1). Construction (warm-up) is not timed.
 //!
 //! Prints wall time, real-time factor (simulated / wall time) of each and their ratio, and
@@ -29,7 +29,8 @@ fn main() {
         .find_map(|a| a.strip_prefix("--steps-per-cycle="))
         .map(|s| s.parse().expect("internal steps per flapping cycle"));
     let steps = (seconds / 1e-3).round() as usize;
-    let section = SectionModel::clark_y().expect("Clark Y polar (shared/reference/polar)");
+    let section = SectionModel::clark_y()
+        .expect("Clark Y polar (fmus/animalopter/resources/clarky_polar.csv)");
     let mut cfg = FlightConfig::trimmed_default();
     if let Some(n) = steps_per_cycle {
         cfg.step_fraction = 1.0 / n;

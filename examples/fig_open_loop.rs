@@ -1,7 +1,8 @@
 //! Open-loop free flight of the default plant (strip theory, full 6-DOF, flapping), controls
-//! fixed at the periodic trim of 10 m/s: α, θ, V, Q and the trajectory (altitude over distance)
-//! for 6 s from the trim and from two perturbed starts (V0 + 0.5 m/s; θ0 + 2°). Thin lines are
-//! the instantaneous values at every internal step, the markers the cycle means.
+//! fixed at the periodic trim of 10 m/s: α, θ, V, pitch rate q and the trajectory (altitude over
+//! distance) for 6 s from the trim and from two perturbed starts (V0 + 0.5 m/s; θ0 + 2°). Thin
+//! light lines are the instantaneous values at every internal step, the bold lines with markers
+//! in the same colour the cycle means.
 //!
 //! Writes `out/figures/open_loop.{svg,csv}`. Run:
 //! `cargo run --release --example fig_open_loop`
@@ -13,7 +14,7 @@ use animalopter::aero::polar::SectionModel;
 use animalopter::flight::{FlightConfig, FlightSim};
 use plot::{Figure, PanelSpec, Series, Style};
 
-/// One sample: (t, α°, θ°, V, Q, x, h).
+/// One sample: (t, α°, θ°, V, q°/s, x, h).
 type Row = [f64; 7];
 
 /// Histories at every internal step and the cycle means.
@@ -36,7 +37,7 @@ fn fly(cfg: FlightConfig, seconds: f64) -> Result<(Vec<Row>, Vec<Row>), String> 
                 o.alpha.to_degrees(),
                 o.theta.to_degrees(),
                 o.V,
-                o.q,
+                o.q.to_degrees(),
                 o.x,
                 o.altitude,
             ];
@@ -57,35 +58,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut nose_up = base.clone();
     nose_up.initial.theta += 2f64.to_radians();
     let runs = [("trim", base), ("V0 + 0.5 m/s", fast), ("θ0 + 2°", nose_up)];
-    let mut panels: Vec<(String, Vec<Series>)> = ["α (deg)", "θ (deg)", "V (m/s)", "Q (rad/s)"]
-        .iter()
-        .map(|l| (l.to_string(), Vec::new()))
-        .collect();
+    let mut panels: Vec<(String, Vec<Series>)> = [
+        "angle of attack α (deg)",
+        "pitch angle θ (deg)",
+        "airspeed V (m/s)",
+        "pitch rate q (deg/s)",
+    ]
+    .iter()
+    .map(|l| (l.to_string(), Vec::new()))
+    .collect();
     let mut traj = Vec::new();
     for (name, cfg) in runs {
         let t0 = std::time::Instant::now();
         let (all, means) = fly(cfg, 6.0)?;
         println!("{name}: {:.2} s wall", t0.elapsed().as_secs_f64());
+        let mean_name = format!("{name}, cycle mean");
+        let pair = |x: usize, y: usize| {
+            let raw = all.iter().map(|r| (r[x], r[y])).collect();
+            let mean = means.iter().map(|r| (r[x], r[y])).collect();
+            [
+                Series::new(format!("{name}, raw"), raw, Style::Faint).colour_of(&mean_name),
+                Series::new(&mean_name, mean, Style::LineMarkers),
+            ]
+        };
         for (k, (_, series)) in panels.iter_mut().enumerate() {
-            series.push(Series::new(
-                name,
-                all.iter().map(|r| (r[0], r[k + 1])).collect(),
-                Style::Line,
-            ));
-            series.push(Series::new(
-                format!("{name}, cycle mean"),
-                means.iter().map(|r| (r[0], r[k + 1])).collect(),
-                Style::Markers,
-            ));
+            series.extend(pair(0, k + 1));
         }
-        traj.push(Series::new(
-            name,
-            all.iter().map(|r| (r[5], r[6])).collect(),
-            Style::Line,
-        ));
+        traj.extend(pair(5, 6));
         if let Some(m) = means.last() {
             println!(
-                "  last cycle mean: α {:.3}°, θ {:.3}°, V {:.4} m/s, Q {:.4} rad/s, altitude {:.3} m",
+                "  last cycle mean: α {:.3}°, θ {:.3}°, V {:.4} m/s, q {:.4} deg/s, altitude {:.3} m",
                 m[1], m[2], m[3], m[4], m[6]
             );
         }
@@ -93,9 +95,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut fig =
         Figure::new("Open loop from the 10 m/s trim (strip theory, fixed controls)").size(960, 260);
     for (label, series) in panels {
-        fig = fig.panel(PanelSpec::new(label, "t (s)", series));
+        fig = fig.panel(PanelSpec::new(label, "time t (s)", series));
     }
-    fig = fig.panel(PanelSpec::new("altitude (m)", "x (m)", traj));
+    fig = fig.panel(PanelSpec::new(
+        "altitude (m)",
+        "x, distance north (m)",
+        traj,
+    ));
     let stem = concat!(env!("CARGO_MANIFEST_DIR"), "/out/figures/open_loop");
     std::fs::create_dir_all(std::path::Path::new(stem).parent().unwrap())?;
     fig.save(std::path::Path::new(stem))?;

@@ -81,7 +81,8 @@ fn main() -> Result<(), String> {
         )
     };
     Figure::new(format!(
-        "Wind tunnel, V = {V0} m/s, 5 Hz, ±20° flapping, 10° incidence: lift and drag over a cycle"
+        "Wind tunnel, V = {V0} m/s, 5 Hz, ±20° flapping, 10° incidence: lift and drag over a cycle \
+         (paper Figs. 6-7)"
     ))
     .panel(panel("lift coefficient C_L (-)", 1))
     .panel(panel("drag coefficient C_D (-), < 0: thrust", 2))

@@ -97,7 +97,9 @@ fn main() -> Result<(), String> {
                 .collect(),
         )
     };
-    Figure::new("Wind tunnel, 5 Hz, ±20° flapping, 10° incidence: cycle-mean lift and drag")
+    let title = "Wind tunnel, 5 Hz, ±20° flapping, 10° incidence: cycle-mean lift and drag \
+                 (paper Figs. 8-9)";
+    Figure::new(title)
         .panel(panel("mean lift coefficient C_L (-)", |r| r.1))
         .panel(panel("mean drag coefficient C_D (-), < 0: thrust", |r| r.2))
         .save(Path::new(concat!(

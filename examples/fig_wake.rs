@@ -248,12 +248,12 @@ fn main() -> Result<(), String> {
     let vtp = out.with_extension("vtp");
     sim.write_wake_vtp(&vtp).map_err(err)?;
 
-    let (w, h) = (1400u32, 1250u32);
+    let (w, h) = (1400u32, 1290u32);
     let root = SVGBackend::new(&out, (w, h)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let title = format!(
-        "Force-free wake after one flapping cycle (t = {:.3} s): V0 = {:.1} m/s, α0 = {:.1}°, \
-         f = {} Hz, {} × {} panels per wing, {} steps per cycle",
+    let case = format!(
+        "t = {:.3} s, V0 = {:.1} m/s, α0 = {:.1}°, f = {} Hz, {} × {} panels per wing, \
+         {} steps per cycle",
         o.time,
         cfg.initial.speed,
         cfg.initial.alpha.to_degrees(),
@@ -262,7 +262,18 @@ fn main() -> Result<(), String> {
         cfg.panel.spanwise,
         cfg.panel.steps_per_cycle
     );
-    let body = root.titled(&title, (FONT, 22)).map_err(err)?;
+    let (head, body) = root.split_vertically(72);
+    let centre = |size: u32| {
+        TextStyle::from((FONT, size).into_font()).pos(Pos::new(HPos::Center, VPos::Center))
+    };
+    let x = w as i32 / 2;
+    head.draw_text(
+        "Force-free wake after one flapping cycle (paper Fig. 5)",
+        &centre(24),
+        (x, 24),
+    )
+    .map_err(err)?;
+    head.draw_text(&case, &centre(18), (x, 54)).map_err(err)?;
     let (upper, lower) = body.split_vertically(620);
     let (bar, views) = lower.split_vertically(80);
     let views = views.split_evenly((1, 2));

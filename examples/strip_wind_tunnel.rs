@@ -1,5 +1,5 @@
 //! Strip theory in the wind tunnel: the paper's case (Section 6: V = 8, 12, 14, 16 m/s) and
-//! the PteraSoftware reference case (`shared/reference/ptera/`), inviscid and viscous, with
+//! the PteraSoftware reference case (`tests/reference/ptera/`), inviscid and viscous, with
 //! PteraSoftware's last-cycle numbers beside them when the reference data are at hand.
 //! "Scherer" rows use DeLaurier's own finite-span lag instead of the default Theodorsen fit.
 //!

@@ -16,7 +16,7 @@ pub const ALPHA0: f64 = 0.0;
 
 /// The wing of the figures: the paper's (Section 6: 0.2 m × 0.08 m, 5 Hz, ±20 deg flapping,
 /// 10 deg incidence, no feathering motion) with the feathering axis at the leading edge, so
-/// that it is exactly PteraSoftware's reference case (`shared/reference/ptera/README`).
+/// that it is exactly PteraSoftware's reference case (`tests/reference/README.md`).
 /// Without feathering motion the axis only shifts the wing by millimetres.
 pub fn kinematics() -> WingKinematics<f64> {
     WingKinematics {

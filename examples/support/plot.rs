@@ -4,8 +4,11 @@
 //! A [`Figure`] is a title and one legend (for all panels) over one or several panels stacked
 //! vertically, so the legend never hides data; a [`PanelSpec`] holds
 //! axis labels (with units: the caller converts, e.g. rad → deg) and the [`Series`] drawn in
-//! it. Ranges are automatic, from the finite data, padded by 5 % each side. Every figure can
-//! also write the plotted numbers as CSV beside the SVG ([`Figure::save`]).
+//! it. A signal that ripples at the flapping frequency reads best as its raw samples drawn
+//! [`Style::Faint`] under its cycle mean drawn [`Style::Line`] in the same colour
+//! ([`Series::colour_of`]). Ranges are automatic, from the finite data, padded by 5 % each
+//! side. Every figure can also write the plotted numbers as CSV beside the SVG
+//! ([`Figure::save`]).
 //!
 //! Include from an example with `#[path = "support/plot.rs"] mod plot;`.
 #![allow(dead_code)] // each example uses part of the API
@@ -29,6 +32,9 @@ pub enum Style {
     Markers,
     /// Solid line through filled circles.
     LineMarkers,
+    /// Thin line in a light tint of the series' colour, drawn beneath the other styles: the
+    /// raw signal under a bold mean.
+    Faint,
 }
 
 /// One named curve or point set, `(x, y)` in the panel's units.
@@ -40,6 +46,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Line or markers.
     pub style: Style,
+    /// Name of the series whose colour this one takes (`None`: its own).
+    pub colour_key: Option<String>,
 }
 
 impl Series {
@@ -49,12 +57,35 @@ impl Series {
             name: name.into(),
             points,
             style,
+            colour_key: None,
         }
+    }
+
+    /// Draws this series in the colour of the series named `key` (e.g. the raw signal in the
+    /// colour of its mean).
+    pub fn colour_of(mut self, key: impl Into<String>) -> Self {
+        self.colour_key = Some(key.into());
+        self
+    }
+
+    /// The name whose colour this series is drawn in.
+    fn key(&self) -> &str {
+        self.colour_key.as_deref().unwrap_or(&self.name)
     }
 }
 
-/// One panel: axes, labels and series. A series' colour and legend entry follow its name, so
-/// the same model keeps its colour in every panel of a figure.
+/// `c` mixed with white, `share` of `c` (0: white, 1: `c`).
+fn tint(c: RGBColor, share: f64) -> RGBColor {
+    let mix = |v: u8| (share * v as f64 + (1.0 - share) * 255.0).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
+/// Share of the series' colour in a [`Style::Faint`] line.
+const FAINT_SHARE: f64 = 0.4;
+
+/// One panel: axes, labels and series. A series' colour follows its name (or
+/// [`Series::colour_of`]) and its legend entry its name, so the same model keeps its colour in
+/// every panel of a figure.
 #[derive(Clone, Debug, Default)]
 pub struct PanelSpec {
     /// Vertical-axis label with units, e.g. `"C_L (-)"` or `"α (deg)"`.
@@ -204,14 +235,25 @@ impl PanelSpec {
                 .draw_series(LineSeries::new([(xr.0, 0.0), (xr.1, 0.0)], grey))
                 .map_err(err)?;
         }
-        for s in &self.series {
-            let c = colour_of(&s.name);
+        let faint_first = self
+            .series
+            .iter()
+            .filter(|s| s.style == Style::Faint)
+            .chain(self.series.iter().filter(|s| s.style != Style::Faint));
+        for s in faint_first {
+            let c = colour_of(s.key());
             let line = c.stroke_width(2);
             let pts = s
                 .points
                 .iter()
                 .copied()
                 .filter(|p| p.0.is_finite() && p.1.is_finite());
+            if s.style == Style::Faint {
+                chart
+                    .draw_series(LineSeries::new(pts, tint(c, FAINT_SHARE).stroke_width(1)))
+                    .map_err(err)?;
+                continue;
+            }
             if matches!(s.style, Style::Line | Style::LineMarkers) {
                 chart
                     .draw_series(LineSeries::new(pts.clone(), line))
@@ -242,6 +284,11 @@ fn draw_key(area: &Area, style: Style, c: RGBColor, (x, y): (i32, i32)) -> Resul
         Style::Line | Style::LineMarkers => area.draw(&PathElement::new(ends, line)),
         Style::Dashed => area.draw(&DashedPathElement::new(ends, 9, 5, line)),
         Style::Markers => Ok(()),
+        // 2 px in the key, where 1 px of a light tint would hardly show.
+        Style::Faint => area.draw(&PathElement::new(
+            ends,
+            tint(c, FAINT_SHARE).stroke_width(2),
+        )),
     }
     .map_err(err)?;
     if matches!(style, Style::Markers | Style::LineMarkers) {
@@ -275,6 +322,37 @@ fn legend_layout(names: &[String], width: i32) -> Vec<(i32, i32)> {
         .collect()
 }
 
+const TITLE_FONT: u32 = 24;
+const TITLE_ROW: u32 = 30;
+
+/// The title broken at spaces into lines that fit `width` px (text width estimated at
+/// 0.55 em per character: no font metrics without fontconfig). A short parenthesis, such as
+/// "(paper Fig. 11)", stays on one line.
+fn title_lines(title: &str, width: i32) -> Vec<String> {
+    let fits = ((width - 40) as f64 / (0.55 * TITLE_FONT as f64)) as usize;
+    let mut words: Vec<String> = Vec::new();
+    for w in title.split(' ') {
+        match words.last_mut() {
+            Some(g) if g.starts_with('(') && !g.contains(')') && g.chars().count() < 20 => {
+                g.push(' ');
+                g.push_str(w);
+            }
+            _ => words.push(w.to_owned()),
+        }
+    }
+    let mut lines: Vec<String> = Vec::new();
+    for word in &words {
+        match lines.last_mut() {
+            Some(l) if l.chars().count() + 1 + word.chars().count() <= fits => {
+                l.push(' ');
+                l.push_str(word);
+            }
+            _ => lines.push(word.clone()),
+        }
+    }
+    lines
+}
+
 impl Figure {
     /// An empty figure titled `title`, 960 px wide, 420 px per panel.
     pub fn new(title: impl Into<String>) -> Self {
@@ -299,44 +377,63 @@ impl Figure {
         self
     }
 
-    /// Series names in order of first appearance, with the style of that appearance.
-    fn legend_entries(&self) -> (Vec<String>, Vec<Style>) {
+    /// Series names in order of first appearance, with the style and the colour key of that
+    /// appearance.
+    fn legend_entries(&self) -> (Vec<String>, Vec<Style>, Vec<String>) {
         let mut names: Vec<String> = Vec::new();
         let mut styles = Vec::new();
+        let mut keys = Vec::new();
         for s in self.panels.iter().flat_map(|p| &p.series) {
             if !names.contains(&s.name) {
                 names.push(s.name.clone());
                 styles.push(s.style);
+                keys.push(s.key().to_owned());
             }
         }
-        (names, styles)
+        (names, styles, keys)
     }
 
     /// Writes the figure as SVG to `path`.
     pub fn save_svg(&self, path: &Path) -> Result<(), String> {
         let n = self.panels.len().max(1) as u32;
-        let (names, styles) = self.legend_entries();
+        let (names, styles, keys) = self.legend_entries();
+        // One palette colour per colour key, in order of first appearance.
+        let mut colours: Vec<&str> = Vec::new();
+        for k in &keys {
+            if !colours.contains(&k.as_str()) {
+                colours.push(k);
+            }
+        }
+        let colour_of = |key: &str| {
+            let i = colours.iter().position(|k| *k == key).unwrap_or(0);
+            PALETTE[i % PALETTE.len()]
+        };
         let layout = legend_layout(&names, self.width as i32);
         let rows = layout.last().map_or(0, |l| l.0 + 1);
-        let (title_h, legend_h) = (44, (rows * LEGEND_ROW + 8) as u32);
+        let title = title_lines(&self.title, self.width as i32);
+        let title_h = TITLE_ROW * title.len() as u32 + 14;
+        let legend_h = (rows * LEGEND_ROW + 8) as u32;
         let height = title_h + legend_h + n * self.panel_height;
         let root = SVGBackend::new(path, (self.width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let body = root.titled(&self.title, (FONT, 24)).map_err(err)?;
+        let (head, body) = root.split_vertically(title_h);
+        let centred = TextStyle::from((FONT, TITLE_FONT).into_font())
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        for (i, line) in title.iter().enumerate() {
+            let y = 7 + TITLE_ROW as i32 * i as i32 + TITLE_ROW as i32 / 2;
+            head.draw_text(line, &centred, (self.width as i32 / 2, y))
+                .map_err(err)?;
+        }
         let (legend, panels) = body.split_vertically(legend_h);
         let text = TextStyle::from((FONT, LEGEND_FONT).into_font())
             .pos(Pos::new(HPos::Left, VPos::Center));
         for (i, (name, (row, x))) in names.iter().zip(&layout).enumerate() {
             let y = row * LEGEND_ROW + LEGEND_ROW / 2;
-            draw_key(&legend, styles[i], PALETTE[i % PALETTE.len()], (*x, y))?;
+            draw_key(&legend, styles[i], colour_of(&keys[i]), (*x, y))?;
             legend
                 .draw_text(name, &text, (x + KEY_W + 8, y))
                 .map_err(err)?;
         }
-        let colour_of = |name: &str| {
-            let i = names.iter().position(|n| n == name).unwrap_or(0);
-            PALETTE[i % PALETTE.len()]
-        };
         for (p, area) in self.panels.iter().zip(panels.split_evenly((n as usize, 1))) {
             p.draw(&area, &colour_of)?;
         }

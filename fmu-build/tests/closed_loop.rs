@@ -2,9 +2,9 @@
 //! coupled by the example's master (`examples/support/master.rs`).
 //!
 //! The FMUs come from `fmu-build` (`$ANIMALOPTER_FMU_DIR`, default `<workspace>/target/fmu`).
-//! The flight requirements of issue 6 (settling, tracking, mismatch) are in
-//! `tests/python/test_closed_loop.py`, where they skip visibly while the plant is the
-//! placeholder; here: what holds whatever the plant does.
+//! The flight requirements (settling, tracking, model mismatch) are checked in
+//! `tests/python/test_closed_loop.py`; here: what holds of any flight (finite, stable, the
+//! interface honoured).
 
 #[path = "../examples/support/master.rs"]
 mod master;
@@ -247,12 +247,12 @@ fn max_dev(x: &[f64], x0: f64) -> f64 {
     x.iter().map(|v| (v - x0).abs()).fold(0.0, f64::max)
 }
 
-/// Issue 6: the paper's scenario (perturbed start) with `aeroModel = panel` for 2 s is stable
+/// The paper's scenario (perturbed start) with `aeroModel = panel` for 2 s is stable
 /// and finite. Panel settings: the cheap ones of `docs/flight.md` (2 × 6 panels per wing, 20
 /// steps per flapping cycle, wake kept for 2 cycles, free wake).
 ///
 /// The controller's model is cycle-averaged strip theory, and at the strip trim the panel
-/// plant is not in trim (its Cm_mean is −0.166 against −0.113, `docs/flight.md`): held at the
+/// plant is not in trim (`docs/flight.md`, "Panel method"): held at the
 /// controller's first controls, the open panel plant pitches down and speeds up. "Stable" is
 /// checked against that open loop and against the start:
 /// - every step succeeds (an fmi2Discard or error fails `fly`), every output finite, the

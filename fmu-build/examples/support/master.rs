@@ -1,6 +1,6 @@
 //! A fixed-step co-simulation master for the animalopter closed loop on rust-fmi (`fmi` 0.8):
 //! the `Animalopter` plant and the `NidController`, both loaded from their `.fmu` files and
-//! wired as `shared/design/interface.md` says:
+//! wired each output to the input of the same name (`docs/closed-loop.md`):
 //!
 //! plant.{V, alpha, theta, q, altitude} → controller inputs of the same names,
 //! controller.{featherAmplitude, tailDeflection} → plant inputs of the same names.
@@ -124,7 +124,7 @@ pub enum Coupling {
     Jacobi,
 }
 
-/// The paper's closed-loop scenario (Section 7, Figs. 11-16): level flight from a perturbed
+/// The paper's closed-loop scenario (Section 8, Figs. 11-16): level flight from a perturbed
 /// start, an airspeed step and an altitude step.
 #[derive(Clone, Debug)]
 pub struct Scenario {
@@ -179,7 +179,8 @@ pub const CONTROLS: [&str; 2] = ["featherAmplitude", "tailDeflection"];
 pub struct Trajectory {
     pub columns: Vec<String>,
     /// The rows one after the other, `columns.len()` values each (one buffer: a closed loop
-    /// records a row per communication step, and a `Vec` per row cost an allocation each).
+    /// records a row per communication step, and a `Vec` per row would cost an allocation
+    /// each).
     values: Vec<f64>,
 }
 
@@ -229,8 +230,8 @@ fn ok<T, E: std::fmt::Debug>(r: Result<T, E>, what: &str) -> Result<T, String> {
     r.map_err(|e| format!("{what}: {e:?}"))
 }
 
-/// [`ok`] with the description built only on failure (a `format!` per communication step cost
-/// 2.4 k instructions per step, as much as a tenth of the controller).
+/// [`ok`] with the description built only on failure, so that the loop formats no message at
+/// a communication step that succeeds.
 fn ok_at<T, E: std::fmt::Debug>(r: Result<T, E>, what: &str, t: f64) -> Result<T, String> {
     r.map_err(|e| format!("{what} at t = {t}: {e:?}"))
 }
