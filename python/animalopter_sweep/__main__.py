@@ -4,13 +4,16 @@ second on 1 and 2 local workers). See docs/sweeps.md."""
 import argparse
 import math
 import os
+import re
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
-from . import design, results, runner, scenarios
+from . import Refused, design, fmu, results, runner, scenarios
 
 REPO = Path(__file__).resolve().parents[2]
+PROG = "python -m animalopter_sweep"
 
 
 def settings_of(specs):
@@ -28,18 +31,35 @@ def print_progress(done, total):
           file=sys.stderr, flush=True)
 
 
-def variable_units(fmu_dir):
-    """{variable name: unit} of both FMUs (prefixed names too), for the plots' axes."""
+def model_descriptions(fmu_dir, model_identifiers):
+    """{model identifier: fmpy ModelDescription} read from <fmu_dir>/<model identifier>.fmu; a missing FMU is
+    refused (with the command that builds it)."""
     from fmpy import read_model_description
+    try:
+        return {mid: read_model_description(str(fmu.fmu_file(fmu_dir, mid))) for mid in model_identifiers}
+    except FileNotFoundError as exc:
+        raise Refused(str(exc)) from None
+
+
+def variable_units(mds):
+    """{variable name: unit} of the FMUs (prefixed names too), for the plots' axes."""
     units = {}
-    for mid in reversed(runner.MODEL_IDENTIFIERS):
-        path = Path(fmu_dir) / f"{mid}.fmu"
-        if path.is_file():
-            for v in read_model_description(str(path)).modelVariables:
-                if getattr(v, "unit", None):
-                    prefix = "plant." if mid == "Animalopter" else "controller."
-                    units[v.name] = units[prefix + v.name] = v.unit
+    for mid in reversed(list(mds)):
+        for v in mds[mid].modelVariables:
+            if getattr(v, "unit", None):
+                prefix = "plant." if mid == "Animalopter" else "controller."
+                units[v.name] = units[prefix + v.name] = v.unit
     return units
+
+
+def failure_summary(failed):
+    """One line: the most common error of the failed rows (messages that differ only in their numbers, such as
+    the value out of range, count as one)."""
+    def shape(error):
+        return re.sub(r"\d+(\.\d*)?([eE][-+]?\d+)?", "#", error)
+    key, n = Counter(shape(r["error"]) for r in failed).most_common(1)[0]
+    example = next(r["error"] for r in failed if shape(r["error"]) == key)
+    return f"the most common error ({n} of {len(failed)} points): " + " ".join(example.split())
 
 
 def run_design(points, scenario, args):
@@ -68,6 +88,8 @@ def run_design(points, scenario, args):
 def cmd_run(args):
     points = design.build(args.design, args.vary, args.set, args.samples, args.seed)
     scenario = scenarios.make(args.scenario, **settings_of(args.setting))
+    mds = model_descriptions(args.fmu_dir, type(scenario).FMUS)
+    scenarios.check_names(args.scenario, [design.split_assignment(s)[0] for s in args.vary + args.set], mds)
     print(f"{args.scenario}: {len(points)} points ({args.design}), "
           f"{'serial' if args.serial else args.scheduler or f'LocalCluster of {args.workers} workers'}",
           file=sys.stderr)
@@ -82,15 +104,20 @@ def cmd_run(args):
     for r in failed:
         print(f"  point {r['index']} {r['values']}: {r['error']}")
     print(f"FMU extractions per worker: { {w: s['extractions'] for w, s in stats.items()} }")
+    if rows and len(failed) == len(rows):
+        print(f"{PROG} run: every point failed; {failure_summary(failed)}", file=sys.stderr)
+        return 1
     varied = [design.split_assignment(s)[0] for s in args.vary]
     axes = args.map.split(",") if args.map else varied[:2]
-    units = variable_units(args.fmu_dir)
+    units = variable_units(mds)
     if args.scenario == "wind-tunnel" and len(axes) == 2:
         print(f"plot {results.thrust_lift_map(rows, out / 'thrust_lift_map.png', *axes, units=units)}")
     elif args.scenario == "trim":
         others = [a for a in axes if a not in ("V_ref", "controller.V_ref")]
         path = results.trim_envelope(rows, out / "trim_envelope.png", "V_ref", others[0] if others else None, units)
         print(f"plot {path}")
+    elif args.scenario == "closed-loop":
+        print(f"plot {results.closed_loop_errors(rows, out / 'closed_loop_errors.png', *axes[:2], units=units)}")
     return 1 if args.strict and failed else 0
 
 
@@ -137,7 +164,7 @@ def cmd_bench(args):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="python -m animalopter_sweep", description=__doc__)
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__)
     p.add_argument("--fmu-dir", default=str(REPO / "target" / "fmu"), metavar="DIR", help="where Animalopter.fmu and "
                    "NidController.fmu are (default target/fmu)")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND",
@@ -176,6 +203,9 @@ def main(argv=None):
         return cmd_bench(args)
     try:
         return cmd_run(args)
+    except Refused as exc:  # cannot work (a name no FMU has, workers without the package): one line, status 2
+        print(f"{PROG} run: {exc}", file=sys.stderr)
+        return 2
     except ValueError as exc:  # a malformed design or setting: say so, as argparse does
         p.error(str(exc))
 

@@ -153,3 +153,40 @@ def trim_envelope(rows, path, x="V_ref", y=None, units=None):
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def closed_loop_errors(rows, path, x=None, y=None, units=None):
+    """The closed-loop scenario's tracking at the end of the flight: the mean V error and altitude error over the
+    last flapping cycle (V_error_last_cycle, altitude_error_last_cycle). Over x × y: maps of both (white line:
+    zero error), failed points as red crosses; over x alone: both against x; with no factor, against the point
+    index."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    ok = np.array([r["status"] == "ok" for r in rows])
+    panels = [("V_error_last_cycle", "V error, last-cycle mean (m/s)"),
+              ("altitude_error_last_cycle", "altitude error, last-cycle mean (m)")]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    xs = _axes_values(rows, x) if x else np.array([float(r["index"]) for r in rows])
+    xlabel = axis_label(x, units) if x else "point"
+    for ax, (name, label) in zip(axes, panels):
+        z = np.array([float(r["outputs"].get(name, math.nan)) for r in rows])
+        if y:
+            _map(ax, fig, xs, _axes_values(rows, y), z, ok, label, zero_contour=True)
+            ax.set_ylabel(axis_label(y, units))
+        else:
+            good = ok & np.isfinite(z)
+            order = np.argsort(xs[good], kind="stable")
+            ax.plot(xs[good][order], z[good][order], "o-")
+            ax.axhline(0.0, c="k", lw=0.8)
+            for xf in xs[~ok]:
+                ax.axvline(xf, c="r", ls=":", lw=1)
+            if (~ok).any():
+                ax.plot([], [], "r:", label="failed")
+                ax.legend(fontsize=8)
+            ax.set_ylabel(label), ax.grid(alpha=0.3)
+        ax.set_xlabel(xlabel)
+    fig.suptitle("Closed loop: tracking error over the last flapping cycle of the flight")
+    fig.savefig(path)
+    plt.close(fig)
+    return path

@@ -17,10 +17,15 @@ import os
 import socket
 import time
 
+from . import Refused
 from .fmu import FmuCache, read_archives
 
 PLUGIN_NAME = "animalopter-fmus"
 MODEL_IDENTIFIERS = ["Animalopter", "NidController"]
+PACKAGE = __name__.split(".")[0]
+WORKER_SETUP_HINT = (f"the dask workers cannot import {PACKAGE}: put this repository's python/ on PYTHONPATH on "
+                     "the scheduler and every worker, e.g. `PYTHONPATH=<repo>/python dask worker "
+                     "tcp://SCHEDULER:8786 --nworkers N --nthreads 1` (docs/sweeps.md, \"A real cluster\")")
 
 
 def run_point(cache, scenario, index, values, worker="local"):
@@ -102,9 +107,30 @@ def worker_stats(client):
     return client.run(_stats)
 
 
+def missing_package(exc):
+    """Whether `exc` (as the client receives it, a worker's or the scheduler's error re-raised, often as a plain
+    Exception carrying the original's repr) says that this package could not be imported there."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        if isinstance(exc, ModuleNotFoundError) and (exc.name or "").split(".")[0] == PACKAGE:
+            return True
+        if f"No module named '{PACKAGE}" in str(exc):
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
 def install(client, fmu_dir):
-    """Ship the FMUs to every worker (present and future) as the cache plugin."""
-    client.register_plugin(FmuCachePlugin(read_archives(fmu_dir, MODEL_IDENTIFIERS)), name=PLUGIN_NAME)
+    """Ship the FMUs to every worker (present and future) as the cache plugin. Workers that cannot import this
+    package (its plugin class comes to them pickled by name) are refused with `WORKER_SETUP_HINT`."""
+    plugin = FmuCachePlugin(read_archives(fmu_dir, MODEL_IDENTIFIERS))
+    try:
+        client.register_plugin(plugin, name=PLUGIN_NAME)
+    except Exception as exc:
+        if missing_package(exc):
+            raise Refused(WORKER_SETUP_HINT) from None
+        raise
 
 
 def prepare(client, scenario_needs=MODEL_IDENTIFIERS):
@@ -128,6 +154,9 @@ def run_dask(points, scenario, client, progress=True):
     if progress:
         progress_bar(futures)  # a text bar on stdout, returns when all are done
     wait(futures)
+    for future in futures:  # a task that could not even be unpickled there: the set-up, not a point, is wrong
+        if future.status == "error" and missing_package(future.exception()):
+            raise Refused(WORKER_SETUP_HINT)
     rows = [future.result() if future.status == "finished" else None for future in futures]
     for i, row in enumerate(rows):
         if row is None:

@@ -18,15 +18,24 @@ runner records the exception with the FMU's log.
 - `closed_loop`: plant + NidController, the fmpy master of `master.fly_ordered` (perturbed start, V_ref and
   altitude_ref steps); tracking errors. Names prefixed `plant.` or `controller.` go to that FMU only; an
   unprefixed name goes to every FMU that has it (the vehicle parameters: plant and controller model agree).
+
+Every scenario declares the FMUs it runs (`FMUS`) and the variables it writes itself (`SETS`); `check_names`
+refuses, before any point runs, a name no FMU of the scenario has, one that is not a parameter or an input, and
+one the scenario sets (a point's value would be overwritten, yet written to the table).
 """
 
+import difflib
 import math
 
 import numpy as np
 
-from . import master
+from . import Refused, master
 
 PLANT, CONTROLLER = "Animalopter", "NidController"
+PREFIXES = {"plant.": PLANT, "controller.": CONTROLLER}
+# What the coupled loop writes at every communication point: {model identifier: {variable: why}}.
+LOOP_SETS = {PLANT: {c: "the controller's output, at every step" for c in master.CONTROLS},
+             CONTROLLER: {m: "the plant's output, at every step" for m in master.MEASURED}}
 
 
 def cycle_mean(t, x, t0, t1):
@@ -63,6 +72,8 @@ def value_of(cache, model_identifier, values, name):
 
 class WindTunnel:
     OUTPUTS = ["CL_mean", "CD_mean", "lift", "thrust", "power", "CL_mean_change"]
+    FMUS = (PLANT,)
+    SETS = {PLANT: {"windTunnel": "true: the body held in the stream"}}
 
     def __init__(self, cycles=3, samples_per_cycle=None):
         self.cycles = int(cycles)
@@ -106,6 +117,9 @@ class Trim:
                "climb_rate", "saturated_fraction", "trimmed"]
     LIMITS = {"featherAmplitude": ("limit.featherAmplitudeMin", "limit.featherAmplitudeMax"),
               "tailDeflection": ("limit.tailDeflectionMin", "limit.tailDeflectionMax")}
+    FMUS = (PLANT, CONTROLLER)
+    # V_ref is the point's own (the commanded speed); the altitude reference is held at altitude0.
+    SETS = {PLANT: LOOP_SETS[PLANT], CONTROLLER: {**LOOP_SETS[CONTROLLER], "altitude_ref": "the point's altitude0"}}
 
     def __init__(self, ramp=0.5, settle=6.0, window=2.0, h=1e-3, v_tol=0.05, climb_tol=0.05):
         self.ramp, self.settle, self.window, self.h = float(ramp), float(settle), float(window), float(h)
@@ -166,8 +180,15 @@ def split_values(cache, values):
 
 
 class ClosedLoop:
-    OUTPUTS = ["V_error_rms", "altitude_error_rms", "V_error_end", "altitude_error_end", "theta_max",
-               "featherAmplitude_end", "tailDeflection_end"]
+    """`V_error_last_cycle`, `altitude_error_last_cycle`: the tracking errors' means over the last flapping
+    cycle (the plant's flap.frequency), where `*_end` is the last sample, flapping ripple included."""
+
+    OUTPUTS = ["V_error_rms", "altitude_error_rms", "V_error_end", "altitude_error_end", "V_error_last_cycle",
+               "altitude_error_last_cycle", "theta_max", "featherAmplitude_end", "tailDeflection_end"]
+    FMUS = (PLANT, CONTROLLER)
+    SETS = {PLANT: LOOP_SETS[PLANT],
+            CONTROLLER: {**LOOP_SETS[CONTROLLER], "V_ref": "the default V0 plus the v_step setting",
+                         "altitude_ref": "the default altitude0 plus the altitude_step setting"}}
 
     def __init__(self, t_end=8.0, h=1e-3, dv0=-0.5, dalpha0=math.radians(2.0), v_step=(3.0, 0.5),
                  altitude_step=(5.0, 2.0)):
@@ -183,15 +204,79 @@ class ClosedLoop:
         data = np.array(rows)
         col = {c: data[:, j] for j, c in enumerate(columns)}
         e_v, e_h = col["V"] - col["V_ref"], col["altitude"] - col["altitude_ref"]
+        t = col["time"]
+        period = 1.0 / value_of(cache, PLANT, plant_values, "flap.frequency")
+        t0 = max(t[0], t[-1] - period)
         return {"V_error_rms": float(np.sqrt(np.mean(e_v ** 2))),
                 "altitude_error_rms": float(np.sqrt(np.mean(e_h ** 2))),
                 "V_error_end": float(e_v[-1]), "altitude_error_end": float(e_h[-1]),
+                "V_error_last_cycle": cycle_mean(t, e_v, t0, t[-1]),
+                "altitude_error_last_cycle": cycle_mean(t, e_h, t0, t[-1]),
                 "theta_max": float(np.max(np.abs(col["theta"]))),
                 "featherAmplitude_end": float(col["featherAmplitude"][-1]),
                 "tailDeflection_end": float(col["tailDeflection"][-1])}
 
 
 SCENARIOS = {"wind-tunnel": WindTunnel, "trim": Trim, "closed-loop": ClosedLoop}
+
+
+def targets(scenario, name, variables):
+    """[(model identifier, variable)] that a point's `name` goes to in `scenario` (a class of SCENARIOS), as its
+    run routes it: in a scenario of one FMU the name as it is; of both, `plant.` / `controller.` to that FMU,
+    an unprefixed name to each FMU that has it. `variables`: {model identifier: {name: variable}}."""
+    if len(scenario.FMUS) > 1:
+        for prefix, mid in PREFIXES.items():
+            if name.startswith(prefix):
+                return [(mid, name[len(prefix):])] if name[len(prefix):] in variables[mid] else []
+    return [(mid, name) for mid in scenario.FMUS if name in variables[mid]]
+
+
+def settable_names(scenario, variables):
+    """Every name a point of `scenario` may set (the parameters and inputs it does not set itself)."""
+    names = set()
+    for mid in scenario.FMUS:
+        own = {n for n, v in variables[mid].items()
+               if v.causality in ("parameter", "input") and n not in scenario.SETS.get(mid, {})}
+        names |= own
+        if len(scenario.FMUS) > 1:
+            prefix = next(p for p, m in PREFIXES.items() if m == mid)
+            names |= {prefix + n for n in own}
+    return names
+
+
+def check_names(scenario_name, names, model_descriptions):
+    """Refuse (`Refused`, one line naming every bad name) the names a point of the scenario cannot set: no FMU of
+    the scenario has it (with the closest valid names, difflib), it is not a parameter or an input, or the
+    scenario sets it itself. `model_descriptions`: {model identifier: fmpy ModelDescription}."""
+    scenario = SCENARIOS[scenario_name]
+    variables = {mid: {v.name: v for v in md.modelVariables} for mid, md in model_descriptions.items()}
+    valid = None
+    problems = []
+    for name in names:
+        found = targets(scenario, name, variables)
+        if not found:
+            valid = valid if valid is not None else sorted(settable_names(scenario, variables))
+            bare = next((name[len(p):] for p in PREFIXES if name.startswith(p)), name)
+            close = list(dict.fromkeys(difflib.get_close_matches(name, valid, n=3)
+                                       + difflib.get_close_matches(bare, valid, n=3)))[:3]
+            fmus = " or ".join(scenario.FMUS)
+            problems.append(f"{fmus} has no variable {name!r}"
+                            + (f" (closest: {', '.join(close)})" if close else ""))
+            continue
+        sets = [(mid, v) for mid, v in found if v in scenario.SETS.get(mid, {})]
+        if sets:
+            mid, v = sets[0]
+            problems.append(f"the {scenario_name} scenario sets {name} itself ({mid} {v} = "
+                            f"{scenario.SETS[mid][v]}): drop it from --set and --vary")
+            continue
+        fixed = [(mid, v) for mid, v in found if variables[mid][v].causality not in ("parameter", "input")]
+        if fixed:
+            mid, v = fixed[0]
+            causality = variables[mid][v].causality
+            problems.append(f"{name} is {'an' if causality[0] in 'aeiou' else 'a'} {causality} of {mid}: a point "
+                            "sets parameters and inputs only")
+    if problems:
+        raise Refused("; ".join(problems))
 
 
 def make(name, **settings):

@@ -15,6 +15,12 @@
   error would shift the feathering amplitude by (about 0.035 rad per m/s near 10 m/s, docs/flight.md), since the
   loop is asked to hold the speed to 0.05 m/s and the shooting's orbit is a cycle-mean 10 m/s; 16 m/s is past
   the envelope (the trim table ends at 14 m/s) and must come out untrimmed.
+- What cannot work is refused before any point runs, in one line with exit status 2: a misspelt name (with the
+  closest valid ones), an output, a variable the scenario sets itself, workers that cannot import the package
+  (a LocalCluster whose workers' sys.path lacks python/). A sweep whose every point failed exits 1 with its
+  most common error.
+- The closed-loop scenario's last-cycle errors against the trapezoidal mean of the same flight's samples
+  (same nodes: 1e-12), and its plot in the three shapes (map, line, no factor).
 """
 
 import math
@@ -25,7 +31,9 @@ import sys
 import pytest
 
 from conftest import FMU_DIR, REPO
-from animalopter_sweep import design, results, runner, scenarios
+from animalopter_sweep import Refused, design, master, results, runner, scenarios
+from animalopter_sweep.__main__ import PROG, main
+from animalopter_sweep.fmu import FmuCache
 from animalopter_sweep.master import real_starts
 
 DEG = math.pi / 180.0
@@ -207,3 +215,143 @@ def test_command_line_serial_run_writes_the_table_and_the_map(tmp_path):
     rows = results.read_csv(tmp_path / "results.csv")
     assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
     assert (tmp_path / "thrust_lift_map.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def sweep(*args, timeout=300):
+    """The command line in a subprocess, on the FMUs under test."""
+    cmd = [sys.executable, "-m", "animalopter_sweep", "--fmu-dir", str(FMU_DIR), "run", *args]
+    run = subprocess.run(cmd, cwd=REPO / "python", capture_output=True, text=True, timeout=timeout)
+    print(run.returncode, run.stdout, run.stderr)
+    return run
+
+
+def refusal(run):
+    """The one line of a refused sweep (exit status 2, no point run)."""
+    assert run.returncode == 2
+    assert "Traceback" not in run.stderr and "points (" not in run.stderr, "refused before any point runs"
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"{PROG} run: ")
+    return lines[0]
+
+
+def model_descriptions():
+    from fmpy import read_model_description
+    return {mid: read_model_description(str(FMU_DIR / f"{mid}.fmu")) for mid in runner.MODEL_IDENTIFIERS}
+
+
+def test_a_misspelt_variable_is_refused_with_the_closest_names_before_any_point_runs(tmp_path):
+    line = refusal(sweep("--serial", "--vary", "flap.frequncy=4:8:3", "--out", str(tmp_path)))
+    assert "no variable 'flap.frequncy'" in line and "flap.frequency" in line
+    line = refusal(sweep("--serial", "--vary", "V0=8,12", "--set", "strip.cont=4", "--set", "CL_mean=1",
+                         "--out", str(tmp_path)))
+    assert "no variable 'strip.cont' (closest: strip.count" in line
+    assert "CL_mean is an output of Animalopter" in line
+    assert not (tmp_path / "results.csv").exists()
+    # As the scenarios route names: the wind tunnel runs the plant alone (no prefixes); the loops take
+    # plant./controller. prefixes and unprefixed names of either FMU.
+    mds = model_descriptions()
+    with pytest.raises(Refused, match=r"Animalopter has no variable 'plant.V0' \(closest: V0\)"):
+        scenarios.check_names("wind-tunnel", ["plant.V0"], mds)
+    with pytest.raises(Refused, match=r"no variable 'plant.body.mas' \(closest: plant.body.mass"):
+        scenarios.check_names("closed-loop", ["plant.body.mas"], mds)
+    with pytest.raises(Refused, match="no variable 'controller.V0'"):  # V0 is the plant's
+        scenarios.check_names("closed-loop", ["controller.V0"], mds)
+    scenarios.check_names("wind-tunnel", ["V0", "flap.frequency", "featherAmplitude", "strip.count"], mds)
+    for name in ["closed-loop", "trim"]:
+        scenarios.check_names(name, ["plant.body.mass", "body.xcg", "controller.nid.P0_V", "V0", "altitude0"], mds)
+    scenarios.check_names("trim", ["V_ref"], mds)  # the trim's own factor, the commanded speed
+
+
+def test_a_variable_the_scenario_sets_is_refused(tmp_path):
+    line = refusal(sweep("--serial", "--vary", "V0=8,12", "--set", "windTunnel=false", "--out", str(tmp_path)))
+    assert "the wind-tunnel scenario sets windTunnel itself" in line
+    assert not (tmp_path / "results.csv").exists()
+    line = refusal(sweep("--scenario", "closed-loop", "--serial", "--vary", "V_ref=9,11", "--out", str(tmp_path)))
+    assert "the closed-loop scenario sets V_ref itself" in line and "v_step" in line
+    mds = model_descriptions()
+    sets = {"closed-loop": ["featherAmplitude", "plant.tailDeflection", "controller.V", "altitude",
+                            "controller.V_ref", "altitude_ref"],
+            "trim": ["featherAmplitude", "controller.theta", "altitude_ref"]}
+    for scenario, names in sets.items():
+        for name in names:
+            with pytest.raises(Refused, match=f"the {scenario} scenario sets {name} itself"):
+                scenarios.check_names(scenario, [name], mds)
+
+
+def test_a_sweep_whose_every_point_failed_exits_1_with_the_most_common_error(tmp_path):
+    fixed = ["--set", "strip.count=4", "--setting", "cycles=1", "--quiet", "--out", str(tmp_path)]
+    run = sweep("--serial", "--vary", "V0=100,200", *fixed)
+    assert run.returncode == 1
+    last = run.stderr.strip().splitlines()[-1]
+    # The two messages differ in the value only: one error, both points.
+    assert last.startswith(f"{PROG} run: every point failed; the most common error (2 of 2 points): ")
+    assert "refused `V0` = 100 (parameter): outside [0.1, 60]" in last
+    assert [r["status"] for r in results.read_csv(tmp_path / "results.csv")] == ["failed", "failed"]
+    # Some points failed: status 0, unless --strict.
+    assert sweep("--serial", "--vary", "V0=8,100", *fixed).returncode == 0
+    assert sweep("--serial", "--strict", "--vary", "V0=8,100", *fixed).returncode == 1
+
+
+# Run as a worker preload: the package is no longer importable in that worker (as on a machine without it).
+HIDE_PACKAGE = """
+import os, sys
+sys.path[:] = [p for p in sys.path if not os.path.isdir(os.path.join(p or os.getcwd(), 'animalopter_sweep'))]
+for m in [m for m in sys.modules if m.split('.')[0] == 'animalopter_sweep']:
+    del sys.modules[m]
+"""
+
+
+def test_workers_that_cannot_import_the_package_get_the_set_up_hint(tmp_path, capsys):
+    distributed = pytest.importorskip("distributed")
+    import logging
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0",
+                                  silence_logs=logging.CRITICAL, preload=[HIDE_PACKAGE]) as cluster:
+        status = main(["--fmu-dir", str(FMU_DIR), "run", "--scheduler", cluster.scheduler_address, "--quiet",
+                       "--vary", "V0=8,12", "--setting", "cycles=1", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    print(err)
+    assert status == 2 and "Traceback" not in err
+    assert [line for line in err.splitlines() if line.startswith(PROG)] == [f"{PROG} run: {runner.WORKER_SETUP_HINT}"]
+    assert "PYTHONPATH=<repo>/python" in runner.WORKER_SETUP_HINT
+    # The forms the client sees: a plain Exception with the worker's error as text, or the error itself.
+    assert runner.missing_package(Exception('ModuleNotFoundError("No module named \'animalopter_sweep\'")'))
+    assert runner.missing_package(ModuleNotFoundError("x", name="animalopter_sweep.runner"))
+    assert not runner.missing_package(ModuleNotFoundError("No module named 'fmpy'", name="fmpy"))
+
+
+def test_closed_loop_last_cycle_errors_and_plot(tmp_path):
+    scenario = scenarios.ClosedLoop(t_end=1.0)
+    rows, _ = runner.run_serial([{}], scenario, FMU_DIR)
+    out = rows[0]["outputs"]
+    # The same flight, its samples averaged here over the last flapping cycle (trapezoidal, same nodes).
+    cache = FmuCache(FMU_DIR)
+    try:
+        with cache.session("Animalopter") as plant, cache.session("NidController") as ctrl:
+            columns, data = master.fly_ordered(plant, ctrl, scenario.base)
+        period = 1.0 / real_starts(cache.model_description("Animalopter"))["flap.frequency"]
+    finally:
+        cache.close()
+    import numpy as np
+    col = {c: np.array([r[j] for r in data]) for j, c in enumerate(columns)}
+    last = col["time"] >= col["time"][-1] - period - 1e-9
+    for name, (a, b) in {"V_error_last_cycle": ("V", "V_ref"),
+                         "altitude_error_last_cycle": ("altitude", "altitude_ref")}.items():
+        e = (col[a] - col[b])[last]
+        expected = np.trapezoid(e, col["time"][last]) / period
+        print(name, out[name], expected, e[-1])
+        assert out[name] == pytest.approx(expected, rel=1e-12, abs=1e-15)
+        assert out[name] != e[-1]  # a mean, not the last sample
+
+    run = sweep("--scenario", "closed-loop", "--serial", "--quiet", "--vary", "plant.body.mass=0.045,0.07",
+                "--vary", "body.xcg=-0.03,-0.02", "--setting", "t_end=1", "--out", str(tmp_path))
+    assert run.returncode == 0 and "4 ok, 0 failed" in run.stdout
+    assert (tmp_path / "closed_loop_errors.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    table = results.read_csv(tmp_path / "results.csv")
+    assert all(isinstance(r["V_error_last_cycle"], float) for r in table)
+    # One factor, none, and a failed point: the plot still comes out.
+    failed = {"index": 2, "values": {"plant.body.mass": 0.3}, "outputs": {}, "status": "failed", "error": "x"}
+    ok = [{"index": i, "values": {"plant.body.mass": m}, "outputs": rows[0]["outputs"], "status": "ok"}
+          for i, m in enumerate([0.05, 0.06])]
+    for axes in [("plant.body.mass",), ()]:
+        png = results.closed_loop_errors(ok + [failed], tmp_path / f"errors{len(axes)}.png", *axes)
+        assert png.read_bytes()[:4] == b"\x89PNG"
