@@ -201,6 +201,14 @@ pub struct FlightConfig {
     /// and RK4 fourth order; `examples/step_fraction.rs` measures T/50 … T/400 against T/800
     /// (`docs/flight.md`, "Internal step").
     pub step_fraction: f64,
+    /// What a `step_fraction` whose step is above the RK4 stability limit of the strip
+    /// theory's lag states at the initial motion gets: true, the internal step is shortened
+    /// to the limit (the smallest number of steps per cycle that is stable,
+    /// [`FlightSim::step_note`] says so); false, the configuration is refused with the limit.
+    /// The plant FMU shortens (`docs/flight.md`, "Internal step"); the library default
+    /// refuses, so a run asked for at a given grid gets that grid or an error.
+    #[serde(default)]
+    pub limit_step_to_stability: bool,
     /// Cycles over which the lag states and the downwash mean are relaxed before t = 0
     /// (`warm_up`). At a periodic trim point the relaxation converges to the orbit's lag
     /// states; the slowest lag term decays over several cycles, so too few cycles start the
@@ -242,6 +250,7 @@ impl FlightConfig {
             },
             controls: [t.feather_amplitude, t.tail_deflection],
             step_fraction: 1.0 / 100.0,
+            limit_step_to_stability: false,
             warm_cycles: 20,
             min_speed: 1.0,
         }
@@ -632,6 +641,9 @@ pub struct FlightSim {
     /// Internal grid steps per panel step (panel method; 1 otherwise).
     panel_substeps: u64,
     h0: f64,
+    /// Why the internal step is shorter than `step_fraction` asks, if it is
+    /// ([`FlightConfig::limit_step_to_stability`]).
+    step_note: Option<String>,
     state: FlightState,
     /// The added mass from six more strip evaluations at unit accelerations instead of the
     /// one-pass analytic one: the baseline of `examples/bench_plant.rs`.
@@ -698,10 +710,33 @@ impl FlightSim {
         let body = config.initial_body();
         let kin = v.kinematics(config.controls[0]);
         let motion = motion_of(&body);
+        let mut h0 = h0;
+        let mut step_note = None;
         let lag = if panel {
             vec![]
         } else {
-            check_lag_stability(&theory, &kin, &motion, h0, f, ic.speed)?;
+            // With `limit_step_to_stability`, N = ceil(T / limit) steps per cycle, checked
+            // again on the finer grid's samples (the fastest rate is sampled at the grid
+            // points and midpoints, so a finer grid may find a slightly faster one).
+            let asked = h0;
+            let mut tries = 0;
+            while let Err(e) = check_lag_stability(&theory, &kin, &motion, h0, f, ic.speed) {
+                tries += 1;
+                if !config.limit_step_to_stability || tries > 8 {
+                    return Err(e.message);
+                }
+                steps_per_cycle = (steps_per_cycle as f64 + 1.0)
+                    .max((steps_per_cycle as f64 * h0 / e.limit).ceil())
+                    as u64;
+                h0 = 1.0 / v.wing.frequency / steps_per_cycle as f64;
+                step_note = Some(format!(
+                    "integrator.maxStepFraction = {f} gives an internal step of {asked:.4e} s, \
+                     above the stability limit {:.4e} s of the aerodynamic lag states at V0 = {} \
+                     m/s: the internal step is {h0:.4e} s instead ({steps_per_cycle} per \
+                     flapping cycle)",
+                    e.limit, ic.speed
+                ));
+            }
             theory.initial_states(0.0, &kin, &motion)
         };
         let mut sim = Self {
@@ -720,6 +755,7 @@ impl FlightSim {
             steps_per_cycle,
             panel_substeps,
             h0,
+            step_note,
             unit_acceleration_added_mass: false,
             cache: Default::default(),
             times: Default::default(),
@@ -872,6 +908,11 @@ impl FlightSim {
     /// Internal step h0 (s).
     pub fn internal_step(&self) -> f64 {
         self.h0
+    }
+    /// Why the internal step is shorter than the configuration's `step_fraction` asks (the
+    /// lag states' stability limit, [`FlightConfig::limit_step_to_stability`]), if it is.
+    pub fn step_note(&self) -> Option<&str> {
+        self.step_note.as_deref()
     }
     /// Internal steps per flapping cycle.
     pub fn steps_per_cycle(&self) -> u64 {
@@ -1618,10 +1659,10 @@ pub const RK4_REAL_STABILITY: f64 = 2.785;
 /// (eigenvalues −(2U/c)·bᵢ, real; `StripTheory::n_states` on their stiffness) at the initial
 /// motion: the fastest rate over one flapping cycle, sampled at the grid points and midpoints
 /// where RK4 evaluates. Without this the warm-up's 20 cycles amplify the lag states by
-/// |R(z)| > 1 per step until they overflow. Bounding the step by the limit instead would make
-/// the cost grow without bound at low flapping frequency, so the parameters are refused with
-/// the fix named. Along the flight the speed may grow past the limit; `advance`'s per-step
-/// checks discard such a step.
+/// |R(z)| > 1 per step until they overflow. [`FlightSim::new`] shortens the step to the limit
+/// or refuses the parameters with the fix named ([`FlightConfig::limit_step_to_stability`]).
+/// Along the flight the speed may grow past the limit; `advance`'s per-step checks discard
+/// such a step.
 fn check_lag_stability(
     theory: &StripTheory,
     kin: &WingKinematics<f64>,
@@ -1629,7 +1670,7 @@ fn check_lag_stability(
     h0: f64,
     step_fraction: f64,
     speed: f64,
-) -> Result<(), String> {
+) -> Result<(), UnstableStep> {
     let period = 1.0 / kin.frequency;
     let samples = 2 * (period / h0).round().max(1.0) as usize;
     let fastest = (0..samples)
@@ -1639,14 +1680,26 @@ fn check_lag_stability(
     if h0 <= limit {
         return Ok(());
     }
-    Err(format!(
-        "integrator.maxStepFraction = {step_fraction} gives an internal step of {h0:.4e} s, above \
-         the stability limit {limit:.4e} s of the aerodynamic lag states at V0 = {speed} m/s \
-         (their fastest decay rate over the flapping cycle is {fastest:.1} 1/s, 2U/c times the \
-         lag's largest b, U the local air speed of the fastest strip, c = wing.chord); lower \
-         integrator.maxStepFraction below {:.4} (the limit times flap.frequency)",
-        limit / period
-    ))
+    Err(UnstableStep {
+        limit,
+        message: format!(
+            "integrator.maxStepFraction = {step_fraction} gives an internal step of {h0:.4e} s, \
+             above the stability limit {limit:.4e} s of the aerodynamic lag states at V0 = \
+             {speed} m/s (their fastest decay rate over the flapping cycle is {fastest:.1} 1/s, \
+             2U/c times the lag's largest b, U the local air speed of the fastest strip, c = \
+             wing.chord); lower integrator.maxStepFraction below {:.4} (the limit times \
+             flap.frequency)",
+            limit / period
+        ),
+    })
+}
+
+/// An internal step above the lag states' stability limit ([`check_lag_stability`]).
+struct UnstableStep {
+    /// The stability limit (s).
+    limit: f64,
+    /// The refusal, with the limit and the largest fraction that works.
+    message: String,
 }
 
 /// (v, ω) of a motion as one array (m/s, rad/s).
@@ -1668,6 +1721,53 @@ mod tests {
     use super::*;
     use crate::aero::strip::BodyAcceleration;
     use crate::dynamics::eom::accelerations;
+
+    /// With `limit_step_to_stability` the default configuration keeps its grid and warm-up bit
+    /// for bit (no note); an unstable fraction (T/4, 25 ms at 10 Hz, against a limit of
+    /// 12.9 ms) gets the fewest steps per cycle that are stable, with a note, and one step per
+    /// cycle fewer is refused; without the flag T/4 is refused with the limit.
+    #[test]
+    fn an_unstable_step_is_shortened_when_asked_and_the_default_grid_is_kept() {
+        let section = SectionModel::clark_y().unwrap();
+        let base = FlightConfig::trimmed_default();
+        let limited = |c: &FlightConfig| FlightConfig {
+            limit_step_to_stability: true,
+            ..c.clone()
+        };
+        let default = FlightSim::new(base.clone(), section.clone()).unwrap();
+        let same = FlightSim::new(limited(&base), section.clone()).unwrap();
+        assert_eq!(same.steps_per_cycle(), 100);
+        assert_eq!(
+            same.internal_step().to_bits(),
+            default.internal_step().to_bits()
+        );
+        assert!(same.step_note().is_none());
+        assert_eq!(same.state(), default.state());
+
+        let coarse = FlightConfig {
+            step_fraction: 0.25,
+            ..base
+        };
+        let err = FlightSim::new(coarse.clone(), section.clone()).unwrap_err();
+        assert!(err.contains("stability limit"), "{err}");
+        let sim = FlightSim::new(limited(&coarse), section.clone()).unwrap();
+        let n = sim.steps_per_cycle();
+        let note = sim.step_note().expect("a note");
+        assert!(n > 4, "{n}");
+        assert!(
+            note.contains("integrator.maxStepFraction = 0.25")
+                && note.contains(&format!("{n} per")),
+            "{note}"
+        );
+        assert!(sim.state().lag.iter().all(|x| x.is_finite()));
+        // 1/f just above n - 1, so ceil(1/f) = n - 1.
+        let fewer = FlightConfig {
+            step_fraction: (1.0 + 1e-12) / (n - 1) as f64,
+            ..coarse
+        };
+        let err = FlightSim::new(fewer, section).unwrap_err();
+        assert!(err.contains("stability limit"), "{err}");
+    }
 
     /// The limit against RK4's amplification factor for dy/dt = λy (what `grid_step` does to
     /// a lag state, λ = −rate): one grid step at h·rate just inside the limit does not grow

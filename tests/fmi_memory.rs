@@ -77,7 +77,7 @@ fn lifecycles_do_not_grow_resident_memory() {
     let plant_res = file_uri(&root.join("fmus/animalopter/resources"));
     let ctrl_res = file_uri(&root.join("fmus/nid-controller/resources"));
     // The plant at its cheapest (1 strip, 8 internal steps per cycle; 4 are unstable on the lag
-    // states and refused, tests/fmi_divergence.rs): the memory an instance
+    // states and shortened to 7, tests/fmi_divergence.rs): the memory an instance
     // owns does not depend on the resolution except for the strip arrays, which are freed the
     // same way.
     let pins = [("strip.count", 1.0), ("integrator.maxStepFraction", 0.125)];

@@ -514,7 +514,9 @@ impl Fmu {
     }
 
     /// The dive ([`DIVE`]), if the FMU has those parameters: counts the default steps that
-    /// succeed before the first discard (at most 2 s of flight).
+    /// succeed before the first discard (at most 2 s of flight). Debug logging is off: the
+    /// discard's reason reaches the logger anyway, and the ground ends the simulation
+    /// (fmi2Terminated true).
     fn find_dive_trigger(&self) -> Option<Trigger> {
         let vars: Vec<(String, Vr, f64)> = DIVE
             .iter()
@@ -530,10 +532,12 @@ impl Fmu {
         let c = self.instantiate_with(self.guid.as_ptr(), CO_SIMULATION);
         let t0 = self.md.start_time;
         let mut steps = 0;
+        let mut terminated: c_int = -1;
         let discarded = unsafe {
-            let ready = vars
-                .iter()
-                .all(|(_, vr, value)| (self.api.set_real)(c, vr, 1, value) == OK)
+            let ready = (self.api.set_debug_logging)(c, 0, 0, null()) == OK
+                && vars
+                    .iter()
+                    .all(|(_, vr, value)| (self.api.set_real)(c, vr, 1, value) == OK)
                 && (self.api.setup_experiment)(c, 0, 0.0, t0, 0, 0.0) == OK
                 && (self.api.enter_initialization_mode)(c) == OK
                 && (self.api.exit_initialization_mode)(c) == OK;
@@ -544,6 +548,12 @@ impl Fmu {
                     steps += 1;
                 }
             }
+            if last == DISCARD {
+                assert_eq!(
+                    (self.api.get_boolean_status)(c, TERMINATED, &mut terminated),
+                    OK
+                );
+            }
             (self.api.free_instance)(c);
             last == DISCARD
         };
@@ -552,7 +562,12 @@ impl Fmu {
             assert!(
                 log.iter()
                     .any(|r| r.status == DISCARD && r.message.contains("ground")),
-                "{}: the dive's discard must say why (log: {log:?})",
+                "{}: the dive's discard must say why, with debug logging off (log: {log:?})",
+                self.id
+            );
+            assert_eq!(
+                terminated, 1,
+                "{}: the ground ends the simulation: fmi2Terminated",
                 self.id
             );
         }

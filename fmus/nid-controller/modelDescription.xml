@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{aef5bb2c-f0ce-cc5c-be3e-132532eccf66}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{8f22503b-dfdd-bfa2-9e13-92f452bd3f16}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -76,7 +76,7 @@
   <LogCategories>
     <Category name="logEvents" description="Model events: initialization, parameter changes, cycle completion"/>
     <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard (always logged)"/>
     <Category name="logStatusError" description="Messages of calls that return fmi2Error (always logged)"/>
     <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal (always logged)"/>
     <Category name="logCalls" description="Every FMI function call (verbose)"/>
@@ -241,8 +241,8 @@
       <Integer min="8" max="5000" start="100"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="wing.span" valueReference="39" description="Length of one wing, root to tip" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.01" max="2" start="0.2"/>
+    <ScalarVariable name="wing.span" valueReference="39" description="Length of one wing, root to tip (controller&apos;s model: below 0.1 m it may have no level trim at the default V_ref)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="2" start="0.2"/>
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="wing.chord" valueReference="40" description="Wing chord (also the reference length of Cm)" causality="parameter" variability="fixed" initial="exact">
@@ -273,8 +273,8 @@
       <Real unit="rad" displayUnit="deg" min="0" max="1.3962634015954636" start="0.5235987755982988"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="feather.mean" valueReference="47" description="Mean feathering angle gamma_m, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-0.7853981633974483" max="0.7853981633974483" start="0.17453292519943295"/>
+    <ScalarVariable name="feather.mean" valueReference="47" description="Mean feathering angle gamma_m, positive leading edge up (controller&apos;s model: above 35 deg it has no level trim at the default V_ref)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-0.7853981633974483" max="0.6108652381980153" start="0.17453292519943295"/>
     </ScalarVariable>
     <!-- index 49 -->
     <ScalarVariable name="feather.phase" valueReference="48" description="Phase lambda of feathering ahead of flapping" causality="parameter" variability="fixed" initial="exact">
@@ -285,8 +285,8 @@
       <Real unit="1" min="0" max="1" start="0.25"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="air.density" valueReference="50" description="Air density rho (0 for vacuum)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" min="0" max="10" start="1.225"/>
+    <ScalarVariable name="air.density" valueReference="50" description="Air density rho (controller&apos;s model: below 0.2 kg/m3 it has no level trim at the default V_ref)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="0.2" max="10" start="1.225"/>
     </ScalarVariable>
     <!-- index 52 -->
     <ScalarVariable name="gravity" valueReference="51" description="Gravitational acceleration g (0 switches gravity off)" causality="parameter" variability="fixed" initial="exact">
@@ -325,8 +325,8 @@
       <Real unit="m2" min="0" max="1" start="0.0003"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="tail.area" valueReference="60" description="Horizontal tail area" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0" max="1" start="0.006"/>
+    <ScalarVariable name="tail.area" valueReference="60" description="Horizontal tail area (controller&apos;s model: positive, the elevator must act for the NID law)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0.0001" max="1" start="0.006"/>
     </ScalarVariable>
     <!-- index 62 -->
     <ScalarVariable name="tail.aspectRatio" valueReference="61" description="Horizontal tail aspect ratio (induced drag)" causality="parameter" variability="fixed" initial="exact">
@@ -341,16 +341,16 @@
       <Real unit="m" min="-1" max="1" start="-0.01"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="tail.liftSlope" valueReference="64" description="Lift-curve slope of the horizontal tail (finite span)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/rad" min="0" max="6.3" start="3.5"/>
+    <ScalarVariable name="tail.liftSlope" valueReference="64" description="Lift-curve slope of the horizontal tail (finite span) (controller&apos;s model: positive, the elevator must act for the NID law)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0.01" max="6.3" start="3.5"/>
     </ScalarVariable>
     <!-- index 66 -->
     <ScalarVariable name="tail.incidence" valueReference="65" description="Tail setting angle relative to body x, positive leading edge up" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="-0.3490658503988659" max="0.3490658503988659" start="0.10471975511965978"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="tail.elevatorEffectiveness" valueReference="66" description="Elevator effectiveness d(alpha_t)/d(delta_H); 1 for an all-moving tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="1" start="1"/>
+    <ScalarVariable name="tail.elevatorEffectiveness" valueReference="66" description="Elevator effectiveness d(alpha_t)/d(delta_H); 1 for an all-moving tail (controller&apos;s model: positive, the elevator must act for the NID law)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="1" start="1"/>
     </ScalarVariable>
     <!-- index 68 -->
     <ScalarVariable name="tail.downwashPerCL" valueReference="67" description="Downwash angle at the tail per unit cycle-mean wing CL" causality="parameter" variability="fixed" initial="exact">
@@ -369,8 +369,8 @@
       <Real unit="1" min="0.1" max="1" start="0.8"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="tail.efficiency" valueReference="71" description="Dynamic-pressure ratio at the horizontal tail" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" max="2" start="0.9"/>
+    <ScalarVariable name="tail.efficiency" valueReference="71" description="Dynamic-pressure ratio at the horizontal tail (controller&apos;s model: positive, the elevator must act for the NID law)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.01" max="2" start="0.9"/>
     </ScalarVariable>
     <!-- index 73 -->
     <ScalarVariable name="fin.area" valueReference="72" description="Vertical tail (fin) area" causality="parameter" variability="fixed" initial="exact">
@@ -412,13 +412,13 @@
       <Unknown index="14" dependencies="1 2 3 5 6 7"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 7 15 16 17 20 21 22 24 25 26 28 29 30 31 38 39 40 41 43 44 45 46 47 48 49 50 51 52 53 55 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 78 79"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 7 15 16 17 20 21 22 24 25 26 28 29 30 31 32 33 38 39 40 41 43 44 45 46 47 48 49 50 51 52 53 55 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 78 79"/>
+      <Unknown index="10" dependencies="1 2 3 5 6 7 21 22 24 25 26 28 29 30 31 38 39 40 41 43 44 45 46 47 48 49 50 51 52 53 55 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 78 79"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 15 16 17 20 21 22 24 25 26 28 29 30 31 32 33 38 39 40 41 43 44 45 46 47 48 49 50 51 52 53 55 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 78 79"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 15 16 17 20 21 22 24 25 26 28 29 30 31 38 39 40 41 43 44 45 46 47 48 49 50 51 52 53 55 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 78 79"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 15 16 17 20 21 22 24 25 26 28 29 30 31 32 33 38 39 40 41 43 44 45 46 47 48 49 50 51 52 53 55 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 78 79"/>
+      <Unknown index="14" dependencies="1 2 3 5 6 7 21 22 24 25 26 28 29 30 31 38 39 40 41 43 44 45 46 47 48 49 50 51 52 53 55 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 78 79"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -74,7 +74,7 @@ class Instance:
         self._log_problems()
 
     def _log_problems(self):
-        # Errors are always logged; warnings and discards (why a step diverged) only with logging on in their
+        # Errors and discards (why a step diverged) are always logged; warnings only with logging on in their
         # categories (src/fmi/logger.rs). Set again after every reset, which may restore the defaults.
         self.fmu.setDebugLogging(True, ["logStatusWarning", "logStatusDiscard"])
 

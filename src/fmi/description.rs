@@ -634,8 +634,9 @@ mod tests {
         check::<Controller>();
     }
 
-    /// Honest dependencies: the plant's state outputs have none, the feathering angle depends
-    /// on the feathering amplitude only; the controller's controls depend on its inputs.
+    /// Honest dependencies: the plant's state outputs and lateral loads have none, the
+    /// feathering angle depends on the feathering amplitude only, the longitudinal loads on
+    /// both controls (`tests/fmi_initialization.rs` checks every one against the models).
     #[test]
     fn plant_dependencies_are_honest() {
         let p = parse(&model_description_xml::<Plant>());
@@ -644,7 +645,7 @@ mod tests {
             let i = index_of(n).to_string();
             index_list(&p.outputs.iter().find(|u| u["index"] == i).unwrap()["dependencies"])
         };
-        for state in ["V", "alpha", "theta", "q", "altitude", "CL_mean"] {
+        for state in ["V", "alpha", "theta", "q", "altitude", "Fy"] {
             assert!(deps_of(state).is_empty(), "{state}");
         }
         assert_eq!(deps_of("featherAngle"), [index_of("featherAmplitude")]);

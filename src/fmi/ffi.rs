@@ -958,8 +958,10 @@ pub unsafe fn get_integer_status<M: FmuModel>(
     unsafe { get_status_of::<M, _>(c, Call::GetIntegerStatus, kind, value, |_, _| None) }
 }
 
-/// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false: this FMU never asks the master to
-/// end the simulation (a discarded step can be retried with a smaller step).
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` is true after a step the model ended the
+/// simulation in ([`crate::fmi::StepResult::Terminate`]: a ground impact, a divergence), so the
+/// master stops at `fmi2LastSuccessfulTime`; false otherwise (a plain discard can be retried
+/// with a smaller step).
 ///
 /// # Safety
 /// FMI 2.0 pointer contract.
@@ -970,8 +972,12 @@ pub unsafe fn get_boolean_status<M: FmuModel>(
 ) -> fmi2Status {
     // SAFETY: by contract.
     unsafe {
-        get_status_of::<M, _>(c, Call::GetBooleanStatus, kind, value, |_, k| {
-            (k == FMI2_TERMINATED).then_some(FMI2_FALSE)
+        get_status_of::<M, _>(c, Call::GetBooleanStatus, kind, value, |inst, k| {
+            (k == FMI2_TERMINATED).then_some(if inst.core.terminated {
+                FMI2_TRUE
+            } else {
+                FMI2_FALSE
+            })
         })
     }
 }

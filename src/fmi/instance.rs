@@ -2,7 +2,7 @@
 //! rules for get, set and step. Safe code; [`super::ffi`] turns C arguments into the slices
 //! used here and checks the state mask before calling in.
 
-use super::logger::{Category, Logger};
+use super::logger::{num, Category, Logger};
 use super::state_machine::State;
 use super::types::fmi2Status::{self, *};
 use super::variables::{Causality, Value, Values, VarType, Variable};
@@ -28,6 +28,9 @@ pub struct Core<M> {
     pub tolerance: Option<f64>,
     /// End of the last step that succeeded (`fmi2LastSuccessfulTime`).
     pub last_successful_time: f64,
+    /// The last step ended the simulation ([`StepResult::Terminate`]):
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`.
+    pub terminated: bool,
     /// Inputs, parameters or the state changed since outputs were last calculated.
     pub dirty: bool,
 }
@@ -79,6 +82,7 @@ impl<M: FmuModel> Instance<M> {
             stop_time: None,
             tolerance: None,
             last_successful_time: start,
+            terminated: false,
             dirty: true,
         };
         Ok(Instance {
@@ -151,7 +155,8 @@ impl<M: FmuModel> Instance<M> {
             Ok(()) => {
                 c.state = State::StepComplete;
                 c.dirty = true;
-                self.logger.event(&format!("initialized at t = {}", c.time));
+                self.logger
+                    .event(&format!("initialized at t = {} s", num(c.time)));
                 fmi2OK
             }
             Err(e) => {
@@ -332,8 +337,9 @@ impl<M: FmuModel> Instance<M> {
     /// `fmi2DoStep`. Bad arguments (a non-positive or non-finite step, a communication point
     /// that is not the current time, a step past the stop time) are refused with `fmi2Error`
     /// and leave everything as it was. A `Discard` from the model restores the model to the
-    /// start of the step (its [`FmuModel::checkpoint`]) and leads to StepFailed; an `Error`
-    /// leads to the Error state.
+    /// start of the step (its [`FmuModel::checkpoint`]) and leads to StepFailed; a `Terminate`
+    /// does the same and makes `fmi2Terminated` true; an `Error` leads to the Error state.
+    /// Discard messages are always logged (with the reason and the time the state stays at).
     pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
         let f = "fmi2DoStep";
         if !(h.is_finite() && h > 0.0) {
@@ -363,13 +369,14 @@ impl<M: FmuModel> Instance<M> {
         // the outputs calculated since the last step were calculated at that time, so a model
         // can tell, bit for bit, that its step starts where they were.
         let result = c.model.do_step(now, h, &c.values, &self.logger);
+        let (from, by) = (num(now), num(h));
         match result {
             StepResult::Ok | StepResult::Warning(_) => {
                 c.time = t + h;
                 c.last_successful_time = c.time;
                 c.dirty = true;
                 if let StepResult::Warning(w) = result {
-                    self.logger.warning(&format!("{f} at t = {t}: {w}"));
+                    self.logger.warning(&format!("{f} at t = {from} s: {w}"));
                     return fmi2Warning;
                 }
                 fmi2OK
@@ -379,13 +386,30 @@ impl<M: FmuModel> Instance<M> {
                 c.state = State::StepFailed;
                 self.logger.status(
                     fmi2Discard,
-                    &format!("{f} from t = {t} with h = {h} discarded: {msg}"),
+                    &format!(
+                        "{f} from t = {from} s with h = {by} s discarded: {msg}; the state stays \
+                         at t = {from} s (fmi2LastSuccessfulTime)"
+                    ),
+                );
+                fmi2Discard
+            }
+            StepResult::Terminate(msg) => {
+                c.model.restore(before);
+                c.state = State::StepFailed;
+                c.terminated = true;
+                self.logger.status(
+                    fmi2Discard,
+                    &format!(
+                        "{f} from t = {from} s with h = {by} s discarded, the simulation has \
+                         ended: {msg}; the state stays at t = {from} s (fmi2LastSuccessfulTime), \
+                         fmi2Terminated is true"
+                    ),
                 );
                 fmi2Discard
             }
             StepResult::Error(msg) => {
                 c.state = State::Error;
-                self.fail(f, &format!("at t = {t}: {msg}"))
+                self.fail(f, &format!("at t = {from} s: {msg}"))
             }
         }
     }
@@ -405,8 +429,9 @@ impl<M: FmuModel> Instance<M> {
                 fmi2OK,
                 Category::Calls,
                 &format!(
-                    "{func} (state {:?}, t = {})",
-                    self.core.state, self.core.time
+                    "{func} (state {:?}, t = {} s)",
+                    self.core.state,
+                    num(self.core.time)
                 ),
             );
         }

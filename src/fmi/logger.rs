@@ -5,11 +5,14 @@
 //! read as a conversion.
 //!
 //! # Semantics (our reading of FMI 2.0 §2.1.5 and §2.2.4)
-//! * Messages with status `fmi2Error` or `fmi2Fatal` are **always** passed to the logger, even
-//!   with `loggingOn = false`: the standard requires the FMU to tell the master why a call
-//!   failed, and `loggingOn` switches *debug* logging.
-//! * Every other message (warnings, discards, events, calls) is passed only while debug logging
-//!   is on and its category is enabled.
+//! * Messages with status `fmi2Error`, `fmi2Fatal` or `fmi2Discard` are **always** passed to
+//!   the logger, whatever `loggingOn` and the categories say (as Modelica's Reference-FMUs do):
+//!   the master must learn why a call failed or why a flight ended, and `loggingOn` switches
+//!   *debug* logging.
+//! * Every other message (warnings, events, calls) is passed only while debug logging is on and
+//!   its category is enabled.
+//! * Numbers in messages go through [`num`]: no float noise (`0.001`, not
+//!   `0.0009999999999998899`).
 //! * `fmi2Instantiate(..., loggingOn)` switches debug logging for all categories except
 //!   `logCalls` (which is noisy and must be asked for by name or with `logAll`).
 //! * `fmi2SetDebugLogging(on, 0, NULL)` switches all categories except `logCalls`;
@@ -63,7 +66,7 @@ impl Category {
         match self {
             Category::Events => "Model events: initialization, parameter changes, cycle completion",
             Category::StatusWarning => "Messages of calls that return fmi2Warning",
-            Category::StatusDiscard => "Messages of calls that return fmi2Discard",
+            Category::StatusDiscard => "Messages of calls that return fmi2Discard (always logged)",
             Category::StatusError => "Messages of calls that return fmi2Error (always logged)",
             Category::StatusFatal => "Messages of calls that return fmi2Fatal (always logged)",
             Category::Calls => "Every FMI function call (verbose)",
@@ -83,6 +86,28 @@ impl Category {
             fmi2Status::fmi2Fatal => Category::StatusFatal,
             fmi2Status::fmi2OK | fmi2Status::fmi2Pending => Category::Events,
         }
+    }
+}
+
+/// A number for a message: `x` rounded to 7 significant digits, written in the shortest form
+/// that reads back as that rounded value, so the float noise of the master's arithmetic
+/// (`t += h`, `h = t_next - t`) does not show: `0.0009999999999998899` is `0.001`,
+/// `3.2609999999999997` is `3.261`. Magnitudes below 1e-4 or from 1e9 on are written with an
+/// exponent (`1e-300`, not 300 zeros); NaN and infinities as `NaN`, `inf`, `-inf`.
+///
+/// Seven digits tell apart any two communication points of a run up to 1000 s with 0.1 ms
+/// steps; messages comparing values that may differ by less (a communication point against the
+/// instance's time) print them in full instead.
+pub fn num(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format!("{x}");
+    }
+    let rounded: f64 = format!("{x:.6e}").parse().expect("a formatted f64 parses");
+    let magnitude = rounded.abs();
+    if (1e-4..1e9).contains(&magnitude) {
+        format!("{rounded}")
+    } else {
+        format!("{rounded:e}")
     }
 }
 
@@ -178,8 +203,10 @@ impl Logger {
 
     /// Whether a message of this status and category would be passed on.
     pub fn enabled(&self, status: fmi2Status, category: Category) -> bool {
-        matches!(status, fmi2Status::fmi2Error | fmi2Status::fmi2Fatal)
-            || (self.logging_on && self.enabled & category.bit() != 0)
+        matches!(
+            status,
+            fmi2Status::fmi2Error | fmi2Status::fmi2Fatal | fmi2Status::fmi2Discard
+        ) || (self.logging_on && self.enabled & category.bit() != 0)
     }
 
     /// Logs `message` with `status` in `category` if enabled.
@@ -277,6 +304,12 @@ mod tests {
         let mut log = Logger::memory("x", false);
         log.warning("w1");
         log.error("e1");
+        // Discards and fatals too, with debug logging off or their category disabled.
+        log.status(fmi2Status::fmi2Discard, "d1");
+        log.status(fmi2Status::fmi2Fatal, "f1");
+        log.set_debug_logging(true, &["logEvents"]).unwrap();
+        log.status(fmi2Status::fmi2Discard, "d2");
+        log.set_debug_logging(false, &[]).unwrap();
         log.set_debug_logging(true, &[]).unwrap();
         log.warning("w2");
         log.log(fmi2Status::fmi2OK, Category::Calls, "c1");
@@ -289,7 +322,7 @@ mod tests {
         log.event("e3");
         log.warning("w4");
         let msgs: Vec<_> = log.records().into_iter().map(|r| r.message).collect();
-        assert_eq!(msgs, ["e1", "w2", "c2", "e2", "w4"]);
+        assert_eq!(msgs, ["e1", "d1", "f1", "d2", "w2", "c2", "e2", "w4"]);
         let err = log.set_debug_logging(true, &["logNonsense"]).unwrap_err();
         assert!(err.contains("logNonsense"), "{err}");
         log.warning("w5");
@@ -298,6 +331,33 @@ mod tests {
             "w5",
             "unknown category changed nothing"
         );
+    }
+
+    /// Numbers in messages: the noise of the master's arithmetic is gone, seven significant
+    /// digits stay, tiny and huge magnitudes get an exponent.
+    #[test]
+    fn numbers_in_messages_carry_no_float_noise() {
+        let h = 3.262 - 3.261; // 0.0009999999999998899 in f64
+        assert_ne!(format!("{h}"), "0.001");
+        let cases = [
+            (h, "0.001"),
+            (0.1 + 0.2, "0.3"),
+            (3.26 + 0.001, "3.261"), // 3.2609999999999997
+            (3.2605, "3.2605"),
+            (-20.0, "-20"),
+            (1234567.8, "1234568"),
+            (0.000123456789, "0.0001234568"),
+            (1.5e-7, "1.5e-7"),
+            (1e-300, "1e-300"),
+            (6.02e23, "6.02e23"),
+            (0.0, "0"),
+            (f64::NAN, "NaN"),
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(num(x), want, "{x:?}");
+        }
     }
 
     /// A real variadic C logger formats what it receives with `vsnprintf`: the message comes

@@ -73,6 +73,11 @@ pub enum StepResult {
     /// The step could not be taken (the state is left at the start of the step); the master may
     /// retry with a smaller step or stop. Leads to StepFailed.
     Discard(String),
+    /// The simulation has ended inside the step (the vehicle hit the ground, a divergence no
+    /// smaller step avoids): discarded like [`Self::Discard`] (the state is left at the start
+    /// of the step, StepFailed), and `fmi2GetBooleanStatus(fmi2Terminated)` is true, so a
+    /// master stops there (FMI 2.0 §4.2.3).
+    Terminate(String),
     /// The model cannot continue. Leads to the Error state.
     Error(String),
 }
@@ -151,7 +156,8 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// master's communication point agrees with it within the layer's tolerance).
     fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult;
 
-    /// What [`Self::restore`] needs to undo a step ending in [`StepResult::Discard`]: taken
+    /// What [`Self::restore`] needs to undo a step ending in [`StepResult::Discard`] or
+    /// [`StepResult::Terminate`]: taken
     /// before every `fmi2DoStep`, so it should be the part of the model a step changes, not
     /// the fixed data (a clone of the whole model is always correct, but a model with large
     /// fixed data pays for it on every step).

@@ -15,7 +15,7 @@ use std::sync::OnceLock;
 
 // ---------------------------------------------------------------------------------------------
 // The probe model: x' = k·u integrated exactly over each step (x += k·u·h), y = gain·u.
-// u = 13 makes a step Discard, u = 666 Error, u = 999 panic.
+// u = 13 makes a step Discard, u = 14 Terminate, u = 666 Error, u = 999 panic.
 
 fn r(name: &'static str, d: &'static str) -> Variable {
     Variable::real(name, d)
@@ -121,6 +121,7 @@ impl<const V: u8> FmuModel for Probe<V> {
         self.x += values.real(PV::K) * u * h;
         match u {
             13.0 => StepResult::Discard("thirteen".into()),
+            14.0 => StepResult::Terminate("fourteen ends the run".into()),
             666.0 => StepResult::Error("the beast".into()),
             999.0 => panic!("probe panics on purpose"),
             _ => StepResult::Ok,
@@ -278,6 +279,15 @@ impl<M: FmuModel> Fmu<M> {
             .map(|(_, _, m)| m.as_str())
             .collect::<Vec<_>>()
             .join("\n")
+    }
+    fn last_discard(&self) -> String {
+        self.log
+            .borrow()
+            .iter()
+            .rev()
+            .find(|(s, _, _)| *s == fmi2Discard)
+            .map(|(_, _, m)| m.clone())
+            .unwrap_or_default()
     }
     fn last_error(&self) -> String {
         self.log
@@ -499,6 +509,168 @@ fn a_run_through_the_state_machine() {
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.get_r(PV::U.vr()).1, 1.0);
     assert_eq!(f.get_r(PV::X.vr()).1, 0.0);
+}
+
+/// A step the model ends the simulation in (`StepResult::Terminate`, the plant's ground
+/// impact): fmi2Discard, the model back at the step's start, StepFailed,
+/// `fmi2GetBooleanStatus(fmi2Terminated)` true and `fmi2LastSuccessfulTime` the step's start;
+/// the reason reaches the logger with debug logging off, its times without float noise. A plain
+/// discard leaves fmi2Terminated false; a state saved before, and Reset, bring it back to false.
+#[test]
+fn a_step_that_ends_the_simulation_discards_with_terminated() {
+    let f = Fmu::<P0>::in_state(State::StepComplete);
+    let terminated = || {
+        let mut b = 7;
+        assert_eq!(
+            unsafe { get_boolean_status::<P0>(f.c, FMI2_TERMINATED, &mut b) },
+            fmi2OK
+        );
+        b
+    };
+    let last_successful = || {
+        let mut t = f64::NAN;
+        assert_eq!(
+            unsafe { get_real_status::<P0>(f.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) },
+            fmi2OK
+        );
+        t
+    };
+    assert_eq!(
+        unsafe { set_debug_logging::<P0>(f.c, FMI2_FALSE, 0, null()) },
+        fmi2OK
+    );
+    // 0.0 + 0.1, + 0.1, + 0.1 is 0.30000000000000004 in f64: the time the messages must show as
+    // 0.3.
+    for n in 0..3 {
+        assert_eq!(f.step(n as f64 * 0.1, 0.1), fmi2OK);
+    }
+    let t = f.handle().core.time;
+    assert_eq!(format!("{t}"), "0.30000000000000004");
+    assert_eq!(terminated(), FMI2_FALSE);
+    let mut saved = null_mut();
+    assert_eq!(unsafe { get_fmu_state::<P0>(f.c, &mut saved) }, fmi2OK);
+    let x_before = f.get_r(PV::X.vr()).1;
+    assert_eq!(f.set_r(PV::U.vr(), 14.0), fmi2OK);
+    f.log.borrow_mut().clear();
+    assert_eq!(f.step(t, 0.1), fmi2Discard);
+    assert_eq!(f.state(), State::StepFailed);
+    assert_eq!(terminated(), FMI2_TRUE);
+    assert_eq!(last_successful(), t);
+    assert_eq!(
+        f.get_r(PV::X.vr()).1,
+        x_before,
+        "the model is at the step's start"
+    );
+    let log = f.log.borrow().clone();
+    assert_eq!(log.len(), 1, "{log:?}");
+    let (status, category, message) = &log[0];
+    assert_eq!(
+        (*status, category.as_str()),
+        (fmi2Discard, "logStatusDiscard")
+    );
+    assert_eq!(
+        message,
+        "fmi2DoStep from t = 0.3 s with h = 0.1 s discarded, the simulation has ended: fourteen \
+         ends the run; the state stays at t = 0.3 s (fmi2LastSuccessfulTime), fmi2Terminated is \
+         true"
+    );
+    // A master that honours fmi2Terminated reads the outputs there and terminates.
+    assert_eq!(unsafe { terminate::<P0>(f.c) }, fmi2OK);
+    assert_eq!(terminated(), FMI2_TRUE);
+    // The state saved before the step has not ended.
+    assert_eq!(unsafe { set_fmu_state::<P0>(f.c, saved) }, fmi2OK);
+    assert_eq!((f.state(), terminated()), (State::StepComplete, FMI2_FALSE));
+    // A plain discard may be retried: fmi2Terminated stays false; logged with logging off too.
+    assert_eq!(f.set_r(PV::U.vr(), 13.0), fmi2OK);
+    f.log.borrow_mut().clear();
+    assert_eq!(f.step(t, 0.1), fmi2Discard);
+    assert_eq!((f.state(), terminated()), (State::StepFailed, FMI2_FALSE));
+    assert_eq!(last_successful(), t);
+    assert!(
+        f.last_discard().contains("discarded: thirteen"),
+        "{:?}",
+        f.log.borrow()
+    );
+    assert_eq!(unsafe { free_fmu_state::<P0>(f.c, &mut saved) }, fmi2OK);
+    // Reset starts over, not terminated.
+    assert_eq!(
+        f.set_r(PV::U.vr(), 14.0),
+        fmi2Error,
+        "inputs are not settable in StepFailed"
+    );
+    assert_eq!(unsafe { reset::<P0>(f.c) }, fmi2OK);
+    assert_eq!(f.enter(), fmi2OK);
+    assert_eq!(f.exit(), fmi2OK);
+    assert_eq!(f.set_r(PV::U.vr(), 14.0), fmi2OK);
+    assert_eq!(f.step(0.0, 0.1), fmi2Discard);
+    assert_eq!(terminated(), FMI2_TRUE);
+    assert_eq!(unsafe { reset::<P0>(f.c) }, fmi2OK);
+    assert_eq!(f.setup(0.0), fmi2OK);
+    assert_eq!(f.enter(), fmi2OK);
+    assert_eq!(f.exit(), fmi2OK);
+    assert_eq!(terminated(), FMI2_FALSE);
+}
+
+/// Errors, fatals and discards reach the logger whatever fmi2SetDebugLogging says; debug
+/// messages (events, warnings, calls) follow loggingOn and the categories.
+#[test]
+fn errors_and_discards_are_always_logged() {
+    let f = Fmu::<P0>::in_state(State::StepComplete);
+    let statuses = || f.log.borrow().iter().map(|r| r.0).collect::<Vec<_>>();
+    // Off entirely, and on with only logCalls: neither silences a discard or an error.
+    for (on, categories) in [(FMI2_FALSE, vec![]), (FMI2_TRUE, vec![cs("logCalls")])] {
+        let ptrs: Vec<_> = categories.iter().map(|c| c.as_ptr()).collect();
+        assert_eq!(
+            unsafe {
+                set_debug_logging::<P0>(
+                    f.c,
+                    on,
+                    ptrs.len(),
+                    if ptrs.is_empty() {
+                        null()
+                    } else {
+                        ptrs.as_ptr()
+                    },
+                )
+            },
+            fmi2OK
+        );
+        let t = f.handle().core.time;
+        let mut saved = null_mut();
+        assert_eq!(unsafe { get_fmu_state::<P0>(f.c, &mut saved) }, fmi2OK);
+        f.log.borrow_mut().clear();
+        // A tunable parameter set in StepComplete is an event (debug only).
+        assert_eq!(f.set_r(PV::Gain.vr(), 1.5 + on as f64), fmi2OK);
+        assert_eq!(f.set_r(PV::U.vr(), 13.0), fmi2OK);
+        assert_eq!(f.step(t, 0.1), fmi2Discard);
+        assert_eq!(unsafe { set_fmu_state::<P0>(f.c, saved) }, fmi2OK);
+        assert_eq!(f.step(t, -1.0), fmi2Error);
+        assert_eq!(unsafe { set_fmu_state::<P0>(f.c, saved) }, fmi2OK);
+        assert_eq!(unsafe { free_fmu_state::<P0>(f.c, &mut saved) }, fmi2OK);
+        let got: Vec<_> = statuses().into_iter().filter(|s| *s != fmi2OK).collect();
+        assert_eq!(
+            got,
+            [fmi2Discard, fmi2Error],
+            "loggingOn {on}, {categories:?}"
+        );
+        let events = f.log.borrow().iter().filter(|r| r.1 == "logEvents").count();
+        assert_eq!(events, 0, "no debug message: {:?}", f.log.borrow());
+        // With logCalls on, the calls are traced (debug messages follow the categories).
+        let calls = f.log.borrow().iter().filter(|r| r.1 == "logCalls").count();
+        assert_eq!(calls > 0, on == FMI2_TRUE, "{:?}", f.log.borrow());
+    }
+    // With debug logging on (default categories) the event is logged too.
+    assert_eq!(
+        unsafe { set_debug_logging::<P0>(f.c, FMI2_TRUE, 0, null()) },
+        fmi2OK
+    );
+    f.log.borrow_mut().clear();
+    assert_eq!(f.set_r(PV::Gain.vr(), -1.0), fmi2OK);
+    assert!(
+        f.messages().contains("tunable parameter `gain` set to"),
+        "{:?}",
+        f.log.borrow()
+    );
 }
 
 /// Setting an input to the value it has, bit for bit, leaves the calculated outputs valid (a
@@ -897,9 +1069,12 @@ fn bad_serialized_states_are_refused() {
     refused(&bad, "checksum");
     refused(&[good.clone(), vec![0]].concat(), "unexpected bytes");
     refused(b"PK\x03\x04 a zip file, not a state at all", "wrong magic");
-    let mut v2 = good.clone();
-    v2[8] = 2;
-    refused(&v2, "format version 2");
+    let mut other_version = good.clone();
+    other_version[8] = (fmu_state::FORMAT_VERSION + 1) as u8;
+    refused(
+        &other_version,
+        &format!("format version {}", fmu_state::FORMAT_VERSION + 1),
+    );
     // A state of another interface (Probe<1> differs in one max) is refused by GUID.
     let other = Fmu::<Probe<1>>::in_state(State::StepComplete);
     let mut st1 = null_mut();

@@ -245,6 +245,9 @@ pub struct Variable {
     /// For initial unknowns: the inputs and exact-initial variables it depends on during
     /// initialization. `None` omits the attribute, which means "depends on all of them".
     pub initial_dependencies: Option<Vec<u32>>,
+    /// For initial unknowns declared by [`Variable::initially_all_but`]: the knowns it does
+    /// not depend on; [`VariableTable::with`] turns them into `initial_dependencies`.
+    pub initial_independent_of: Option<Vec<u32>>,
 }
 
 fn vrs<V: VarId>(vars: &[V]) -> Vec<u32> {
@@ -273,6 +276,7 @@ impl Variable {
             declared_type: None,
             feedthrough: None,
             initial_dependencies: None,
+            initial_independent_of: None,
         }
     }
 
@@ -349,6 +353,16 @@ impl Variable {
     pub fn initially<V: VarId>(self, dependencies: &[V]) -> Self {
         Variable {
             initial_dependencies: Some(vrs(dependencies)),
+            ..self
+        }
+    }
+
+    /// An initial unknown that depends during initialization on every input and exact-initial
+    /// variable of the table except the listed ones (resolved by [`VariableTable::with`] into
+    /// an explicit [`Variable::initially`] list).
+    pub fn initially_all_but<V: VarId>(self, independent_of: &[V]) -> Self {
+        Variable {
+            initial_independent_of: Some(vrs(independent_of)),
             ..self
         }
     }
@@ -479,13 +493,29 @@ impl VariableTable {
         declare: impl Fn(V) -> Variable,
         enumerations: Vec<EnumerationType>,
     ) -> Self {
-        let variables = V::all()
+        let mut variables: Vec<Variable> = V::all()
             .iter()
             .map(|&v| Variable {
                 vr: v.vr(),
                 ..declare(v)
             })
             .collect();
+        let knowns: Vec<u32> = variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input || v.initial == Some(Initial::Exact))
+            .map(|v| v.vr)
+            .collect();
+        for v in &mut variables {
+            if let Some(but) = &v.initial_independent_of {
+                v.initial_dependencies = Some(
+                    knowns
+                        .iter()
+                        .copied()
+                        .filter(|k| !but.contains(k))
+                        .collect(),
+                );
+            }
+        }
         VariableTable {
             variables,
             enumerations,
@@ -644,6 +674,16 @@ impl VariableTable {
                 }
                 (_, Some(_)) => bad("only outputs have a feedthrough list".into()),
                 (_, None) => {}
+            }
+            if let Some(but) = &v.initial_independent_of {
+                for &d in but {
+                    let known = self.get(d).is_some_and(|x| {
+                        x.causality == Causality::Input || x.initial == Some(Initial::Exact)
+                    });
+                    if !known {
+                        bad(format!("initially_all_but names value reference {d}, which is neither an input nor exact"));
+                    }
+                }
             }
             if let Some(deps) = &v.initial_dependencies {
                 if !v.is_initial_unknown() {
@@ -849,6 +889,31 @@ mod tests {
     #[test]
     fn a_legal_table_validates() {
         assert_eq!(problems_with(|_| None), Vec::<String>::new());
+    }
+
+    /// `initially_all_but` becomes the list of every known (inputs and exact parameters) but
+    /// the named ones; naming an output there is refused.
+    #[test]
+    fn initially_all_but_lists_the_other_knowns() {
+        let table = VariableTable::with(
+            |v| match v {
+                T::O => good(T::O).initially_all_but(&[T::E]),
+                _ => good(v),
+            },
+            enums(),
+        );
+        let o = table.get(T::O.vr()).unwrap();
+        assert_eq!(
+            o.initial_dependencies,
+            Some(vec![T::P.vr(), T::I.vr(), T::Bad.vr()])
+        );
+        assert!(table.validate().is_ok());
+        let problems =
+            problems_with(|v| (v == T::O).then(|| good(T::O).initially_all_but(&[T::O])));
+        assert!(
+            problems.iter().any(|p| p.contains("initially_all_but")),
+            "{problems:?}"
+        );
     }
 
     /// Each rule of that table is enforced: break one at a time and the validator names it.

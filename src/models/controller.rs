@@ -33,7 +33,7 @@ use crate::control::ripple_filter::RippleFilterKind;
 use crate::flight::{FlightConfig, FlightSim, StripSettings};
 use crate::fmi::{
     DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
-    Value, Values, Variable, VariableTable,
+    Value, Values, VarId, Variable, VariableTable,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};
@@ -99,6 +99,49 @@ const PITCH_COMMAND_INPUTS: &[ControllerVar] = &[
     C::AltitudeRef,
 ];
 
+/// The knowns no output of initialization mode depends on, then `extra`: the outputs are
+/// computed at the first sample, where the filter starts at the first measurement, the
+/// integrators at zero and the sampling clock at that sample; the lateral parameters do not
+/// enter the longitudinal model, and `wing.thickness` has one value.
+macro_rules! first_sample_independent_of {
+    ($($extra:ident),*) => {
+        &[
+            C::SamplePeriod,
+            C::FilterKind,
+            C::FilterTimeConstant,
+            C::FilterPredict,
+            C::AirspeedIntegral,
+            C::PitchIntegral,
+            C::OuterKi,
+            C::OuterAntiWindup,
+            C::BodyIxx,
+            C::BodyIzz,
+            C::FinClMax,
+            C::FinLiftSlope,
+            C::WingThickness,
+            $(C::$extra,)*
+        ]
+    };
+}
+/// The elevator and the flags of the law.
+const CONTROL_INITIALLY_INDEPENDENT_OF: &[ControllerVar] = first_sample_independent_of!();
+/// The feathering amplitude: also not on the elevator's limits (with the elevator at either
+/// limit the feathering does not follow it, `tests/fmi_initialization.rs`).
+const FEATHER_INITIALLY_INDEPENDENT_OF: &[ControllerVar] =
+    first_sample_independent_of!(TailDeflectionMin, TailDeflectionMax);
+/// The pitch command of the outer loop: also not on the pitch rate, the inner law's gains and
+/// guard, the elevator's limits and `body.Ixz`.
+const PITCH_COMMAND_INITIALLY_INDEPENDENT_OF: &[ControllerVar] = first_sample_independent_of!(
+    Q,
+    BodyIxz,
+    P0V,
+    P0Theta,
+    P1Theta,
+    MinInverseCondition,
+    TailDeflectionMin,
+    TailDeflectionMax
+);
+
 vehicle_param_list!(model_variables! {
     /// The controller's variables; value reference = position.
     pub enum ControllerVar {
@@ -112,13 +155,13 @@ vehicle_param_list!(model_variables! {
         AltitudeRef => r("altitude_ref", "Commanded altitude").input(plant_start("altitude0")).unit("m"),
 
         // Outputs: the control vector, and what the law did.
-        FeatherAmplitude => r("featherAmplitude", "gamma0, commanded feathering amplitude (to the plant input of the same name)").output(ALL_INPUTS).angle(),
-        TailDeflection => r("tailDeflection", "delta_H, commanded elevator deflection, positive trailing edge down (to the plant input of the same name)").output(ALL_INPUTS).angle(),
-        ThetaRef => r("theta_ref", "Pitch command of the outer altitude loop and the speed protection").output(PITCH_COMMAND_INPUTS).angle(),
-        Warning => Variable::boolean("warning", "true: the decoupling matrix D(x) was near-singular (damped inverse) or not finite (control held); logged in logStatusWarning").output(ALL_INPUTS),
-        SaturatedFeather => Variable::boolean("saturated.featherAmplitude", "true: featherAmplitude is at a limit").output(ALL_INPUTS),
-        SaturatedTail => Variable::boolean("saturated.tailDeflection", "true: tailDeflection is at a limit").output(ALL_INPUTS),
-        PitchLimited => Variable::boolean("saturated.theta_ref", "true: the altitude loop's pitch command is at outer.thetaMin or outer.thetaMax").output(PITCH_COMMAND_INPUTS),
+        FeatherAmplitude => r("featherAmplitude", "gamma0, commanded feathering amplitude (to the plant input of the same name)").output(ALL_INPUTS).angle().initially_all_but(FEATHER_INITIALLY_INDEPENDENT_OF),
+        TailDeflection => r("tailDeflection", "delta_H, commanded elevator deflection, positive trailing edge down (to the plant input of the same name)").output(ALL_INPUTS).angle().initially_all_but(CONTROL_INITIALLY_INDEPENDENT_OF),
+        ThetaRef => r("theta_ref", "Pitch command of the outer altitude loop and the speed protection").output(PITCH_COMMAND_INPUTS).angle().initially_all_but(PITCH_COMMAND_INITIALLY_INDEPENDENT_OF),
+        Warning => Variable::boolean("warning", "true: the decoupling matrix D(x) was near-singular (damped inverse) or not finite (control held); logged in logStatusWarning").output(ALL_INPUTS).initially_all_but(CONTROL_INITIALLY_INDEPENDENT_OF),
+        SaturatedFeather => Variable::boolean("saturated.featherAmplitude", "true: featherAmplitude is at a limit").output(ALL_INPUTS).initially_all_but(FEATHER_INITIALLY_INDEPENDENT_OF),
+        SaturatedTail => Variable::boolean("saturated.tailDeflection", "true: tailDeflection is at a limit").output(ALL_INPUTS).initially_all_but(CONTROL_INITIALLY_INDEPENDENT_OF),
+        PitchLimited => Variable::boolean("saturated.theta_ref", "true: the altitude loop's pitch command is at outer.thetaMin or outer.thetaMax").output(PITCH_COMMAND_INPUTS).initially_all_but(PITCH_COMMAND_INITIALLY_INDEPENDENT_OF),
 
         // Gains of the linear error dynamics, the diagonal P_j of Eq. 8, and integral action.
         P0V => r("nid.P0_V", "Airspeed error dynamics e' + P0_V e = 0 (relative degree 1); 1/P0_V is the time constant").parameter(3.0).unit("1/s").range(1e-3, 1.0e3),
@@ -162,6 +205,36 @@ vehicle_param_list!(model_variables! {
     }
 });
 
+/// The vehicle parameters whose range in the controller is narrower than in the plant: the
+/// internal model must have a level trim at the default `V_ref` and elevator authority (NID
+/// inverts D(x)), which a plant in the wind tunnel does not need. Each bound is inside what
+/// works with every other parameter at its default, with a margin
+/// (`cargo test --release --test parameter_ranges -- --nocapture` checks 20 values
+/// from each bound to the default, and that the plant's bound is refused): the model has no
+/// level trim from wing.span 0.040 m down and at 0.055 m (the edge is not monotonic), above
+/// feather.mean 40.0 deg and below air.density 0.177 kg/m3, and no elevator authority at 0 of
+/// tail.area, tail.liftSlope, tail.efficiency and below 1.2e-4 of tail.elevatorEffectiveness.
+const MODEL_RANGES: &[(ControllerVar, f64, f64, &str)] = &[
+    (C::WingSpan, 0.1, 2.0, "Length of one wing, root to tip (controller's model: below 0.1 m it may have no level trim at the default V_ref)"),
+    (C::FeatherMean, -45.0 * DEG, 35.0 * DEG, "Mean feathering angle gamma_m, positive leading edge up (controller's model: above 35 deg it has no level trim at the default V_ref)"),
+    (C::AirDensity, 0.2, 10.0, "Air density rho (controller's model: below 0.2 kg/m3 it has no level trim at the default V_ref)"),
+    (C::TailArea, 1e-4, 1.0, "Horizontal tail area (controller's model: positive, the elevator must act for the NID law)"),
+    (C::TailLiftSlope, 0.01, 6.3, "Lift-curve slope of the horizontal tail (finite span) (controller's model: positive, the elevator must act for the NID law)"),
+    (C::TailElevatorEffectiveness, 0.01, 1.0, "Elevator effectiveness d(alpha_t)/d(delta_H); 1 for an all-moving tail (controller's model: positive, the elevator must act for the NID law)"),
+    (C::TailEfficiency, 0.01, 2.0, "Dynamic-pressure ratio at the horizontal tail (controller's model: positive, the elevator must act for the NID law)"),
+];
+
+/// `declared` with the controller's own range of [`MODEL_RANGES`], if it has one.
+fn model_range(v: ControllerVar, declared: Variable) -> Variable {
+    match MODEL_RANGES.iter().find(|(p, ..)| *p == v) {
+        Some(&(_, min, max, description)) => Variable {
+            description,
+            ..declared.range(min, max)
+        },
+        None => declared,
+    }
+}
+
 /// Airspeeds (m/s) at which [`controller_model`] fits the coefficients: the trimmable range of
 /// the default vehicle and a margin (`examples/trim_table.rs`).
 pub const MODEL_SPEEDS: [f64; 5] = [8.0, 9.5, 11.0, 12.5, 14.0];
@@ -194,13 +267,35 @@ impl ModelResolution {
 
 /// The controller's internal model of the vehicle from its own copy of the vehicle parameters:
 /// the cycle-averaged strip-theory coefficients of that vehicle
-/// ([`crate::controller_model::controller_model`]) on [`MODEL_SPEEDS`]. `clark_y` is the Clark Y
-/// section (from the FMU's resources), needed unless `wing.section` is `flatPlate`.
+/// ([`crate::controller_model::controller_model`]) on [`MODEL_SPEEDS`], with
+/// [`model_steps_per_cycle`] steps per cycle. `clark_y` is the Clark Y section (from the FMU's
+/// resources), needed unless `wing.section` is `flatPlate`.
 pub fn controller_model(
     vehicle: &Vehicle,
     resolution: ModelResolution,
     clark_y: Option<&SectionModel>,
 ) -> Result<LongitudinalModel, String> {
+    let (sim, steps) = model_plant(vehicle, resolution, clark_y)?;
+    crate::controller_model::controller_model_at(&sim, &MODEL_SPEEDS, steps)
+}
+
+/// The RK4 steps per flapping cycle the internal model's cycle averages take:
+/// `model.stepsPerCycle`, or more where that step is above the RK4 stability limit of the lag
+/// states at the fastest of [`MODEL_SPEEDS`] (the fewest that are stable there).
+pub fn model_steps_per_cycle(
+    vehicle: &Vehicle,
+    resolution: ModelResolution,
+    clark_y: Option<&SectionModel>,
+) -> Result<usize, String> {
+    model_plant(vehicle, resolution, clark_y).map(|(_, steps)| steps)
+}
+
+/// The plant the internal model is fitted on, and [`model_steps_per_cycle`].
+fn model_plant(
+    vehicle: &Vehicle,
+    resolution: ModelResolution,
+    clark_y: Option<&SectionModel>,
+) -> Result<(FlightSim, usize), String> {
     let section = match vehicle.section {
         WingSection::FlatPlate => SectionModel::flat_plate(),
         WingSection::ClarkY => clark_y.cloned().ok_or(
@@ -209,24 +304,39 @@ pub fn controller_model(
         )?,
     };
     // Only the configuration and the section are used (`controller_model` sets its own
-    // states): no warm-up (at the plant's resolution it would cost more than the model).
-    let sim = FlightSim::new(
-        FlightConfig {
-            vehicle: vehicle.params,
-            warm_cycles: 0,
-            strip: StripSettings {
-                count: resolution.strips,
-                // The model is fitted with the sharp stall switch, not the plant's stall band:
-                // the default gains are chosen on this model, and a model fitted to the band
-                // differs enough to need other gains (docs/nid-controller.md, "Internal model").
-                stall_blend: 0.0,
-                ..FlightConfig::trimmed_default().strip
-            },
-            ..FlightConfig::trimmed_default()
+    // states): no warm-up (at the plant's resolution it would cost more than the model), and
+    // its own step, which the fit replaces, is shortened rather than refused.
+    let config = FlightConfig {
+        vehicle: vehicle.params,
+        warm_cycles: 0,
+        strip: StripSettings {
+            count: resolution.strips,
+            // The model is fitted with the sharp stall switch, not the plant's stall band:
+            // the default gains are chosen on this model, and a model fitted to the band
+            // differs enough to need other gains (docs/nid-controller.md, "Internal model").
+            stall_blend: 0.0,
+            ..FlightConfig::trimmed_default().strip
         },
-        section,
+        limit_step_to_stability: true,
+        ..FlightConfig::trimmed_default()
+    };
+    // The stable number of steps at the fastest model speed, in the wind tunnel as the fit
+    // holds the body.
+    let mut initial = config.initial;
+    initial.speed = MODEL_SPEEDS[MODEL_SPEEDS.len() - 1];
+    let probe = FlightSim::new(
+        FlightConfig {
+            step_fraction: 1.0 / resolution.steps_per_cycle.max(1) as f64,
+            wind_tunnel: true,
+            initial,
+            ..config.clone()
+        },
+        section.clone(),
     )?;
-    crate::controller_model::controller_model_at(&sim, &MODEL_SPEEDS, resolution.steps_per_cycle)
+    let steps = resolution
+        .steps_per_cycle
+        .max(probe.steps_per_cycle() as usize);
+    Ok((FlightSim::new(config, section)?, steps))
 }
 
 /// The Clark Y section from a resources directory (`clarky_polar.csv`).
@@ -459,7 +569,12 @@ impl Controller {
     /// The variable table.
     pub fn table() -> &'static VariableTable {
         static TABLE: OnceLock<VariableTable> = OnceLock::new();
-        TABLE.get_or_init(|| VariableTable::new::<ControllerVar>(vec![WING_SECTION, FILTER_KIND]))
+        TABLE.get_or_init(|| {
+            VariableTable::with(
+                |v: ControllerVar| model_range(v, v.declare()),
+                vec![WING_SECTION, FILTER_KIND],
+            )
+        })
     }
 
     /// The design the autopilot was built from (after initialization).
@@ -589,6 +704,18 @@ from cycle-averaged strip-theory runs of the controller's own vehicle parameters
             models.get(v, ModelResolution::of(values), clark_y)
         })?;
         self.autopilot = Some(design.build()?);
+        let resolution = ModelResolution::of(values);
+        let vehicle = Vehicle::from_values(Controller::table(), values);
+        let steps = model_steps_per_cycle(&vehicle, resolution, self.clark_y.as_deref())?;
+        if steps > resolution.steps_per_cycle {
+            log.warning(&format!(
+                "model.stepsPerCycle = {} is above the RK4 stability limit of the aerodynamic lag \
+                 states at {} m/s: the internal model's cycle averages take {steps} steps per \
+                 flapping cycle instead",
+                resolution.steps_per_cycle,
+                MODEL_SPEEDS[MODEL_SPEEDS.len() - 1]
+            ));
+        }
         log.event(&format!(
             "NID controller built around the model trim at {} m/s",
             design.trim_airspeed
@@ -719,24 +846,43 @@ mod tests {
         assert!(err.contains("limit.featherAmplitudeMin"), "{err}");
     }
 
-    /// Too few model.stepsPerCycle for the lag states' stability are refused with a message
-    /// that names the controller's own parameter and how many it needs, not the plant's
-    /// integrator.maxStepFraction.
+    /// Too few model.stepsPerCycle for the lag states' stability are raised to the fewest that
+    /// are stable at the fastest model speed, with a warning naming the controller's own
+    /// parameter; the model is then the one built with that many steps asked for directly.
     #[test]
-    fn unstable_model_steps_name_the_controllers_parameter() {
-        let (mut c, log) = instantiated(false);
+    fn unstable_model_steps_are_raised_with_a_warning() {
+        let (mut c, log) = instantiated(true);
         let mut values = Controller::table().start_values();
         // Half the default chord doubles the lag states' fastest rate (2U/c): T/8 is then
         // above their RK4 stability limit (it is just below it with the default chord).
         values.set(ControllerVar::ModelStepsPerCycle.vr(), Value::Integer(8));
         values.set(ControllerVar::WingChord.vr(), Value::Real(0.04));
-        let err = c.exit_initialization(0.0, &values, &log).unwrap_err();
-        println!("{err}");
-        assert!(
-            err.contains("raise model.stepsPerCycle to at least "),
-            "{err}"
-        );
-        assert!(!err.contains("maxStepFraction"), "{err}");
+        c.exit_initialization(0.0, &values, &log).unwrap();
+        let warning = log
+            .records()
+            .into_iter()
+            .find(|r| r.status == crate::fmi::types::fmi2Status::fmi2Warning)
+            .expect("a warning")
+            .message;
+        println!("{warning}");
+        assert!(warning.contains("model.stepsPerCycle = 8"), "{warning}");
+        assert!(!warning.contains("maxStepFraction"), "{warning}");
+        let steps: usize = warning
+            .split_once(" take ")
+            .and_then(|(_, r)| r.split_whitespace().next()?.parse().ok())
+            .unwrap_or_else(|| panic!("no step count in {warning}"));
+        assert!(steps > 8, "{steps}");
+        let model = |steps: i32| {
+            let mut v = values.clone();
+            v.set(
+                ControllerVar::ModelStepsPerCycle.vr(),
+                Value::Integer(steps),
+            );
+            let vehicle = Vehicle::from_values(Controller::table(), &v);
+            controller_model(&vehicle, ModelResolution::of(&v), c.clark_y.as_deref()).unwrap()
+        };
+        assert_eq!(c.design().unwrap().model, model(steps as i32));
+        assert_eq!(model(8), model(steps as i32));
     }
 
     /// A controller after initialization with the start values changed by `edit`.

@@ -13,9 +13,10 @@ use super::vehicle::{
 use crate::aero::panel::Camber;
 use crate::aero::polar::{PolarTable, SectionModel};
 use crate::flight::{
-    AeroModel as FlightAero, FlightConfig, FlightSim, FlightState, InitialCondition, Outputs,
-    PanelSettings, StripSettings,
+    AeroModel as FlightAero, FlightConfig, FlightError, FlightSim, FlightState, InitialCondition,
+    Outputs, PanelSettings, StripSettings,
 };
+use crate::fmi::logger::num;
 use crate::fmi::{
     DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
     Values, VarId, Variable, VariableTable,
@@ -53,13 +54,31 @@ fn r(name: &'static str, description: &'static str) -> Variable {
     Variable::real(name, description)
 }
 
-/// Outputs with direct feedthrough from the wings' control, γ0: everything the instantaneous
-/// wing loads or the feathering angle determine.
+/// The feathering angle: direct feedthrough from γ0 alone (kinematics).
 const FROM_FEATHER: &[PlantVar] = &[PlantVar::FeatherAmplitude];
-/// Outputs of the total loads (wings and tail): γ0 and δ_H both act instantly.
+/// The longitudinal loads, coefficients and power: γ0 and δ_H both act instantly (the wings'
+/// loads include their apparent mass at the body's accelerations, which the tail's load
+/// changes), and before the first step the cycle means too (the warm-up follows the controls,
+/// `docs/flight.md`).
 const FROM_CONTROLS: &[PlantVar] = &[PlantVar::FeatherAmplitude, PlantVar::TailDeflection];
-/// Outputs of the state: no direct feedthrough (they change only by integration).
+/// The state, and the lateral loads (zero: the start, the vehicle and the controls are
+/// symmetric): no direct feedthrough, they change only by integration.
 const NONE: &[PlantVar] = &[];
+/// The knowns the initial loads and coefficients do not depend on: those of lateral motion
+/// (which never begins, as above), the altitude (flat earth, uniform air), the wake length
+/// (the warm-up grows one cycle of wake) and the thickness (one polar). Every other known
+/// enters through the warm-up.
+const LOADS_INDEPENDENT_OF: &[PlantVar] = &[
+    PlantVar::Altitude0,
+    PlantVar::FollowControls,
+    PlantVar::BodyIxx,
+    PlantVar::BodyIxz,
+    PlantVar::BodyIzz,
+    PlantVar::FinClMax,
+    PlantVar::FinLiftSlope,
+    PlantVar::PanelWakeCycles,
+    PlantVar::WingThickness,
+];
 
 vehicle_param_list!(model_variables! {
     /// The plant's variables; value reference = position.
@@ -76,6 +95,7 @@ vehicle_param_list!(model_variables! {
         Theta0 => r("theta0", "Initial pitch angle (free flight)").parameter(DEFAULT_TRIM.theta).angle().range(-90.0 * DEG, 90.0 * DEG),
         Q0 => r("q0", "Initial pitch rate Q (free flight; the periodic trim's value at t = 0)").parameter(DEFAULT_TRIM.pitch_rate).rate().range(-100.0, 100.0),
         Altitude0 => r("altitude0", "Initial altitude above the flat earth").parameter(10.0).unit("m").range(-1.0e4, 1.0e5),
+        FollowControls => Variable::boolean("init.followControls", "true: controls set between fmi2ExitInitializationMode and the first step fly the warm-up again, so the flight does not depend on when the master passes them. false: the warm-up keeps the controls held at fmi2ExitInitializationMode").parameter(true),
 
         // Aerodynamic model options.
         AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(true),
@@ -86,42 +106,42 @@ vehicle_param_list!(model_variables! {
         PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(80).range(8.0, 5000.0),
         PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(0).range(0.0, 1000.0),
         PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(true),
-        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period").parameter(0.01).dimensionless().range(1e-4, 0.25),
+        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period. A step above the RK4 stability limit of the aerodynamic lag states is shortened to that limit, with a warning in the log").parameter(0.01).dimensionless().range(1e-4, 0.25),
 
         // Outputs: flight state (no direct feedthrough).
-        V => r("V", "Airspeed").output(NONE).unit("m/s"),
-        Alpha => r("alpha", "Angle of attack atan2(w, u)").output(NONE).angle(),
-        Beta => r("beta", "Sideslip angle asin(v / V)").output(NONE).angle(),
-        U => r("u", "Body-axis velocity of O, x component (forward)").output(NONE).unit("m/s"),
-        Vb => r("v", "Body-axis velocity of O, y component (right)").output(NONE).unit("m/s"),
-        W => r("w", "Body-axis velocity of O, z component (down)").output(NONE).unit("m/s"),
-        P => r("p", "Roll rate P (body x)").output(NONE).rate(),
-        Q => r("q", "Pitch rate Q (body y)").output(NONE).rate(),
-        R => r("r", "Yaw rate R (body z)").output(NONE).rate(),
-        Phi => r("phi", "Roll angle (Euler 3-2-1)").output(NONE).angle(),
-        Theta => r("theta", "Pitch angle (Euler 3-2-1)").output(NONE).angle(),
-        Psi => r("psi", "Yaw angle (Euler 3-2-1)").output(NONE).angle(),
-        X => r("x", "Position north over the flat earth").output(NONE).unit("m"),
-        Y => r("y", "Position east over the flat earth").output(NONE).unit("m"),
-        Altitude => r("altitude", "Altitude (-z of the north-east-down earth frame)").output(NONE).unit("m"),
+        V => r("V", "Airspeed").output(NONE).unit("m/s").initially(&[PlantVar::V0, PlantVar::Alpha0]),
+        Alpha => r("alpha", "Angle of attack atan2(w, u)").output(NONE).angle().initially(&[PlantVar::Alpha0]),
+        Beta => r("beta", "Sideslip angle asin(v / V)").output(NONE).angle().initially(NONE),
+        U => r("u", "Body-axis velocity of O, x component (forward)").output(NONE).unit("m/s").initially(&[PlantVar::V0, PlantVar::Alpha0]),
+        Vb => r("v", "Body-axis velocity of O, y component (right)").output(NONE).unit("m/s").initially(NONE),
+        W => r("w", "Body-axis velocity of O, z component (down)").output(NONE).unit("m/s").initially(&[PlantVar::V0, PlantVar::Alpha0]),
+        P => r("p", "Roll rate P (body x)").output(NONE).rate().initially(NONE),
+        Q => r("q", "Pitch rate Q (body y)").output(NONE).rate().initially(&[PlantVar::Q0, PlantVar::WindTunnel]),
+        R => r("r", "Yaw rate R (body z)").output(NONE).rate().initially(NONE),
+        Phi => r("phi", "Roll angle (Euler 3-2-1)").output(NONE).angle().initially(NONE),
+        Theta => r("theta", "Pitch angle (Euler 3-2-1)").output(NONE).angle().initially(&[PlantVar::Alpha0, PlantVar::Theta0, PlantVar::WindTunnel]),
+        Psi => r("psi", "Yaw angle (Euler 3-2-1)").output(NONE).angle().initially(NONE),
+        X => r("x", "Position north over the flat earth").output(NONE).unit("m").initially(NONE),
+        Y => r("y", "Position east over the flat earth").output(NONE).unit("m").initially(NONE),
+        Altitude => r("altitude", "Altitude (-z of the north-east-down earth frame)").output(NONE).unit("m").initially(&[PlantVar::Altitude0]),
         FlapAngle => r("flapAngle", "delta(t), flapping angle of the right wing, positive tip up").output(NONE).angle()
-            .initially(&[PlantVar::FlapAmplitude, PlantVar::FlapFrequency]),
+            .initially(NONE),
         FeatherAngle => r("featherAngle", "gamma(t), feathering angle of the right wing, positive leading edge up").output(FROM_FEATHER).angle()
-            .initially(&[PlantVar::FeatherAmplitude, PlantVar::FeatherMean, PlantVar::FeatherPhase, PlantVar::FlapFrequency]),
+            .initially(&[PlantVar::FeatherAmplitude, PlantVar::FeatherMean, PlantVar::FeatherPhase]),
 
         // Outputs: loads.
-        CL => r("CL", "Instantaneous lift coefficient of both wings (S = 2 wing.span wing.chord, dynamic pressure rho V^2 / 2)").output(FROM_FEATHER).dimensionless(),
-        CD => r("CD", "Instantaneous drag coefficient of both wings, positive drag (thrust is negative)").output(FROM_FEATHER).dimensionless(),
-        Cm => r("Cm", "Instantaneous pitching-moment coefficient of both wings about O, reference length wing.chord").output(FROM_FEATHER).dimensionless(),
-        CLMean => r("CL_mean", "CL averaged over the last complete flapping cycle").output(NONE).dimensionless(),
-        CDMean => r("CD_mean", "CD averaged over the last complete flapping cycle").output(NONE).dimensionless(),
-        Fx => r("Fx", "Total aerodynamic force, body x").output(FROM_CONTROLS).unit("N"),
-        Fy => r("Fy", "Total aerodynamic force, body y").output(FROM_CONTROLS).unit("N"),
-        Fz => r("Fz", "Total aerodynamic force, body z").output(FROM_CONTROLS).unit("N"),
-        Mx => r("Mx", "Total aerodynamic moment about O, body x").output(FROM_CONTROLS).unit("N.m"),
-        My => r("My", "Total aerodynamic moment about O, body y").output(FROM_CONTROLS).unit("N.m"),
-        Mz => r("Mz", "Total aerodynamic moment about O, body z").output(FROM_CONTROLS).unit("N.m"),
-        Power => r("power", "Mechanical power the wings' actuators deliver (aerodynamic + inertial)").output(FROM_FEATHER).unit("W"),
+        CL => r("CL", "Instantaneous lift coefficient of both wings (S = 2 wing.span wing.chord, dynamic pressure rho V^2 / 2)").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        CD => r("CD", "Instantaneous drag coefficient of both wings, positive drag (thrust is negative)").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        Cm => r("Cm", "Instantaneous pitching-moment coefficient of both wings about O, reference length wing.chord").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        CLMean => r("CL_mean", "CL averaged over the last complete flapping cycle").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        CDMean => r("CD_mean", "CD averaged over the last complete flapping cycle").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        Fx => r("Fx", "Total aerodynamic force, body x").output(FROM_CONTROLS).unit("N").initially_all_but(LOADS_INDEPENDENT_OF),
+        Fy => r("Fy", "Total aerodynamic force, body y").output(NONE).unit("N").initially(NONE),
+        Fz => r("Fz", "Total aerodynamic force, body z").output(FROM_CONTROLS).unit("N").initially_all_but(LOADS_INDEPENDENT_OF),
+        Mx => r("Mx", "Total aerodynamic moment about O, body x").output(NONE).unit("N.m").initially(NONE),
+        My => r("My", "Total aerodynamic moment about O, body y").output(FROM_CONTROLS).unit("N.m").initially_all_but(LOADS_INDEPENDENT_OF),
+        Mz => r("Mz", "Total aerodynamic moment about O, body z").output(NONE).unit("N.m").initially(NONE),
+        Power => r("power", "Mechanical power the wings' actuators deliver (aerodynamic + inertial)").output(FROM_CONTROLS).unit("W").initially_all_but(LOADS_INDEPENDENT_OF),
         // ...followed by the shared vehicle parameters (wing.*, flap.*, feather.*, air.density,
         // gravity, body.*, tail.*), appended by `model_variables!`.
     }
@@ -245,6 +265,8 @@ fn config_of(values: &Values) -> (FlightConfig, WingSection) {
         },
         controls: [values.real(FeatherAmplitude), values.real(TailDeflection)],
         step_fraction: values.real(IntegratorMaxStepFraction),
+        // A step above the lag states' stability limit is shortened to it (and logged).
+        limit_step_to_stability: true,
         panel: PanelSettings {
             chordwise: values.integer(PanelChordwise) as usize,
             spanwise: values.integer(PanelSpanwise) as usize,
@@ -289,6 +311,30 @@ impl Plant {
             self.section = section;
         }
         Ok(self.sim.as_mut().expect("built above"))
+    }
+
+    /// Until the first step the flight's initial state (the warm-up of the lag states and the
+    /// cycle means, `docs/flight.md`) is that of the controls the plant holds: if they differ
+    /// from those it was built with, it is built again from them (same parameters), so a
+    /// master that sets the controls after ExitInitializationMode starts the flight the one
+    /// that sets them before does, bit for bit. `init.followControls = false` turns this off,
+    /// for a master that writes placeholder controls before its first step (fmpy's SSP player
+    /// writes zeros). `Ok(true)` if it was built again; on `Err` the previous state stays.
+    fn follow_controls_until_the_first_step(&mut self, values: &Values) -> Result<bool, String> {
+        use PlantVar::*;
+        if !values.boolean(FollowControls) {
+            return Ok(false);
+        }
+        let held = [values.real(FeatherAmplitude), values.real(TailDeflection)];
+        match &self.sim {
+            Some(sim) if sim.time() == 0.0 && sim.config().controls != held => {}
+            _ => return Ok(false),
+        }
+        let (config, section) = config_of(values);
+        let model = section_for(self.clark_y.as_ref(), section)?;
+        self.sim = Some(FlightSim::new(config, model)?);
+        self.section = section;
+        Ok(true)
     }
 }
 
@@ -377,6 +423,9 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
     ) -> Result<(), String> {
         self.cycles = 0;
         let sim = self.ensure_sim(values)?;
+        if let Some(note) = sim.step_note() {
+            log.warning(note);
+        }
         log.event(&format!(
             "initialized: {} strips per wing, internal step {:.3e} s ({} per flapping cycle)",
             sim.config().strip.count,
@@ -406,10 +455,14 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
                     return;
                 }
             },
-            Phase::Simulation => match self.sim.as_mut() {
-                Some(sim) => sim,
-                None => return,
-            },
+            Phase::Simulation => {
+                // A failure to build it again is reported by the next step.
+                let _ = self.follow_controls_until_the_first_step(values);
+                match self.sim.as_mut() {
+                    Some(sim) => sim,
+                    None => return,
+                }
+            }
         };
         sim.set_controls(values.real(FeatherAmplitude), values.real(TailDeflection));
         let o = sim.outputs();
@@ -461,22 +514,38 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
 
     fn do_step(&mut self, t: f64, h: f64, values: &Values, log: &Logger) -> StepResult {
         use PlantVar::*;
+        match self.follow_controls_until_the_first_step(values) {
+            Ok(false) => {}
+            Ok(true) => {
+                let sim = self.sim.as_ref().expect("built");
+                if let Some(note) = sim.step_note() {
+                    log.warning(note);
+                }
+                log.event(&format!(
+                    "initial flight state built again for the controls set after \
+                     initialization: featherAmplitude = {}, tailDeflection = {}",
+                    num(values.real(FeatherAmplitude)),
+                    num(values.real(TailDeflection))
+                ));
+            }
+            Err(e) => return StepResult::Error(e),
+        }
         let Some(sim) = self.sim.as_mut() else {
             return StepResult::Error("the simulation was not initialized".into());
         };
         sim.set_controls(values.real(FeatherAmplitude), values.real(TailDeflection));
         if let Err(e) = sim.advance(h) {
-            // The layer restores the state of the step's start; the master may retry shorter
-            // or stop.
-            return StepResult::Discard(e.to_string());
+            // The layer restores the state of the step's start and tells the master the flight
+            // is over.
+            return end_of_flight(&e, sim.config().min_speed);
         }
         let cycles = (sim.time() * sim.config().vehicle.wing.frequency + 1e-9).floor() as u64;
         if cycles > self.cycles {
             self.cycles = cycles;
             let o = sim.outputs();
             log.event(&format!(
-                "flapping cycle {cycles} completed at t = {:.6} s: CL_mean {:.4}, CD_mean {:.4}",
-                t + h,
+                "flapping cycle {cycles} completed at t = {} s: CL_mean {:.4}, CD_mean {:.4}",
+                num(t + h),
                 o.CL_mean,
                 o.CD_mean
             ));
@@ -502,6 +571,36 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
             sim.set_controls(feather_amplitude, tail_deflection);
         }
         self.cycles = cycles;
+    }
+}
+
+/// A failed [`FlightSim::advance`] as the outcome of an FMI step, its reason with clean
+/// numbers. A ground impact and an airspeed below `min_speed` are the physical end of the
+/// flight; a non-finite state or output is a divergence that no shorter communication step
+/// avoids (the internal steps lie on a grid of their own): both end the simulation
+/// ([`StepResult::Terminate`]). A bad step size cannot come from the layer, which refuses it
+/// first.
+fn end_of_flight(e: &FlightError, min_speed: f64) -> StepResult {
+    match *e {
+        FlightError::GroundImpact { time } => StepResult::Terminate(format!(
+            "ground impact (altitude < 0) at t = {} s",
+            num(time)
+        )),
+        FlightError::Stall { time, speed } => StepResult::Terminate(format!(
+            "airspeed {} m/s below the minimum {} m/s at t = {} s: the vehicle departed",
+            num(speed),
+            num(min_speed),
+            num(time)
+        )),
+        FlightError::NonFinite { time } => StepResult::Terminate(format!(
+            "numerical divergence: non-finite state at t = {} s",
+            num(time)
+        )),
+        FlightError::NonFiniteOutput { time } => StepResult::Terminate(format!(
+            "numerical divergence: non-finite output at t = {} s (the state is finite)",
+            num(time)
+        )),
+        FlightError::BadStep(_) => StepResult::Error(e.to_string()),
     }
 }
 
@@ -616,7 +715,7 @@ mod tests {
 
     /// Flying into the ground is not a result: the step is discarded with the reason.
     #[test]
-    fn ground_impact_discards_the_step() {
+    fn ground_impact_ends_the_flight_and_keeps_the_state() {
         let (mut plant, log) = fresh();
         let mut values = Plant::table().start_values();
         values.set_real(PlantVar::Altitude0, 0.01);
@@ -627,7 +726,7 @@ mod tests {
             let before = plant.sim.as_ref().unwrap().state().clone();
             match plant.do_step(t, 0.01, &values, &log) {
                 StepResult::Ok => t += 0.01,
-                StepResult::Discard(why) => {
+                StepResult::Terminate(why) => {
                     assert!(why.contains("ground"), "{why}");
                     // The layer keeps no copy of the state: the failed step itself left it
                     // as it found it (several internal steps in, at the 1 ms default).

@@ -165,7 +165,7 @@ impl VehicleParam {
             FeatherMean => r("feather.mean", "Mean feathering angle gamma_m, positive leading edge up").angle().range(-45.0 * DEG, 45.0 * DEG),
             FeatherPhase => r("feather.phase", "Phase lambda of feathering ahead of flapping").angle().range(-360.0 * DEG, 360.0 * DEG),
             FeatherAxis => r("feather.axis", "Chordwise position of the feathering (pitch) axis, fraction of chord behind the leading edge").dimensionless().range(0.0, 1.0),
-            AirDensity => r("air.density", "Air density rho (0 for vacuum)").unit("kg/m3").range(0.0, 10.0),
+            AirDensity => r("air.density", "Air density rho; positive (the strip theory's Reynolds number and the coefficients' dynamic pressure need air)").unit("kg/m3").range(1e-3, 10.0),
             Gravity => r("gravity", "Gravitational acceleration g (0 switches gravity off)").unit("m/s2").range(0.0, 100.0),
             BodyMass => r("body.mass", "Mass of the body without the wings").unit("kg").range(1e-4, 10.0),
             BodyIxx => r("body.Ixx", "Body moment of inertia about body x through the body CG, wings excluded").unit("kg.m2").range(0.0, 10.0),

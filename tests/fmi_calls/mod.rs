@@ -1707,6 +1707,51 @@ impl<M: FmuModel> Master<M> {
         fmi2OK
     }
 
+    /// SetupExperiment (no stop time) and EnterInitializationMode, for a master that sets or
+    /// reads values in initialization mode before [`Master::exit_initialization`].
+    pub fn enter_initialization(&mut self) -> fmi2Status {
+        // SAFETY: a live component.
+        unsafe {
+            match ffi::setup_experiment::<M>(self.c, FMI2_FALSE, 0.0, self.t, FMI2_FALSE, 0.0) {
+                fmi2OK => ffi::enter_initialization_mode::<M>(self.c),
+                st => st,
+            }
+        }
+    }
+
+    /// ExitInitializationMode.
+    pub fn exit_initialization(&mut self) -> fmi2Status {
+        // SAFETY: a live component.
+        unsafe { ffi::exit_initialization_mode::<M>(self.c) }
+    }
+
+    /// Sets one variable by value reference, whatever its type (enumerations as Integers).
+    pub fn set_value(&self, vr: u32, x: &Value) -> fmi2Status {
+        // SAFETY: one vr, one value of the function's type.
+        unsafe {
+            match *x {
+                Value::Real(x) => ffi::set_real::<M>(self.c, &vr, 1, &x),
+                Value::Integer(i) => ffi::set_integer::<M>(self.c, &vr, 1, &i),
+                Value::Boolean(b) => {
+                    let b = b as fmi2Boolean;
+                    ffi::set_boolean::<M>(self.c, &vr, 1, &b)
+                }
+                Value::String(_) => panic!("no String variables are perturbed"),
+            }
+        }
+    }
+
+    pub fn boolean(&self, name: &str) -> bool {
+        let (vr, mut x) = (Self::vr(name), FMI2_FALSE);
+        // SAFETY: one vr, one value.
+        assert_eq!(
+            unsafe { ffi::get_boolean::<M>(self.c, &vr, 1, &mut x) },
+            fmi2OK,
+            "get {name}"
+        );
+        x != FMI2_FALSE
+    }
+
     /// One `fmi2DoStep` from the current time; the time advances if it succeeded.
     pub fn step(&mut self, h: f64) -> fmi2Status {
         // SAFETY: a live component.

@@ -2,8 +2,8 @@
 fmu-build/examples/support/master.rs), fmpy's SSP simulator on examples/ssp/SystemStructure.ssd, and a
 container FMU made by fmu_manipulation_toolbox's fmucontainer. Shared by test_closed_loop.py.
 
-As a script: `python tests/python/closed_loop.py ssp|container` writes target/fmu/ClosedLoop.ssp or
-target/fmu/ClosedLoop.fmu from the FMUs in target/fmu.
+As a script: `python tests/python/closed_loop.py ssp|container` writes target/fmu/ClosedLoop.ssp (the shipped
+SSD: commands held at the trim) or target/fmu/container/ClosedLoop.fmu from the FMUs in target/fmu.
 
 The fmpy master itself (coupling, scenario) is animalopter_sweep.master (python/), which the sweep tool runs
 too; this module gives it freshly extracted FMUs.
@@ -67,11 +67,57 @@ def fly_fmpy(sc):
         ctrl.free()
 
 
-def build_ssp(out=None):
-    """ClosedLoop.ssp: SystemStructure.ssd and both FMUs under resources/."""
+COMMANDS = ["V_ref", "altitude_ref"]
+SSD_NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+
+
+def references_ssv():
+    """The controller's parameter set resources/references.ssv: V_ref and altitude_ref at the plant's default
+    V0 and altitude0 (the trim), read from the Animalopter.fmu that is packed, so the number lives only in the
+    plant's variable table."""
+    defaults = plant_defaults()
+    params = "".join(f'    <ssv:Parameter name="{name}"><ssv:Real value="{defaults[start]!r}"/></ssv:Parameter>\n'
+                     for name, start in zip(COMMANDS, ["V0", "altitude0"]))
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+            'version="1.0" name="references">\n  <ssv:Parameters>\n' + params + '  </ssv:Parameters>\n'
+            '</ssv:ParameterSet>\n')
+
+
+def commanded_ssd():
+    """SystemStructure.ssd with the commands V_ref and altitude_ref as inputs of the system, connected to the
+    controller's inputs of the same names: what `fly_ssp` gives commands over time through. Without `input`
+    for them, fmpy.ssp.simulate_ssp feeds them 0 (its connectors start at 0), which is why the shipped SSD
+    leaves them unconnected."""
+    import xml.etree.ElementTree as ET
+    for prefix, uri in SSD_NS.items():
+        ET.register_namespace(prefix, uri)
+    root = ET.parse(SSD).getroot()
+    system = root.find("ssd:System", SSD_NS)
+    ssd, ssc = (f"{{{SSD_NS[k]}}}" for k in ("ssd", "ssc"))
+    connectors = ET.Element(ssd + "Connectors")
+    system.insert(0, connectors)
+    controller = system.find("ssd:Elements/ssd:Component[@name='controller']/ssd:Connectors", SSD_NS)
+    connections = system.find("ssd:Connections", SSD_NS)
+    for name in COMMANDS:
+        for parent in (connectors, controller):
+            ET.SubElement(ET.SubElement(parent, ssd + "Connector", name=name, kind="input"), ssc + "Real")
+        ET.SubElement(connections, ssd + "Connection", startConnector=name, endElement="controller",
+                      endConnector=name)
+    return ET.tostring(root, encoding="unicode", xml_declaration=True)
+
+
+def build_ssp(out=None, commands=False):
+    """ClosedLoop.ssp: SystemStructure.ssd, both FMUs and the controller's parameter set (`references_ssv`)
+    under resources/. With `commands`, the SSD of `commanded_ssd` (V_ref and altitude_ref system inputs)."""
     out = Path(out or FMU_DIR / "ClosedLoop.ssp")
     with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
-        z.write(SSD, "SystemStructure.ssd")
+        if commands:
+            z.writestr("SystemStructure.ssd", commanded_ssd())
+        else:
+            z.write(SSD, "SystemStructure.ssd")
+        z.writestr("resources/references.ssv", references_ssv())
         for mid in ["Animalopter", "NidController"]:
             z.write(fmu_path(mid), f"resources/{mid}.fmu")
     return out
@@ -101,14 +147,20 @@ def ssp_parameters(sc):
     return params
 
 
+# fmpy's SSP player writes its connectors, 0 at the start, into the plant before the first step: the plant keeps
+# the warm-up of the controls above instead of flying it again with those zeros (init.followControls).
+SSP_BOOLEANS = {"init.followControls": False}
+
+
 def fly_ssp(sc, ssp):
-    """fmpy.ssp.simulate_ssp (Jacobi: every component steps with the connector values of the previous
-    communication point; connectors start at 0; the plant starts with the controls of `ssp_parameters`).
-    Returns its structured array."""
+    """fmpy.ssp.simulate_ssp on `ssp` as build_ssp(commands=True) makes it (Jacobi: every component steps with
+    the connector values of the previous communication point; connectors start at 0; the plant starts with the
+    controls of `ssp_parameters`). Returns its structured array."""
     from types import SimpleNamespace
     from fmpy.ssp.simulation import simulate_ssp
     defaults = plant_defaults()
     params = [SimpleNamespace(name=f"plant.{k}", value=v) for k, v in ssp_parameters(sc).items()]
+    params += [SimpleNamespace(name=f"plant.{k}", value=float(v)) for k, v in SSP_BOOLEANS.items()]
     return simulate_ssp(str(ssp), stop_time=sc.t_end, step_size=sc.h,
                         parameter_set=SimpleNamespace(parameters=params),
                         input={"V_ref": lambda t: references(sc, defaults, t)[0],
@@ -139,6 +191,7 @@ def emulate_ssp(sc, quirks=SSP_QUIRKS):
             fmu.setupExperiment(startTime=0.0)
         params = ssp_parameters(sc)
         p.setReal(plant.vrs(params), list(params.values()))
+        p.setBoolean(plant.vrs(SSP_BOOLEANS), list(SSP_BOOLEANS.values()))
         if "zero_start" not in quirks or "late_commands" not in quirks:
             c.setReal(ref_vrs, list(references(sc, defaults, 0.0)))  # as the Rust master
         for fmu in (p, c):

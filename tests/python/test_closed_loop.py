@@ -117,7 +117,7 @@ def ssp_run(sc, ssp):
 
 
 def test_ssp_runs_in_fmpy_and_matches_the_rust_master(rust, tmp_path):
-    ssp = cl.build_ssp(tmp_path / "ClosedLoop.ssp")
+    ssp = cl.build_ssp(tmp_path / "ClosedLoop.ssp", commands=True)
     coarse = differences(rust["ordered"], *ssp_run(SCENARIO, ssp), SCENARIO.h)
     fine = differences(rust["half"], *ssp_run(HALF, ssp), HALF.h)
     assert_first_order("SSP (fmpy.ssp.simulate_ssp)", rust, coarse, fine)
@@ -130,7 +130,7 @@ def test_ssp_run_is_the_jacobi_master_with_three_start_up_quirks(rust, tmp_path)
     same calls: tolerance 0. If a new fmpy changes its loop, the first part fails and docs/closed-loop.md
     ("The SSP run") must be revisited."""
     short = cl.Scenario(t_end=0.5)
-    ssp, t = ssp_run(short, cl.build_ssp(tmp_path / "ClosedLoop.ssp"))
+    ssp, t = ssp_run(short, cl.build_ssp(tmp_path / "ClosedLoop.ssp", commands=True))
     emulated, te = cl.emulate_ssp(short)
     assert np.array_equal(t, np.array(te)[:len(t)])
     for ch in CHANNELS:
@@ -140,6 +140,36 @@ def test_ssp_run_is_the_jacobi_master_with_three_start_up_quirks(rust, tmp_path)
     for ch in CHANNELS:
         mismatch = np.flatnonzero(np.array(jacobi[ch]) != rust["jacobi"][ch][index])
         assert mismatch.size == 0, f"emulation without quirks vs Rust Jacobi: {ch} first differs at {tj[mismatch[0]]}"
+
+
+def test_shipped_ssp_flies_level_with_no_inputs(tmp_path):
+    """The shipped SSD (`python tests/python/closed_loop.py ssp`) flown as it is by simulate_ssp for 5 s, no
+    inputs, no parameter set: the commands hold their start values, the trim (V_ref = V0, altitude_ref =
+    altitude0), so the loop holds level flight. With the commands at 0 (connected, no input: build_ssp(commands=True))
+    the cycle-mean V falls by 7.0 m/s and the altitude by 2.3 m in these 5 s.
+
+    At h = 1 ms (the FMUs' default step) the cycle means must stay within 0.1 m/s and 0.05 m of the commands
+    from 0.1 s on (the first cycle mean). V_ref = V0 is the periodic trim's airspeed at t = 0, 0.023 m/s below
+    its cycle mean (10 m/s), so the loop first moves the mean by that much; with the SSP's zero connectors over
+    the first step the largest error seen is 0.054 m/s, and 0.013 m in altitude (the closed-loop requirements
+    are 0.05 m/s after settling and 0.1 m). At simulate_ssp's default step (stop_time/100 = 50 ms: two samples
+    per flapping period, aliasing the 10 Hz ripple, the control held 50 ms, Jacobi delay 50 ms) level flight
+    holds only coarsely: 0.2 m/s and 1 m (seen: 0.09 m/s, 0.67 m), against 6.8 m/s and 2.4 m with the
+    commands at 0."""
+    from fmpy.ssp.simulation import simulate_ssp
+    ssp = cl.build_ssp(tmp_path / "ClosedLoop.ssp")
+    defaults = cl.plant_defaults()
+    f = flap_frequency()
+    for step, bound_v, bound_h in [(1e-3, 0.1, 0.05), (None, 0.2, 1.0)]:
+        result = simulate_ssp(str(ssp), stop_time=5.0, step_size=step)
+        run = {"time": result["time"], "V": result["plant.V"], "altitude": result["plant.altitude"]}
+        t = run["time"] + (run["time"][1] - run["time"][0])  # values after the step at `time`
+        window = t >= 1.0 / f
+        ev = np.max(np.abs(cycle_mean(run, "V", f)[window] - defaults["V0"]))
+        eh = np.max(np.abs(cycle_mean(run, "altitude", f)[window] - defaults["altitude0"]))
+        print(f"shipped SSP, no inputs, step {step or 'default'}: cycle-mean errors V {ev:.4f} m/s, "
+              f"altitude {eh:.4f} m")
+        assert ev <= bound_v and eh <= bound_h, (step, ev, eh)
 
 
 def container_run(sc, workdir):
