@@ -168,18 +168,18 @@ vehicle_param_list!(model_variables! {
         P0Theta => r("nid.P0_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: stiffness (natural frequency squared)").parameter(36.0).unit("1/s2").range(1e-3, 1.0e5),
         P1Theta => r("nid.P1_theta", "Pitch error dynamics e'' + P1_theta e' + P0_theta e = 0: damping (2 zeta omega)").parameter(9.6).unit("1/s").range(0.0, 1.0e3),
         AirspeedIntegral => r("nid.airspeedIntegralGain", "Integral gain on the airspeed error (beyond Eq. 8, against model mismatch); 0 turns it off").parameter(2.25).unit("1/s2").range(0.0, 1.0e3),
-        PitchIntegral => r("nid.pitchIntegralTime", "Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by the error integral divided by T_I. Stable for T_I above 1/P1_theta; 0 turns it off").parameter(1.8).unit("s").range(0.0, 1.0e4).range(0.0, 1.0e5),
+        PitchIntegral => r("nid.pitchIntegralTime", "Integral time T_I of the pitch error (beyond Eq. 8): the pitch setpoint is shifted by the error integral divided by T_I. Stable for T_I above 1/P1_theta; 0 turns it off").parameter(1.8).unit("s").range(0.0, 1.0e5),
         MinInverseCondition => r("nid.minInverseCondition", "Smallest accepted inverse condition number of the row-scaled D(x); below it a damped inverse is used and a warning logged").parameter(1e-3).dimensionless().range(0.0, 1.0),
         TrimV => r("trim.V", "Airspeed of the model trim that gives the pitch feed-forward and where the relative degrees are checked; 0: V_ref at initialization").parameter(0.0).unit("m/s").range(0.0, 100.0),
 
         // Outer altitude loop and speed protection.
         OuterKp => r("outer.Kp", "Altitude loop: pitch command per metre of altitude error").parameter(0.25).unit("rad/m").range(0.0, 10.0),
         OuterKi => r("outer.Ki", "Altitude loop: integral gain").parameter(0.06).unit("rad/(m.s)").range(0.0, 10.0),
-        OuterTd => r("outer.Td", "Altitude loop: derivative time; the climb rate enters the pitch command with the gain outer.Kp times outer.Td").parameter(1.2).unit("s").range(0.0, 1.0e3).range(0.0, 10.0),
+        OuterTd => r("outer.Td", "Altitude loop: derivative time; the climb rate enters the pitch command with the gain outer.Kp times outer.Td").parameter(1.2).unit("s").range(0.0, 10.0),
         OuterThetaMin => r("outer.thetaMin", "Lower limit of the pitch command").parameter(-12.0 * DEG).angle().range(-90.0 * DEG, 90.0 * DEG),
         OuterThetaMax => r("outer.thetaMax", "Upper limit of the pitch command").parameter(12.0 * DEG).angle().range(-90.0 * DEG, 90.0 * DEG),
         OuterAntiWindup => Variable::boolean("outer.antiWindup", "Stop the altitude integrator while the pitch command or the controls are limited").parameter(true),
-        SpeedGain => r("speedProtection.speedPerRad", "Speed protection: airspeed error beyond the margin that biases the pitch command by 1 rad (trades climb for airspeed); 0 turns it off").parameter(5.0).unit("m/s").range(0.0, 1.0e3).range(0.0, 10.0),
+        SpeedGain => r("speedProtection.speedPerRad", "Speed protection: airspeed error beyond the margin that biases the pitch command by 1 rad (trades climb for airspeed); 0 turns it off").parameter(5.0).unit("m/s").range(0.0, 10.0),
         SpeedMargin => r("speedProtection.margin", "Dead zone of the speed protection").parameter(0.3).unit("m/s").range(0.0, 100.0),
 
         // Control limits.
