@@ -53,7 +53,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let t = Trim::periodic(&sim, 10.0, &DEFAULT_TRIM)?;
     let p = t.point;
-    println!("\nDEFAULT_TRIM (src/trim.rs):");
+    println!("\nDEFAULT_TRIM (src/trim_point.rs):");
     println!("{p:#?}");
     println!("FMU start values: V0 = {:.7}, alpha0 = {:.7} rad ({:.3} deg), theta0 = {:.7} rad ({:.3} deg), q0 = {:.7} rad/s, featherAmplitude = {:.7} rad ({:.3} deg), tailDeflection = {:.7} rad ({:.3} deg), altitude0 = 10",
         p.initial_speed, p.alpha, p.alpha.to_degrees(), p.theta, p.theta.to_degrees(), p.pitch_rate, p.feather_amplitude, p.feather_amplitude.to_degrees(), p.tail_deflection, p.tail_deflection.to_degrees());

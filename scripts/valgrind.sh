@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Valgrind memcheck over a full lifecycle of both FMUs (docs/reliability.md): builds the FMUs
-# (./run-main) unless they exist, compiles the C master scripts/valgrind_driver.c, and runs it
-# under memcheck for each FMU. Fails unless memcheck reports 0 errors and 0 bytes definitely
-# (or indirectly) lost. "Still reachable" memory (the FMUs' one-time statics, the Rust runtime's
-# and the dynamic loader's allocations) and "possibly lost" are reported but do not fail the run.
+# (./run-main) unless they exist, compiles the C master scripts/valgrind_driver.c (which includes
+# the tests' C logger, tests/common/c_logger.c), and runs it under memcheck for each FMU. Fails
+# unless memcheck reports 0 errors and 0 bytes definitely (or indirectly) lost. "Still reachable"
+# memory (the FMUs' one-time statics, the Rust runtime's and the dynamic loader's allocations)
+# and "possibly lost" are reported but do not fail the run.
 # The driver does not dlclose the FMUs (DRIVER_DLCLOSE=1 does; then the one-time statics show up
 # as definitely lost, once per load: docs/reliability.md).
 #   scripts/valgrind.sh [FMU_DIR]     default: target/fmu

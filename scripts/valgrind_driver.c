@@ -20,17 +20,17 @@ typedef struct {
     void *env;
 } callbacks_t;
 
+/* The logger: the test masters' variadic C logger (one source for all of them), which formats
+ * the message and hands it to `on_message` through componentEnvironment (`log_env`). */
+#include "../tests/common/c_logger.c"
+
 static int errors_logged = 0;
-static void logger(void *env, const char *name, int status, const char *cat, const char *fmt, ...) {
-    char text[4096];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(text, sizeof text, fmt, ap);
-    va_end(ap);
+static void on_message(void *env, const char *name, int status, const char *cat, const char *text) {
     if (status >= 3) errors_logged++;
-    (void)env; (void)name; (void)cat;
+    (void)env; (void)name;
     if (getenv("DRIVER_VERBOSE")) fprintf(stderr, "[%d %s] %s\n", status, cat, text);
 }
+static struct { animalopter_logger_sink_t sink; } log_env = {on_message};
 
 static void *lib;
 static void *sym(const char *name) {
@@ -111,7 +111,7 @@ int main(int argc, char **argv) {
     FN(status_t, fmi2SerializeFMUstate, comp_t, void *, char *, size_t);
     FN(status_t, fmi2DeSerializeFMUstate, comp_t, const char *, size_t, void **);
 
-    callbacks_t cb = {logger, calloc, free, NULL, NULL};
+    callbacks_t cb = {animalopter_test_logger, calloc, free, NULL, &log_env};
     /* A refused instantiation (wrong GUID) must log and return NULL. */
     CHECK(fmi2Instantiate("bad", 1, "{wrong}", uri, &cb, 0, 1) == NULL && errors_logged == 1);
 

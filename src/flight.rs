@@ -232,9 +232,9 @@ impl FlightConfig {
         }
     }
 
-    /// Default vehicle at the committed trim start values ([`crate::trim::DEFAULT_TRIM`]).
+    /// Default vehicle at the committed trim start values ([`crate::trim_point::DEFAULT_TRIM`]).
     pub fn trimmed_default() -> Self {
-        let t = crate::trim::DEFAULT_TRIM;
+        let t = crate::trim_point::DEFAULT_TRIM;
         Self {
             vehicle: VehicleParams::default(),
             strip: StripSettings::default(),
@@ -866,7 +866,7 @@ impl FlightSim {
     }
 
     /// Restarts at t = 0 from the body state `body`, controls `controls`, with the given lag
-    /// states and last-cycle means (CL, CD, Cm) (shooting for periodic orbits: [`crate::trim`]).
+    /// states and last-cycle means (CL, CD, Cm) (shooting for periodic orbits: `crate::trim`).
     pub fn restart_from(
         &mut self,
         body: RigidBodyState<f64>,

@@ -20,6 +20,7 @@ pub mod fmi;
 pub mod kinematics;
 pub mod models;
 pub mod trim;
+pub mod trim_point;
 
 /// Re-exported for [`export_fmi2!`]: the cdylib shells need the C types without depending on
 /// libc themselves.

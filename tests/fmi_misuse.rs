@@ -25,18 +25,18 @@
 //!
 //! The logger: fmi2CallbackLogger is a C variadic function, and stable Rust cannot define one
 //! (`c_variadic` is unstable). Pretending a non-variadic Rust fn is variadic happens to work on
-//! x86-64 but is undefined behaviour, so instead the test compiles a ten-line C logger with the system
-//! C compiler (`cc`, which cargo's linker needs anyway) into a tiny .so, dlopens it, and passes that
-//! function pointer to fmi2Instantiate. The C logger formats the message with vsnprintf and hands the
+//! x86-64 but is undefined behaviour, so instead the test compiles the test masters' C logger
+//! (`tests/common/c_logger.c`) with the system C compiler (`cc`, which cargo's linker needs anyway)
+//! into a tiny .so, dlopens it, and passes that function pointer to fmi2Instantiate. The C logger formats the message with vsnprintf and hands the
 //! result to a plain (non-variadic) Rust `extern "C"` sink through the componentEnvironment pointer.
 
 mod common;
 
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
-use std::path::Path;
 use std::ptr::{null, null_mut};
 
+use common::c_logger;
 use common::fmu_so::{shared_library, staged, Description, Var, MODEL_IDENTIFIERS};
 
 // ---------------------------------------------------------------------------------------------
@@ -137,22 +137,7 @@ api! {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The logger: a C variadic function, compiled at test time (see the module docs).
-
-const LOGGER_C: &str = r#"
-#include <stdarg.h>
-#include <stdio.h>
-typedef void (*sink_t)(void *env, const char *instance, int status, const char *category, const char *message);
-/* componentEnvironment points at a struct whose first member is the sink. */
-void misuse_logger(void *env, const char *instance, int status, const char *category, const char *message, ...) {
-    char text[4096];
-    va_list args;
-    va_start(args, message);
-    vsnprintf(text, sizeof text, message ? message : "(null)", args);
-    va_end(args);
-    if (env) (*(sink_t *)env)(env, instance, status, category, text);
-}
-"#;
+// The logger: a C variadic function, `tests/common/c_logger.c` (see the module docs).
 
 #[derive(Debug, Clone)]
 #[allow(dead_code)] // `message` is read through Debug, in assertion messages
@@ -164,7 +149,7 @@ struct LogRecord {
 /// What componentEnvironment points at. `repr(C)` so the C logger finds `sink` at offset 0.
 #[repr(C)]
 struct LogEnv {
-    sink: extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char),
+    sink: c_logger::Sink,
     records: RefCell<Vec<LogRecord>>,
 }
 
@@ -183,30 +168,6 @@ extern "C" fn sink(
         .into_owned();
     if let Ok(mut records) = env.records.try_borrow_mut() {
         records.push(LogRecord { status, message });
-    }
-}
-
-/// Compiles LOGGER_C once and returns the address of `misuse_logger` (the library stays loaded).
-fn c_logger() -> *const c_void {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fmi_misuse_logger");
-    std::fs::create_dir_all(&dir).unwrap();
-    let source = dir.join("logger.c");
-    let library = dir.join(format!("logger-{}.so", std::process::id()));
-    std::fs::write(&source, LOGGER_C).unwrap();
-    let status = std::process::Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".into()))
-        .args(["-shared", "-fPIC", "-O1", "-o"])
-        .arg(&library)
-        .arg(&source)
-        .status()
-        .expect("running the C compiler `cc`");
-    assert!(status.success(), "compiling the C test logger failed");
-    let path = CString::new(library.to_str().unwrap()).unwrap();
-    unsafe {
-        let handle = libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
-        assert!(!handle.is_null(), "dlopen of the C test logger failed");
-        let f = libc::dlsym(handle, c"misuse_logger".as_ptr());
-        assert!(!f.is_null());
-        f as *const c_void
     }
 }
 
@@ -1593,7 +1554,7 @@ fn run_suite(id: &'static str, logger: *const c_void) -> Vec<String> {
 #[test]
 fn c_abi_misuse() {
     assert_eq!(NAMES.len(), 34);
-    let logger = c_logger();
+    let logger = c_logger::address();
     let mut violations = Vec::new();
     for id in MODEL_IDENTIFIERS {
         violations.extend(run_suite(id, logger));

@@ -1120,7 +1120,7 @@ mod tests {
     /// The plant's wing (Clark Y polar) at its trim feathering amplitude.
     fn plant_wing_at_trim() -> (WingKinematics<f64>, StripTheory) {
         let kin = crate::dynamics::VehicleParams::default()
-            .kinematics(crate::trim::DEFAULT_TRIM.feather_amplitude);
+            .kinematics(crate::trim_point::DEFAULT_TRIM.feather_amplitude);
         let section = SectionModel::clark_y().unwrap();
         let theory = StripTheory::new(StripParams::new(&kin, section)).unwrap();
         (kin, theory)

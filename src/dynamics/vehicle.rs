@@ -50,7 +50,7 @@ impl Default for VehicleParams {
     /// A 55.5 g MAV around the paper's wing (see `docs/vehicle.md` for every number). The
     /// flapping is 10 Hz, ±30 deg rather than the paper's 5 Hz, ±20 deg, with which no
     /// plausible vehicle of this wing flies level. Its level-flight trim at 10 m/s is
-    /// [`crate::trim::DEFAULT_TRIM`] (trims at other speeds: `docs/flight.md`).
+    /// [`crate::trim_point::DEFAULT_TRIM`] (trims at other speeds: `docs/flight.md`).
     fn default() -> Self {
         let wing = WingKinematics {
             frequency: 10.0,

@@ -13,7 +13,8 @@
 //! What the master side does is always defined behaviour in C: every pointer passed is NULL, or
 //! points to live memory of the right size (random bytes for "garbage" components, states and
 //! serialized states), a freed component or state is never passed again, and the logger is a real
-//! variadic C function compiled at run time (as in `tests/fmi_misuse.rs`).
+//! variadic C function compiled at run time (`tests/common/c_logger.c`, shared with
+//! `tests/fmi_misuse.rs`).
 //!
 //! Findings (each a panic): a status outside fmi2OK..fmi2Error (a caught panic shows up as
 //! fmi2Fatal), a call the state machine forbids that does not return fmi2Error, an fmi2Error on
@@ -38,7 +39,6 @@ use animalopter::fmi::{Causality, FmuModel, Value, VarType};
 use std::cell::Cell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
-use std::sync::OnceLock;
 
 /// Calls per input at most.
 pub const MAX_CALLS: usize = 64;
@@ -46,27 +46,15 @@ pub const MAX_CALLS: usize = 64;
 pub const MAX_STEP: f64 = 0.05;
 
 // ---------------------------------------------------------------------------------------------
-// The logger: variadic C, compiled once per process.
+// The logger: variadic C (`tests/common/c_logger.c`), compiled once per process.
 
-const LOGGER_C: &str = r#"
-#include <stdarg.h>
-#include <stdio.h>
-typedef void (*sink_t)(void *env, int status, const char *message);
-void fuzz_logger(void *env, const char *instance, int status, const char *category, const char *fmt, ...) {
-    char text[8192];
-    va_list args;
-    va_start(args, fmt);
-    vsnprintf(text, sizeof text, fmt ? fmt : "(null)", args);
-    va_end(args);
-    (void)instance; (void)category;
-    if (env) (*(sink_t *)env)(env, status, text);
-}
-"#;
+#[path = "../common/c_logger.rs"]
+mod c_logger;
 
 /// What componentEnvironment points at (`sink` first, for the C logger).
 #[repr(C)]
 pub struct LogEnv {
-    sink: extern "C" fn(*mut c_void, c_int, *const c_char),
+    sink: c_logger::Sink,
     /// Messages with status >= fmi2Error since the counter was last read.
     pub errors: Cell<usize>,
     /// Every message.
@@ -80,7 +68,13 @@ pub struct LogEnv {
     pub kept: std::cell::RefCell<Vec<(c_int, String)>>,
 }
 
-extern "C" fn sink(env: *mut c_void, status: c_int, message: *const c_char) {
+extern "C" fn sink(
+    env: *mut c_void,
+    _instance: *const c_char,
+    status: c_int,
+    _category: *const c_char,
+    message: *const c_char,
+) {
     // SAFETY: env is the LogEnv given as componentEnvironment; message is the C logger's buffer.
     let env = unsafe { &*(env as *const LogEnv) };
     env.messages.set(env.messages.get() + 1);
@@ -120,36 +114,11 @@ impl LogEnv {
 
 /// The C logger, compiled with `cc` into a shared library and loaded once.
 pub fn c_logger() -> fmi2CallbackLogger {
-    static LOGGER: OnceLock<usize> = OnceLock::new();
-    let f = *LOGGER.get_or_init(|| {
-        let dir =
-            std::env::temp_dir().join(format!("animalopter-fuzz-logger-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let (source, library) = (dir.join("logger.c"), dir.join("liblogger.so"));
-        std::fs::write(&source, LOGGER_C).unwrap();
-        let status =
-            std::process::Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".into()))
-                .args(["-shared", "-fPIC", "-O1", "-o"])
-                .arg(&library)
-                .arg(&source)
-                .status()
-                .expect("a C compiler `cc` is needed for the variadic test logger");
-        assert!(status.success(), "compiling the C logger failed");
-        let path = CString::new(library.to_str().unwrap()).unwrap();
-        // SAFETY: loading the library just built and looking up its one function.
-        unsafe {
-            let h = libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
-            assert!(!h.is_null(), "dlopen of the C logger failed");
-            let f = libc::dlsym(h, c"fuzz_logger".as_ptr());
-            assert!(!f.is_null());
-            let _ = std::fs::remove_dir_all(&dir);
-            f as usize
-        }
-    });
-    // SAFETY: the address of `fuzz_logger`, a C function with fmi2CallbackLogger's signature.
+    // SAFETY: the address of `animalopter_test_logger`, a C function with fmi2CallbackLogger's
+    // signature.
     Some(unsafe {
         std::mem::transmute::<
-            usize,
+            *const c_void,
             unsafe extern "C" fn(
                 fmi2ComponentEnvironment,
                 fmi2String,
@@ -158,7 +127,7 @@ pub fn c_logger() -> fmi2CallbackLogger {
                 fmi2String,
                 ...
             ),
-        >(f)
+        >(c_logger::address())
     })
 }
 
