@@ -106,14 +106,17 @@ pub struct PanelSettings {
 }
 
 impl Default for PanelSettings {
+    /// The lattice, time step, wake and mean line of [`PanelConfig::reference`] (PteraSoftware's
+    /// reference case); the wake grown for one cycle before t = 0.
     fn default() -> Self {
+        let reference = PanelConfig::reference();
         Self {
-            chordwise: 4,
-            spanwise: 12,
-            steps_per_cycle: 80,
-            wake_cycles: 0,
-            free_wake: true,
-            camber: Camber::ClarkY,
+            chordwise: reference.chordwise,
+            spanwise: reference.spanwise,
+            steps_per_cycle: reference.steps_per_cycle,
+            wake_cycles: reference.wake_cycles,
+            free_wake: reference.free_wake,
+            camber: reference.camber,
             warm_cycles: 1,
             apparent_mass_correction: true,
         }
@@ -154,7 +157,7 @@ pub struct StripSettings {
 impl Default for StripSettings {
     fn default() -> Self {
         Self {
-            count: 20,
+            count: crate::aero::strip::DEFAULT_STRIP_COUNT,
             viscous: true,
             stall_blend: crate::aero::strip::DEFAULT_STALL_BLEND,
         }

@@ -16,6 +16,7 @@ mod fmi_calls;
 
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::{Causality, FmuModel, Initial, Value, VarType, Variable};
+use animalopter::models::plant::AeroModel;
 use animalopter::models::{Controller, Plant};
 use fmi_calls::{file_uri, Master};
 use std::collections::{BTreeMap, BTreeSet};
@@ -234,7 +235,7 @@ fn plant_setups() -> Vec<Vec<(&'static str, Value)>> {
     tunnel.push(("windTunnel", Value::Boolean(true)));
     let mut panel = cheap();
     panel.extend([
-        ("aeroModel", Value::Integer(2)),
+        ("aeroModel", AeroModel::Panel.into()),
         ("panel.chordwise", Value::Integer(2)),
         ("panel.spanwise", Value::Integer(6)),
         ("panel.stepsPerCycle", Value::Integer(20)),

@@ -16,7 +16,8 @@ mod fmi_calls;
 
 use animalopter::fmi::types::fmi2FMUstate;
 use animalopter::fmi::types::fmi2Status::*;
-use animalopter::fmi::FmuModel;
+use animalopter::fmi::{FmuModel, Value};
+use animalopter::models::vehicle::WingSection;
 use animalopter::models::{Controller, Plant};
 use fmi_calls::{file_uri, Master};
 use std::ffi::CString;
@@ -38,22 +39,11 @@ fn resident_bytes() -> usize {
 
 /// One lifecycle: instantiate, cheap parameters, initialize, two steps, read the outputs,
 /// save / serialize / deserialize / restore / free FMU states, one rejected call, free.
-fn cycle<M: FmuModel>(resources: Option<&CString>, pins: &[(&str, f64)], h: f64) {
+fn cycle<M: FmuModel>(resources: Option<&CString>, pins: &[(&str, Value)], h: f64) {
     let mut m = Master::<M>::new(resources.map(|r| r.as_c_str())).expect("instantiate");
     for (name, x) in pins {
-        let st = if [
-            "strip.count",
-            "wing.section",
-            "model.stripCount",
-            "model.stepsPerCycle",
-        ]
-        .contains(name)
-        {
-            m.set_integer(name, *x as i32)
-        } else {
-            m.set_real(name, *x)
-        };
-        assert_eq!(st, fmi2OK);
+        let vr = M::variables().by_name(name).expect("a variable").vr;
+        assert_eq!(m.set_value(vr, x), fmi2OK, "{name}");
     }
     assert_eq!(m.init(), fmi2OK);
     assert_eq!(m.step(h), fmi2OK);
@@ -80,11 +70,18 @@ fn lifecycles_do_not_grow_resident_memory() {
     // states and shortened to 7, tests/fmi_divergence.rs): the memory an instance
     // owns does not depend on the resolution except for the strip arrays, which are freed the
     // same way.
-    let pins = [("strip.count", 1.0), ("integrator.maxStepFraction", 0.125)];
+    let pins = [
+        ("strip.count", Value::Integer(1)),
+        ("integrator.maxStepFraction", Value::Real(0.125)),
+    ];
     // Loading and fitting the Clark Y polar is slow next to a cheap plant cycle: every tenth
     // cycle loads it from resources/, the others run the flat plate without a resource
     // location (the instance then owns the same structures minus the polar).
-    let flat = [pins[0], pins[1], ("wing.section", 2.0)];
+    let flat = [
+        pins[0].clone(),
+        pins[1].clone(),
+        ("wing.section", WingSection::FlatPlate.into()),
+    ];
     let run = |n: usize| {
         for k in 0..n {
             if k % 10 == 0 {
@@ -96,7 +93,10 @@ fn lifecycles_do_not_grow_resident_memory() {
             // at the fuzz harness's coarse resolution (a few ms; ≈ 0.1 s at the default),
             // one lifecycle in CONTROLLER_EVERY, and every tenth of those at the default.
             if k % CONTROLLER_EVERY == 0 {
-                let coarse = [("model.stripCount", 1.0), ("model.stepsPerCycle", 20.0)];
+                let coarse = [
+                    ("model.stripCount", Value::Integer(1)),
+                    ("model.stepsPerCycle", Value::Integer(20)),
+                ];
                 let pins: &[_] = if k % (10 * CONTROLLER_EVERY) == 0 {
                     &[]
                 } else {

@@ -47,6 +47,22 @@ fn assignment(s: &str) -> Result<(String, f64), String> {
     Ok((n.to_owned(), num(v)?))
 }
 
+/// `NAME=ITEM` for an Enumeration plant parameter given by item name (`aeroModel=panel`): the
+/// name and the item's value, from the plant's variable table (the one its modelDescription is
+/// generated from; rust-fmi does not read enumeration items). `None` if the value is a number.
+fn plant_item(s: &str) -> Result<Option<(String, i32)>, String> {
+    let (n, v) = s
+        .split_once('=')
+        .ok_or(format!("expected NAME=VALUE: {s}"))?;
+    if v.trim().parse::<f64>().is_ok() {
+        return Ok(None);
+    }
+    let value = animalopter::models::Plant::table()
+        .item_value(n, v.trim())
+        .map_err(|e| format!("{s}: not a number, and {e}"))?;
+    Ok(Some((n.to_owned(), value)))
+}
+
 /// The output directory without `--out` (relative to the working directory).
 const DEFAULT_OUT: &str = "out/closed_loop";
 
@@ -86,9 +102,10 @@ Options (default in brackets):
   --parallel               with jacobi: the plant on a thread of its own (the same trajectory)
                            [off]
   --plant NAME=VALUE       set a plant parameter before initialization, repeatable, e.g.
-                           body.mass=0.06 [none]
+                           body.mass=0.06, or an Enumeration by item name, e.g.
+                           aeroModel=panel (panel method) [none]
   --plant-int NAME=VALUE   set an Integer or Enumeration plant parameter, repeatable, e.g.
-                           aeroModel=2 (panel method), panel.stepsPerCycle=20 [none]
+                           aeroModel=2 (= panel), panel.stepsPerCycle=20 [none]
   --controller NAME=VALUE  set a controller parameter, repeatable [none]
   --no-plots               write the CSV only [figures on]
   -h, --help               print this text
@@ -138,9 +155,20 @@ fn parse() -> Result<Options, String> {
                     other => return Err(format!("unknown coupling {other}")),
                 }
             }
-            "--plant" => sc.plant_params.push(assignment(&value()?)?),
+            "--plant" => {
+                let v = value()?;
+                match plant_item(&v)? {
+                    Some(item) => sc.plant_integers.push(item),
+                    None => sc.plant_params.push(assignment(&v)?),
+                }
+            }
             "--plant-int" => {
-                let (name, v) = assignment(&value()?)?;
+                let v = value()?;
+                if let Some(item) = plant_item(&v)? {
+                    sc.plant_integers.push(item);
+                    continue;
+                }
+                let (name, v) = assignment(&v)?;
                 if v.fract() != 0.0 || v.abs() > i32::MAX as f64 {
                     return Err(format!("--plant-int {name}: {v} is not an integer"));
                 }

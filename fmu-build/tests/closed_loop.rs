@@ -10,9 +10,11 @@
 mod master;
 
 use animalopter::control::autopilot::{Measurement, Reference};
+use animalopter::fmi::FmiEnum;
 use animalopter::models::controller::{
     load_clark_y, ControllerVar, Design, ModelCache, ModelResolution,
 };
+use animalopter::models::plant::AeroModel;
 use animalopter::models::Controller;
 use master::{Coupling, Fmu, Scenario};
 
@@ -270,7 +272,7 @@ fn panel_plant_closed_loop_is_stable_and_finite() {
     let sc = Scenario {
         t_end: 2.0,
         plant_integers: [
-            ("aeroModel", 2),
+            ("aeroModel", AeroModel::Panel.as_fmi()),
             ("panel.chordwise", 2),
             ("panel.spanwise", 6),
             ("panel.stepsPerCycle", 20),

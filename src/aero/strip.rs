@@ -134,12 +134,16 @@ pub struct StripParams {
 /// untouched.
 pub const DEFAULT_STALL_BLEND: f64 = 1.5 * PI / 180.0;
 
+/// Default number of strips per wing (`strip.count`): doubling it changes the cycle means by
+/// less than 0.5 % (`cargo test --release --test strip_theory doubling_strip_count`).
+pub const DEFAULT_STRIP_COUNT: usize = 20;
+
 impl StripParams {
     /// Defaults for a wing: 20 strips, sea-level air, viscous, ηs = 0.98, AR of the wing pair
     /// 2·span/chord (DeLaurier's b²/S; the 1 mm root gap is ignored).
     pub fn new(kin: &WingKinematics<f64>, section: SectionModel) -> Self {
         Self {
-            count: 20,
+            count: DEFAULT_STRIP_COUNT,
             density: 1.225,
             viscosity: 1.789e-5,
             section,

@@ -27,8 +27,8 @@ pub use description::{documentation_html, guid, model_description_xml};
 pub use logger::{Category, Logger};
 pub use state_machine::State;
 pub use variables::{
-    Causality, EnumerationType, Initial, Value, Values, VarId, VarType, Variability, Variable,
-    VariableTable,
+    Causality, EnumerationType, FmiEnum, Initial, Value, Values, VarId, VarType, Variability,
+    Variable, VariableTable,
 };
 
 use serde::{de::DeserializeOwned, Serialize};

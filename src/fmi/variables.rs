@@ -472,6 +472,56 @@ impl EnumerationType {
     pub fn contains(&self, value: i32) -> bool {
         value >= 1 && (value as usize) <= self.items.len()
     }
+
+    /// The value of the item called `item` (1 for the first).
+    pub fn value_of(&self, item: &str) -> Option<i32> {
+        let i = self.items.iter().position(|(n, _)| *n == item)?;
+        Some(i as i32 + 1)
+    }
+
+    /// The name of the item of value `value`.
+    pub fn item_name(&self, value: i32) -> Option<&'static str> {
+        let i = usize::try_from(value).ok()?.checked_sub(1)?;
+        self.items.get(i).map(|(n, _)| *n)
+    }
+}
+
+/// A Rust enum whose variants are the items of an [`EnumerationType`], in item order: the
+/// variant `ALL[i]` is the item of value i + 1. Models read and write their Enumeration
+/// variables through it, by item, never by bare integer.
+pub trait FmiEnum: Copy + PartialEq + std::fmt::Debug + 'static {
+    /// The declared type (`TypeDefinitions`) of the variables of this enum.
+    const TYPE: EnumerationType;
+    /// Every variant, in item order (as many as `TYPE.items`).
+    const ALL: &'static [Self];
+
+    /// The item value, as an FMI Integer.
+    fn as_fmi(self) -> i32 {
+        let i = Self::ALL.iter().position(|&v| v == self);
+        i.expect("FmiEnum::ALL lists every variant") as i32 + 1
+    }
+
+    /// The variant of item value `value`; `None` if it is not an item.
+    fn from_fmi(value: i32) -> Option<Self> {
+        let i = usize::try_from(value).ok()?.checked_sub(1)?;
+        Self::ALL.get(i).copied()
+    }
+
+    /// The item name (as in the modelDescription), e.g. `"panel"`.
+    fn item_name(self) -> &'static str {
+        Self::TYPE.items[self.as_fmi() as usize - 1].0
+    }
+
+    /// The variant of the item called `name`; `None` if there is none.
+    fn from_name(name: &str) -> Option<Self> {
+        Self::from_fmi(Self::TYPE.value_of(name)?)
+    }
+}
+
+impl<E: FmiEnum> From<E> for Value {
+    fn from(e: E) -> Self {
+        Value::Integer(e.as_fmi())
+    }
 }
 
 /// All variables of a model, in value-reference order (value reference = position).
@@ -543,6 +593,25 @@ impl VariableTable {
     /// The enumeration type called `name`.
     pub fn enumeration(&self, name: &str) -> Option<&EnumerationType> {
         self.enumerations.iter().find(|e| e.name == name)
+    }
+
+    /// The value of the item called `item` of the Enumeration variable `variable`. `Err` says
+    /// why there is none and lists the items.
+    pub fn item_value(&self, variable: &str, item: &str) -> Result<i32, String> {
+        let et = self
+            .by_name(variable)
+            .ok_or_else(|| format!("no variable `{variable}`"))?
+            .declared_type
+            .and_then(|t| self.enumeration(t))
+            .ok_or_else(|| format!("`{variable}` is not an Enumeration"))?;
+        et.value_of(item).ok_or_else(|| {
+            let items: Vec<&str> = et.items.iter().map(|(n, _)| *n).collect();
+            format!(
+                "`{item}` is not an item of {variable} ({}: {})",
+                et.name,
+                items.join(", ")
+            )
+        })
     }
 
     /// The start values; variables without a start (calculated) hold the zero of their type
@@ -815,6 +884,20 @@ impl Values {
             Value::Integer(x) => x,
             ref other => panic!("{v:?} is not an Integer: {other:?}"),
         }
+    }
+
+    /// An Enumeration variable as the variant of its Rust enum `E`; `None` if the value is
+    /// not an item (the table's checks of every value set keep it one). Panics if `v` is not
+    /// an Enumeration of the type `E::TYPE`.
+    pub fn item<E: FmiEnum>(&self, v: impl VarId) -> Option<E> {
+        let declared = v.declare().declared_type;
+        assert_eq!(
+            declared,
+            Some(E::TYPE.name),
+            "{v:?} is not of type {}",
+            E::TYPE.name
+        );
+        E::from_fmi(self.integer(v))
     }
 
     /// A Boolean variable. Panics on a type mismatch.
@@ -1095,5 +1178,44 @@ mod tests {
             assert!(o.settable_in(s).is_err());
         }
         assert!(i.settable_in(State::Terminated).is_err());
+    }
+
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    enum Mode {
+        One,
+        Two,
+    }
+
+    impl FmiEnum for Mode {
+        const TYPE: EnumerationType = EnumerationType {
+            name: "Mode",
+            description: "modes",
+            items: &[("one", "first"), ("two", "second")],
+        };
+        const ALL: &'static [Self] = &[Mode::One, Mode::Two];
+    }
+
+    /// Items by name and by value agree both ways, and what is not an item is `None`.
+    #[test]
+    fn enumerations_by_item_name() {
+        assert_eq!((Mode::One.as_fmi(), Mode::Two.as_fmi()), (1, 2));
+        assert_eq!(Mode::from_name("two"), Some(Mode::Two));
+        assert_eq!(Mode::Two.item_name(), "two");
+        assert_eq!(Value::from(Mode::Two), Value::Integer(2));
+        for bad in [0, 3, -1, i32::MIN] {
+            assert_eq!(Mode::from_fmi(bad), None, "{bad}");
+            assert_eq!(Mode::TYPE.item_name(bad), None, "{bad}");
+        }
+        assert_eq!(Mode::from_name("Two"), None);
+        let t = VariableTable::new::<T>(enums());
+        assert_eq!(t.item_value("mode", "one"), Ok(1));
+        let err = t.item_value("mode", "three").unwrap_err();
+        assert!(err.contains("one, two"), "{err}");
+        assert!(t.item_value("a.p", "one").is_err());
+        assert!(t.item_value("nope", "one").is_err());
+        let mut values = t.start_values();
+        assert_eq!(values.item::<Mode>(T::E), Some(Mode::Two));
+        values.set(T::E.vr(), Mode::One.into());
+        assert_eq!(values.item::<Mode>(T::E), Some(Mode::One));
     }
 }

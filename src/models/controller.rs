@@ -32,8 +32,8 @@ use crate::control::nid::{ControlLimits, Inversion, SingularityGuard};
 use crate::control::ripple_filter::RippleFilterKind;
 use crate::flight::{FlightConfig, FlightSim, StripSettings};
 use crate::fmi::{
-    DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
-    Value, Values, VarId, Variable, VariableTable,
+    DefaultExperiment, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
+    StepResult, Value, Values, VarId, Variable, VariableTable,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};
@@ -60,6 +60,23 @@ pub const FILTER_KIND: EnumerationType = EnumerationType {
         ),
     ],
 };
+
+/// The measurement filter, as the Enumeration `filter.kind` encodes it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilterKind {
+    None = 1,
+    FirstOrder = 2,
+    CycleAverage = 3,
+}
+
+impl FmiEnum for FilterKind {
+    const TYPE: EnumerationType = FILTER_KIND;
+    const ALL: &'static [Self] = &[
+        FilterKind::None,
+        FilterKind::FirstOrder,
+        FilterKind::CycleAverage,
+    ];
+}
 
 /// The start value of a plant parameter: the controller's measurement inputs start at the
 /// plant's initial state and its commands at the plant's initial speed and altitude, so the
@@ -189,7 +206,7 @@ vehicle_param_list!(model_variables! {
         TailDeflectionMax => r("limit.tailDeflectionMax", "Upper limit of the commanded elevator deflection").parameter(15.0 * DEG).angle().range(-30.0 * DEG, 30.0 * DEG),
 
         // Measurement filter.
-        FilterKind => Variable::enumeration("filter.kind", "FilterKind", "Measurement filter against the flapping ripple").parameter(3),
+        FilterKind => Variable::enumeration("filter.kind", "FilterKind", "Measurement filter against the flapping ripple").parameter(self::FilterKind::CycleAverage),
         FilterTimeConstant => r("filter.timeConstant", "Time constant of the firstOrder filter").parameter(0.05).unit("s").range(1e-4, 10.0),
         FilterPredict => Variable::boolean("filter.predictDelay", "Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)").parameter(true),
 
@@ -443,12 +460,12 @@ impl Design {
             max: [feather[1], tail[1]],
             ..params.limits
         };
-        params.filter = match values.integer(FilterKind) {
-            1 => RippleFilterKind::None,
-            2 => RippleFilterKind::FirstOrder {
+        params.filter = match values.item(FilterKind) {
+            Some(self::FilterKind::None) => RippleFilterKind::None,
+            Some(self::FilterKind::FirstOrder) => RippleFilterKind::FirstOrder {
                 time_constant: values.real(FilterTimeConstant),
             },
-            _ => RippleFilterKind::CycleAverage {
+            Some(self::FilterKind::CycleAverage) | None => RippleFilterKind::CycleAverage {
                 period: 1.0 / vehicle.flap_frequency(),
             },
         };

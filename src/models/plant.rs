@@ -18,10 +18,9 @@ use crate::flight::{
 };
 use crate::fmi::logger::num;
 use crate::fmi::{
-    DefaultExperiment, EnumerationType, FmuModel, InstantiateContext, Logger, Phase, StepResult,
-    Values, VarId, Variable, VariableTable,
+    DefaultExperiment, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
+    StepResult, Values, VarId, Variable, VariableTable,
 };
-use crate::trim::DEFAULT_TRIM;
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
@@ -48,6 +47,21 @@ pub const AERO_MODEL: EnumerationType = EnumerationType {
 pub enum AeroModel {
     Strip = 1,
     Panel = 2,
+}
+
+impl FmiEnum for AeroModel {
+    const TYPE: EnumerationType = AERO_MODEL;
+    const ALL: &'static [Self] = &[AeroModel::Strip, AeroModel::Panel];
+}
+
+impl AeroModel {
+    /// The encoding of the flight's `model`.
+    fn of(model: FlightAero) -> Self {
+        match model {
+            FlightAero::Strip => Self::Strip,
+            FlightAero::Panel => Self::Panel,
+        }
+    }
 }
 
 fn r(name: &'static str, description: &'static str) -> Variable {
@@ -80,6 +94,13 @@ const LOADS_INDEPENDENT_OF: &[PlantVar] = &[
     PlantVar::WingThickness,
 ];
 
+/// The library's default flight ([`FlightConfig::trimmed_default`]): the start value of each
+/// parameter that sets one of its fields is that field, as the vehicle parameters' are the
+/// default vehicle's (`super::vehicle`), so each default is written once.
+fn default_config() -> FlightConfig {
+    FlightConfig::trimmed_default()
+}
+
 vehicle_param_list!(model_variables! {
     /// The plant's variables; value reference = position.
     pub enum PlantVar {
@@ -88,25 +109,25 @@ vehicle_param_list!(model_variables! {
         TailDeflection => r("tailDeflection", "delta_H, horizontal tail (elevator) deflection, positive trailing edge down (control)").input(TRIM_TAIL_DEFLECTION).angle().range(-30.0 * DEG, 30.0 * DEG),
 
         // Configuration and initial state.
-        AeroModel => Variable::enumeration("aeroModel", "AeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(1),
-        WindTunnel => Variable::boolean("windTunnel", "true: the body is held fixed in a uniform stream (the paper's wind-tunnel experiment); false: free flight").parameter(false),
-        V0 => r("V0", "Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)").parameter(DEFAULT_TRIM.initial_speed).unit("m/s").range(0.1, 60.0),
-        Alpha0 => r("alpha0", "Initial angle of attack; in the wind tunnel, the body's incidence to the stream").parameter(DEFAULT_TRIM.alpha).angle().range(-90.0 * DEG, 90.0 * DEG),
-        Theta0 => r("theta0", "Initial pitch angle (free flight)").parameter(DEFAULT_TRIM.theta).angle().range(-90.0 * DEG, 90.0 * DEG),
-        Q0 => r("q0", "Initial pitch rate Q (free flight; the periodic trim's value at t = 0)").parameter(DEFAULT_TRIM.pitch_rate).rate().range(-100.0, 100.0),
-        Altitude0 => r("altitude0", "Initial altitude above the flat earth").parameter(10.0).unit("m").range(-1.0e4, 1.0e5),
+        AeroModel => Variable::enumeration("aeroModel", "AeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(self::AeroModel::of(default_config().aero_model) as i32),
+        WindTunnel => Variable::boolean("windTunnel", "true: the body is held fixed in a uniform stream (the paper's wind-tunnel experiment); false: free flight").parameter(default_config().wind_tunnel),
+        V0 => r("V0", "Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)").parameter(default_config().initial.speed).unit("m/s").range(0.1, 60.0),
+        Alpha0 => r("alpha0", "Initial angle of attack; in the wind tunnel, the body's incidence to the stream").parameter(default_config().initial.alpha).angle().range(-90.0 * DEG, 90.0 * DEG),
+        Theta0 => r("theta0", "Initial pitch angle (free flight)").parameter(default_config().initial.theta).angle().range(-90.0 * DEG, 90.0 * DEG),
+        Q0 => r("q0", "Initial pitch rate Q (free flight; the periodic trim's value at t = 0)").parameter(default_config().initial.pitch_rate).rate().range(-100.0, 100.0),
+        Altitude0 => r("altitude0", "Initial altitude above the flat earth").parameter(default_config().initial.altitude).unit("m").range(-1.0e4, 1.0e5),
         FollowControls => Variable::boolean("init.followControls", "true: controls set between fmi2ExitInitializationMode and the first step fly the warm-up again, so the flight does not depend on when the master passes them. false: the warm-up keeps the controls held at fmi2ExitInitializationMode").parameter(true),
 
         // Aerodynamic model options.
-        AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(true),
-        StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(20).range(1.0, 500.0),
-        StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within this angle of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow. 0 gives his sharp switch").parameter(crate::aero::strip::DEFAULT_STALL_BLEND).angle().range(0.0, 10.0 * DEG),
-        PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(4).range(1.0, 50.0),
-        PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(12).range(1.0, 200.0),
-        PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(80).range(8.0, 5000.0),
-        PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(0).range(0.0, 1000.0),
-        PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(true),
-        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period. A step above the RK4 stability limit of the aerodynamic lag states is shortened to that limit, with a warning in the log").parameter(0.01).dimensionless().range(1e-4, 0.25),
+        AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(default_config().strip.viscous),
+        StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(default_config().strip.count as i32).range(1.0, 500.0),
+        StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within this angle of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow. 0 gives his sharp switch").parameter(default_config().strip.stall_blend).angle().range(0.0, 10.0 * DEG),
+        PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(default_config().panel.chordwise as i32).range(1.0, 50.0),
+        PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(default_config().panel.spanwise as i32).range(1.0, 200.0),
+        PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(default_config().panel.steps_per_cycle as i32).range(8.0, 5000.0),
+        PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(default_config().panel.wake_cycles as i32).range(0.0, 1000.0),
+        PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(default_config().panel.free_wake),
+        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period. A step above the RK4 stability limit of the aerodynamic lag states is shortened to that limit, with a warning in the log").parameter(default_config().step_fraction).dimensionless().range(1e-4, 0.25),
 
         // Outputs: flight state (no direct feedthrough).
         V => r("V", "Airspeed").output(NONE).unit("m/s").initially(&[PlantVar::V0, PlantVar::Alpha0]),
@@ -250,10 +271,9 @@ fn config_of(values: &Values) -> (FlightConfig, WingSection) {
             viscous: values.boolean(AeroViscous),
             stall_blend: values.real(StripStallBlend),
         },
-        aero_model: if values.integer(AeroModel) == self::AeroModel::Panel as i32 {
-            FlightAero::Panel
-        } else {
-            FlightAero::Strip
+        aero_model: match values.item(AeroModel) {
+            Some(self::AeroModel::Panel) => FlightAero::Panel,
+            Some(self::AeroModel::Strip) | None => FlightAero::Strip,
         },
         wind_tunnel: values.boolean(WindTunnel),
         initial: InitialCondition {
@@ -616,6 +636,19 @@ mod tests {
             .unwrap_or_else(|p| panic!("{}", p.join("\n")));
     }
 
+    /// The start values describe the library's default flight, field for field and bit for
+    /// bit (the plant shortens a step above the stability limit instead of refusing it).
+    #[test]
+    fn the_start_values_are_the_library_defaults() {
+        let (config, section) = config_of(&Plant::table().start_values());
+        let expected = FlightConfig {
+            limit_step_to_stability: true,
+            ..FlightConfig::trimmed_default()
+        };
+        assert_eq!(config, expected);
+        assert_eq!(section, WingSection::ClarkY);
+    }
+
     /// Every name of the interface (`docs/interface.md`) is in the table with the causality it
     /// promises.
     #[test]
@@ -753,7 +786,7 @@ mod tests {
         let mut values = Plant::table().start_values();
         let err = plant.exit_initialization(0.0, &values, &log).unwrap_err();
         assert!(err.contains("fmuResourceLocation"), "{err}");
-        values.set(PlantVar::WingSection.vr(), 2.into());
+        values.set(PlantVar::WingSection.vr(), WingSection::FlatPlate.into());
         plant.exit_initialization(0.0, &values, &log).unwrap();
     }
 

@@ -10,7 +10,7 @@
 //! `flap.frequency = 5` and `flap.amplitude = 20 deg` for the paper's wind-tunnel case.
 
 use crate::dynamics::VehicleParams;
-use crate::fmi::{EnumerationType, Value, Values, Variable, VariableTable};
+use crate::fmi::{EnumerationType, FmiEnum, Value, Values, Variable, VariableTable};
 use crate::kinematics::WingKinematics;
 use crate::trim::DEFAULT_TRIM;
 use serde::{Deserialize, Serialize};
@@ -39,6 +39,11 @@ pub const WING_SECTION: EnumerationType = EnumerationType {
 pub enum WingSection {
     ClarkY = 1,
     FlatPlate = 2,
+}
+
+impl FmiEnum for WingSection {
+    const TYPE: EnumerationType = WING_SECTION;
+    const ALL: &'static [Self] = &[WingSection::ClarkY, WingSection::FlatPlate];
 }
 
 /// Calls `$callback! { $($prefix)* [WingSpan, WingChord, ...] }` with the list of shared
@@ -159,7 +164,7 @@ impl VehicleParam {
             WingThickness => r("wing.thickness", "Relative thickness of the wing section; the shipped Clark Y polar is for 12 % only").dimensionless().range(POLAR_THICKNESS, POLAR_THICKNESS),
             WingMass => r("wing.mass", "Mass of one wing (a uniform thin plate over the planform)").unit("kg").range(0.0, 1.0),
             WingRootOffset => r("wing.rootOffset", "Distance from the plane of symmetry to each wing root; the flapping hinge is the body-x line through the root leading edge").unit("m").range(0.0, 0.5),
-            WingSection => Variable::enumeration("wing.section", "WingSection", "Wing section: sets the mean surface and the section polar").parameter(1),
+            WingSection => Variable::enumeration("wing.section", "WingSection", "Wing section: sets the mean surface and the section polar").parameter(self::WingSection::ClarkY),
             FlapFrequency => r("flap.frequency", "Flapping frequency f = omega/(2 pi); the paper's wind-tunnel value is 5 Hz, the free-flight default 10 Hz").unit("Hz").range(0.1, 100.0),
             FlapAmplitude => r("flap.amplitude", "Flapping amplitude delta0: the wing flaps through +-delta0 (paper: 20 deg; free-flight default 30 deg)").angle().range(0.0, 80.0 * DEG),
             FeatherMean => r("feather.mean", "Mean feathering angle gamma_m, positive leading edge up").angle().range(-45.0 * DEG, 45.0 * DEG),
@@ -226,9 +231,10 @@ impl Vehicle {
         }
         params.body.inertia[2][0] = params.body.inertia[0][2];
         let section = match get(VehicleParam::WingSection) {
-            Value::Integer(2) => self::WingSection::FlatPlate,
-            _ => self::WingSection::ClarkY,
-        };
+            Value::Integer(i) => self::WingSection::from_fmi(i),
+            _ => None,
+        }
+        .unwrap_or(self::WingSection::ClarkY);
         Vehicle { params, section }
     }
 
@@ -251,6 +257,51 @@ impl Vehicle {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Each model's Rust enum lists the items of its declared type in order (the variant of
+    /// value i is item i, the explicit discriminants agree), and each model's table declares
+    /// exactly that type.
+    #[test]
+    fn the_enums_are_their_declared_types() {
+        use crate::models::controller::FilterKind;
+        use crate::models::plant::AeroModel;
+        fn check<E: FmiEnum>(discriminants: &[i32], tables: &[&VariableTable]) {
+            assert_eq!(E::ALL.len(), E::TYPE.items.len(), "{}", E::TYPE.name);
+            for (i, &e) in E::ALL.iter().enumerate() {
+                let value = i as i32 + 1;
+                assert_eq!((e.as_fmi(), discriminants[i]), (value, value), "{e:?}");
+                assert_eq!(E::from_fmi(value), Some(e));
+                assert_eq!(E::from_name(E::TYPE.items[i].0), Some(e));
+            }
+            for t in tables {
+                assert_eq!(t.enumeration(E::TYPE.name), Some(&E::TYPE));
+            }
+        }
+        let (plant, controller) = (
+            crate::models::Plant::table(),
+            crate::models::Controller::table(),
+        );
+        check::<AeroModel>(
+            &[AeroModel::Strip as i32, AeroModel::Panel as i32],
+            &[plant],
+        );
+        let sections = [WingSection::ClarkY as i32, WingSection::FlatPlate as i32];
+        check::<WingSection>(&sections, &[plant, controller]);
+        let kinds = [
+            FilterKind::None,
+            FilterKind::FirstOrder,
+            FilterKind::CycleAverage,
+        ];
+        check::<FilterKind>(&kinds.map(|k| k as i32), &[controller]);
+        assert_eq!(
+            plant.item_value("aeroModel", "panel"),
+            Ok(AeroModel::Panel.as_fmi())
+        );
+        assert_eq!(
+            controller.item_value("filter.kind", "firstOrder"),
+            Ok(FilterKind::FirstOrder.as_fmi())
+        );
+    }
 
     /// The wing geometry is the paper's (via `WingKinematics::paper`, written independently);
     /// the flapping is the free-flight default vehicle's.

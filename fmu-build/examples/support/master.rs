@@ -144,7 +144,7 @@ pub struct Scenario {
     /// Parameters set on the plant before initialization (name, value).
     pub plant_params: Vec<(String, f64)>,
     /// Integer and Enumeration parameters set on the plant before initialization (name,
-    /// value), e.g. `aeroModel` = 2 (panel), `panel.stepsPerCycle`.
+    /// value), e.g. `aeroModel` = `AeroModel::Panel.as_fmi()`, `panel.stepsPerCycle`.
     pub plant_integers: Vec<(String, i32)>,
     /// Parameters set on the controller before initialization (name, value).
     pub controller_params: Vec<(String, f64)>,
