@@ -193,7 +193,7 @@ class FmuCache:
                 pass
 
     @contextmanager
-    def session(self, model_identifier):
+    def borrow(self, model_identifier):
         """An instance for one run: terminated and pooled afterwards, or freed if the run raised."""
         instance = self.instance(model_identifier)
         try:

@@ -86,7 +86,7 @@ class WindTunnel:
         # trapezoidal means of Fx, Fz use the same nodes as the FMU's own CL_mean, CD_mean.
         samples = self.samples or round(1.0 / value_of(cache, PLANT, values, "integrator.maxStepFraction"))
         h = period / samples
-        with cache.session(PLANT) as plant:
+        with cache.borrow(PLANT) as plant:
             t, y = simulate(plant, {**values, "windTunnel": True}, self.cycles * period, h,
                             ["CL_mean", "CD_mean", "Fx", "Fz", "power", "alpha"])
         # Wind axes of the held body: the stream comes at incidence alpha (constant in the tunnel).
@@ -138,7 +138,7 @@ class Trim:
         sc = master.Scenario(t_end=t_end, h=self.h, dv0=0.0, dalpha0=0.0, v_step=(0.0, dv), v_ramp=self.ramp,
                              altitude_step=(0.0, altitude - defaults["altitude0"]),
                              plant_params=plant_values, controller_params=ctrl_values)
-        with cache.session(PLANT) as plant, cache.session(CONTROLLER) as ctrl:
+        with cache.borrow(PLANT) as plant, cache.borrow(CONTROLLER) as ctrl:
             columns, rows = master.fly_ordered(plant, ctrl, sc)
         data = np.array(rows)
         col = {c: data[:, j] for j, c in enumerate(columns)}
@@ -199,7 +199,7 @@ class ClosedLoop:
         plant_values, ctrl_values = split_values(cache, values)
         sc = master.Scenario(**{**self.base.__dict__, "plant_params": plant_values,
                                 "controller_params": ctrl_values})
-        with cache.session(PLANT) as plant, cache.session(CONTROLLER) as ctrl:
+        with cache.borrow(PLANT) as plant, cache.borrow(CONTROLLER) as ctrl:
             columns, rows = master.fly_ordered(plant, ctrl, sc)
         data = np.array(rows)
         col = {c: data[:, j] for j, c in enumerate(columns)}

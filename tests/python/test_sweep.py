@@ -326,7 +326,7 @@ def test_closed_loop_last_cycle_errors_and_plot(tmp_path):
     # The same flight, its samples averaged here over the last flapping cycle (trapezoidal, same nodes).
     cache = FmuCache(FMU_DIR)
     try:
-        with cache.session("Animalopter") as plant, cache.session("NidController") as ctrl:
+        with cache.borrow("Animalopter") as plant, cache.borrow("NidController") as ctrl:
             columns, data = master.fly_ordered(plant, ctrl, scenario.base)
         period = 1.0 / real_starts(cache.model_description("Animalopter"))["flap.frequency"]
     finally:
