@@ -263,19 +263,19 @@ fn plant_initial_unknowns_depend_on_what_is_declared() {
     );
 }
 
-#[test]
-fn plant_outputs_depend_on_the_declared_inputs() {
-    let inputs: Vec<_> = knowns::<Plant>()
+/// Each input of `M` perturbed at each base configuration, before the first step (the plant's
+/// initial flight state still follows its controls) and after 30 ms: the outputs that change
+/// are those declared in `<Outputs>`.
+fn outputs_depend_on_the_declared_inputs<M: FmuModel>(setups: Vec<Vec<(&'static str, Value)>>) {
+    let inputs: Vec<_> = knowns::<M>()
         .into_iter()
         .filter(|v| v.causality == Causality::Input)
         .collect();
-    let outs = outputs::<Plant>();
+    let outs = outputs::<M>();
     let mut seen = Deps::new();
-    for setup in plant_setups() {
-        // Before the first step (the flight's initial state still follows the controls),
-        // and after 30 ms.
+    for setup in setups {
         for steps in [0, 30] {
-            let mut m = master::<Plant>(&setup);
+            let mut m = master::<M>(&setup);
             assert_eq!(m.init(), fmi2OK);
             for _ in 0..steps {
                 assert_eq!(m.step(1e-3), fmi2OK);
@@ -283,7 +283,12 @@ fn plant_outputs_depend_on_the_declared_inputs() {
             perturb_each(&m, &setup, &inputs, &outs, &mut seen);
         }
     }
-    compare::<Plant>("output", &outs, declared_feedthrough::<Plant>, &seen, &[]);
+    compare::<M>("output", &outs, declared_feedthrough::<M>, &seen, &[]);
+}
+
+#[test]
+fn plant_outputs_depend_on_the_declared_inputs() {
+    outputs_depend_on_the_declared_inputs::<Plant>(plant_setups());
 }
 
 /// The base configurations of the controller: its defaults (at the trim: no errors), off the
@@ -348,29 +353,7 @@ fn controller_initial_unknowns_depend_on_what_is_declared() {
 
 #[test]
 fn controller_outputs_depend_on_the_declared_inputs() {
-    let inputs: Vec<_> = knowns::<Controller>()
-        .into_iter()
-        .filter(|v| v.causality == Causality::Input)
-        .collect();
-    let outs = outputs::<Controller>();
-    let mut seen = Deps::new();
-    for setup in controller_setups() {
-        for steps in [0, 30] {
-            let mut m = master::<Controller>(&setup);
-            assert_eq!(m.init(), fmi2OK);
-            for _ in 0..steps {
-                assert_eq!(m.step(1e-3), fmi2OK);
-            }
-            perturb_each(&m, &setup, &inputs, &outs, &mut seen);
-        }
-    }
-    compare::<Controller>(
-        "output",
-        &outs,
-        declared_feedthrough::<Controller>,
-        &seen,
-        &[],
-    );
+    outputs_depend_on_the_declared_inputs::<Controller>(controller_setups());
 }
 
 /// When a master sets the plant's controls.

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{8f22503b-dfdd-bfa2-9e13-92f452bd3f16}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{8f59fe38-3f6e-119f-151c-34016679b864}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -237,7 +237,7 @@
       <Integer min="1" max="500" start="20"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="model.stepsPerCycle" valueReference="38" description="Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states&apos; stability make initialization fail with the reason" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model.stepsPerCycle" valueReference="38" description="Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states&apos; stability are raised to the fewest stable ones, with a warning" causality="parameter" variability="fixed" initial="exact">
       <Integer min="8" max="5000" start="100"/>
     </ScalarVariable>
     <!-- index 40 -->

@@ -369,47 +369,49 @@ impl<M: FmuModel> Instance<M> {
         // the outputs calculated since the last step were calculated at that time, so a model
         // can tell, bit for bit, that its step starts where they were.
         let result = c.model.do_step(now, h, &c.values, &self.logger);
-        let (from, by) = (num(now), num(h));
+        // Messages only: `num` formats, which the successful step does not need.
+        let from = || num(now);
         match result {
-            StepResult::Ok | StepResult::Warning(_) => {
+            StepResult::Ok => {
                 c.time = t + h;
                 c.last_successful_time = c.time;
                 c.dirty = true;
-                if let StepResult::Warning(w) = result {
-                    self.logger.warning(&format!("{f} at t = {from} s: {w}"));
-                    return fmi2Warning;
-                }
                 fmi2OK
             }
-            StepResult::Discard(msg) => {
-                c.model.restore(before);
-                c.state = State::StepFailed;
-                self.logger.status(
-                    fmi2Discard,
-                    &format!(
-                        "{f} from t = {from} s with h = {by} s discarded: {msg}; the state stays \
-                         at t = {from} s (fmi2LastSuccessfulTime)"
-                    ),
-                );
-                fmi2Discard
+            StepResult::Warning(w) => {
+                c.time = t + h;
+                c.last_successful_time = c.time;
+                c.dirty = true;
+                self.logger
+                    .warning(&format!("{f} at t = {} s: {w}", from()));
+                fmi2Warning
             }
-            StepResult::Terminate(msg) => {
+            StepResult::Discard(ref msg) | StepResult::Terminate(ref msg) => {
+                let ended = matches!(result, StepResult::Terminate(_));
                 c.model.restore(before);
                 c.state = State::StepFailed;
-                c.terminated = true;
+                c.terminated = ended;
+                let (from, by) = (from(), num(h));
+                let (what, flag) = if ended {
+                    (
+                        " discarded, the simulation has ended:",
+                        ", fmi2Terminated is true",
+                    )
+                } else {
+                    (" discarded:", "")
+                };
                 self.logger.status(
                     fmi2Discard,
                     &format!(
-                        "{f} from t = {from} s with h = {by} s discarded, the simulation has \
-                         ended: {msg}; the state stays at t = {from} s (fmi2LastSuccessfulTime), \
-                         fmi2Terminated is true"
+                        "{f} from t = {from} s with h = {by} s{what} {msg}; the state stays at \
+                         t = {from} s (fmi2LastSuccessfulTime){flag}"
                     ),
                 );
                 fmi2Discard
             }
             StepResult::Error(msg) => {
                 c.state = State::Error;
-                self.fail(f, &format!("at t = {from} s: {msg}"))
+                self.fail(f, &format!("at t = {} s: {msg}", from()))
             }
         }
     }

@@ -215,7 +215,7 @@ vehicle_param_list!(model_variables! {
 
         // Resolution of the internal model's strip-theory cycle averages (built at initialization).
         ModelStripCount => Variable::integer("model.stripCount", "Strips per wing of the strip theory whose cycle averages the internal model is fitted to (default: the plant's default); fewer build it faster and coarser").parameter(DEFAULT_MODEL_RESOLUTION.strips as i32).range(1.0, 500.0),
-        ModelStepsPerCycle => Variable::integer("model.stepsPerCycle", "Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states' stability make initialization fail with the reason").parameter(DEFAULT_MODEL_RESOLUTION.steps_per_cycle as i32).range(8.0, 5000.0),
+        ModelStepsPerCycle => Variable::integer("model.stepsPerCycle", "Internal RK4 steps per flapping cycle of those cycle averages; too few for the lag states' stability are raised to the fewest stable ones, with a warning").parameter(DEFAULT_MODEL_RESOLUTION.steps_per_cycle as i32).range(8.0, 5000.0),
 
         // ...followed by the shared vehicle parameters (wing.*, flap.*, feather.*, air.density,
         // gravity, body.*, tail.*), appended by `model_variables!`.
@@ -726,9 +726,9 @@ from cycle-averaged strip-theory runs of the controller's own vehicle parameters
         let steps = model_steps_per_cycle(&vehicle, resolution, self.clark_y.as_deref())?;
         if steps > resolution.steps_per_cycle {
             log.warning(&format!(
-                "model.stepsPerCycle = {} is above the RK4 stability limit of the aerodynamic lag \
-                 states at {} m/s: the internal model's cycle averages take {steps} steps per \
-                 flapping cycle instead",
+                "model.stepsPerCycle = {} gives a step above the RK4 stability limit of the \
+                 aerodynamic lag states at {} m/s: the internal model's cycle averages take \
+                 {steps} steps per flapping cycle instead",
                 resolution.steps_per_cycle,
                 MODEL_SPEEDS[MODEL_SPEEDS.len() - 1]
             ));
