@@ -30,7 +30,7 @@ fn main() {
         .map(|s| s.parse().expect("internal steps per flapping cycle"));
     let steps = (seconds / 1e-3).round() as usize;
     let section = SectionModel::clark_y()
-        .expect("Clark Y polar (fmus/animalopter/resources/clarky_polar.csv)");
+        .expect("Clark Y polar (crates/physics/data/clarky_polar.csv)");
     let mut cfg = FlightConfig::trimmed_default();
     if let Some(n) = steps_per_cycle {
         cfg.step_fraction = 1.0 / n;

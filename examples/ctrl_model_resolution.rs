@@ -8,7 +8,7 @@
 //! Run: `cargo run --release --example ctrl_model_resolution`
 use animalopter::aero::polar::SectionModel;
 use animalopter::control::longitudinal::LongitudinalModel;
-use animalopter::controller_model::{coefficient_columns, controller_model_at};
+use animalopter::control::controller_model::{coefficient_columns, controller_model_at};
 use animalopter::flight::{FlightConfig, FlightSim};
 
 const NAMES: [&str; 12] = [

@@ -1,18 +1,16 @@
 //! Where a fuzz input's time goes (docs/reliability.md, "Call-sequence fuzzing", cost pins): the harness of
-//! `tests/fmi_calls/mod.rs` over the committed seeds and random inputs, per model, and the
+//! `crates/test-kit/src/fmi_calls.rs` over the committed seeds and random inputs, per model, and the
 //! parts of a lifecycle timed alone: the GUID, instantiation (the plant's polar load and fit),
 //! initialization (the plant's warm-up, the controller's strip-theory model).
 //! Run: `cargo run --release --example fuzz_cost` (no sanitizer; libFuzzer's ASan build is
 //! several times slower).
 
-#[path = "../tests/fmi_calls/mod.rs"]
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::{FmuModel, Value};
 use animalopter::models::{Controller, Plant};
 use fmi_calls::{file_uri, run, Master, Stats, Target};
-use std::path::Path;
 use std::time::Instant;
 
 fn per_call<F: FnMut()>(n: usize, mut f: F) -> f64 {
@@ -24,7 +22,7 @@ fn per_call<F: FnMut()>(n: usize, mut f: F) -> f64 {
 }
 
 fn inputs(name: &str) -> Vec<Vec<u8>> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+    let dir = animalopter_test_kit::workspace_root()
         .join("fuzz/seeds")
         .join(name);
     let mut v: Vec<_> = std::fs::read_dir(dir)
@@ -80,19 +78,18 @@ fn init_with<M: FmuModel>(resources: &std::ffi::CStr, pins: &[(&'static str, Val
 }
 
 fn main() {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let plant_res = file_uri(&Path::new(root).join("fmus/animalopter/resources"));
-    let ctrl_res = file_uri(&Path::new(root).join("fmus/nid-controller/resources"));
+    let plant_res = file_uri(&animalopter_test_kit::resources::dir::<Plant>());
+    let ctrl_res = file_uri(&animalopter_test_kit::resources::dir::<Controller>());
     // `fuzz_cost harness plant|controller`: only that harness run (for a profiler).
     match (
         std::env::args().nth(1).as_deref(),
         std::env::args().nth(2).as_deref(),
     ) {
         (Some("harness"), Some("plant")) => {
-            return harness::<Plant>("plant", &fmi_calls::plant_target(root))
+            return harness::<Plant>("plant", &fmi_calls::plant_target())
         }
         (Some("harness"), Some(_)) => {
-            return harness::<Controller>("controller", &fmi_calls::controller_target(root))
+            return harness::<Controller>("controller", &fmi_calls::controller_target())
         }
         _ => {}
     }
@@ -103,7 +100,7 @@ fn main() {
     {
         for _ in 0..n.parse().unwrap() {
             let pins = match std::env::args().nth(3).as_deref() {
-                Some("pinned") => fmi_calls::controller_target(root).pins,
+                Some("pinned") => fmi_calls::controller_target().pins,
                 _ => vec![],
             };
             init_with::<Controller>(&ctrl_res, &pins);
@@ -136,8 +133,8 @@ fn main() {
         )),
     );
     let (plant_pins, ctrl_pins) = (
-        fmi_calls::plant_target(root).pins,
-        fmi_calls::controller_target(root).pins,
+        fmi_calls::plant_target().pins,
+        fmi_calls::controller_target().pins,
     );
     println!(
         "instantiate + init + free: plant {:.3} ms (harness pins), {:.3} ms (defaults); \
@@ -147,6 +144,6 @@ fn main() {
         1e3 * per_call(20, || init_with::<Controller>(&ctrl_res, &ctrl_pins)),
         1e3 * per_call(3, || init_with::<Controller>(&ctrl_res, &[])),
     );
-    harness::<Plant>("plant", &fmi_calls::plant_target(root));
-    harness::<Controller>("controller", &fmi_calls::controller_target(root));
+    harness::<Plant>("plant", &fmi_calls::plant_target());
+    harness::<Controller>("controller", &fmi_calls::controller_target());
 }

@@ -53,13 +53,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let t = Trim::periodic(&sim, 10.0, &DEFAULT_TRIM)?;
     let p = t.point;
-    println!("\nDEFAULT_TRIM (src/trim_point.rs):");
+    println!("\nDEFAULT_TRIM (crates/physics/src/trim_point.rs):");
     println!("{p:#?}");
     println!("FMU start values: V0 = {:.7}, alpha0 = {:.7} rad ({:.3} deg), theta0 = {:.7} rad ({:.3} deg), q0 = {:.7} rad/s, featherAmplitude = {:.7} rad ({:.3} deg), tailDeflection = {:.7} rad ({:.3} deg), altitude0 = 10",
         p.initial_speed, p.alpha, p.alpha.to_degrees(), p.theta, p.theta.to_degrees(), p.pitch_rate, p.feather_amplitude, p.feather_amplitude.to_degrees(), p.tail_deflection, p.tail_deflection.to_degrees());
     let t0 = std::time::Instant::now();
     let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
-    let model = animalopter::controller_model::controller_model(&sim, &speeds)?;
+    let model = animalopter::control::controller_model::controller_model(&sim, &speeds)?;
     println!(
         "\ncontroller model (LongitudinalModel) on V = {speeds:?} built in {:.3} s",
         t0.elapsed().as_secs_f64()

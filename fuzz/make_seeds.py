@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the hand-made corpus seeds of fuzz/seeds/<target>/ in the byte encoding that
-tests/fmi_calls/mod.rs (`Run::op`) reads. Rerun after changing that encoding."""
+crates/test-kit/src/fmi_calls.rs (`Run::op`) reads. Rerun after changing that encoding."""
 import os
 
 def inst(s=0, log=0): return [s, 0, log]

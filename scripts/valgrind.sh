@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Valgrind memcheck over a full lifecycle of both FMUs (docs/reliability.md): builds the FMUs
 # (./run-main) unless they exist, compiles the C master scripts/valgrind_driver.c (which includes
-# the tests' C logger, tests/common/c_logger.c), and runs it under memcheck for each FMU. Fails
+# the tests' C logger, crates/test-kit/src/c_logger.c), and runs it under memcheck for each FMU. Fails
 # unless memcheck reports 0 errors and 0 bytes definitely (or indirectly) lost. "Still reachable"
 # memory (the FMUs' one-time statics, the Rust runtime's and the dynamic loader's allocations)
 # and "possibly lost" are reported but do not fail the run.

@@ -22,7 +22,7 @@ typedef struct {
 
 /* The logger: the test masters' variadic C logger (one source for all of them), which formats
  * the message and hands it to `on_message` through componentEnvironment (`log_env`). */
-#include "../tests/common/c_logger.c"
+#include "../crates/test-kit/src/c_logger.c"
 
 static int errors_logged = 0;
 static void on_message(void *env, const char *name, int status, const char *cat, const char *text) {

@@ -1,28 +1,29 @@
 //! # animalopter
 //!
 //! A flapping-wing micro air vehicle ("animalopter") flight simulator after Lasek, Pietrucha,
-//! Sibilski & Złocka, *A study of flight dynamics and automatic control of an animalopter*.
+//! Sibilski & Złocka, *A study of flight dynamics and automatic control of an animalopter*,
+//! shipped as two FMI 2.0 co-simulation FMUs.
 //!
-//! The crate is the physics core and the generic FMI 2.0 co-simulation layer. The two FMUs
-//! (`Animalopter`, the plant, and `NidController`) are thin cdylib shells in `fmus/` over the
-//! models in [`models`].
+//! This crate is the project under one name: it re-exports the workspace's layers
+//! (`docs/architecture.md`), bottom up:
 //!
-//! Conventions (see `docs/conventions.md`): SI units everywhere inside, angles in radians;
-//! body axes x forward, y to the right wing, z down; O is the midpoint of the two flapping hinge
+//! | module | crate | what |
+//! |---|---|---|
+//! | [`kinematics`], [`aero`], [`dynamics`], [`flight`], [`trim`], [`trim_point`] | `animalopter-physics` | the physics |
+//! | [`control`] | `animalopter-control` | the NID controller and its cycle-averaged model |
+//! | [`fmi`] | `animalopter-fmi` | the generic FMI 2.0 export layer |
+//! | [`models`] | `animalopter-fmu`, `nid-controller-fmu` | the two FMU models on that layer |
+//!
+//! Conventions (`docs/conventions.md`): SI units everywhere inside, angles in radians; body
+//! axes x forward, y to the right wing, z down; O is the midpoint of the two flapping hinge
 //! lines at the root leading edge.
 
-pub mod aero;
-pub mod control;
-pub mod controller_model;
-pub mod dynamics;
-pub mod flight;
-pub mod fmi;
-pub mod kinematics;
-pub mod models;
-pub mod trim;
-pub mod trim_point;
+pub use animalopter_control as control;
+pub use animalopter_fmi as fmi;
+pub use animalopter_physics::{aero, dynamics, flight, kinematics, trim, trim_point};
 
-/// Re-exported for [`export_fmi2!`]: the cdylib shells need the C types without depending on
-/// libc themselves.
-#[doc(hidden)]
-pub use libc;
+/// The two FMU models: the plant ([`Plant`]) and the controller ([`Controller`]).
+pub mod models {
+    pub use animalopter_fmu::{plant, vehicle, Plant, PlantVar};
+    pub use nid_controller_fmu::{controller, Controller, ControllerVar};
+}

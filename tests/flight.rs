@@ -7,7 +7,7 @@ use animalopter::trim::{longitudinal_jacobian, Trim, DEFAULT_TRIM};
 
 fn clark() -> SectionModel {
     SectionModel::clark_y().expect(
-        "Clark Y polar fmus/animalopter/resources/clarky_polar.csv (from tests/reference/polar)",
+        "Clark Y polar crates/physics/data/clarky_polar.csv (from tests/reference/polar)",
     )
 }
 
@@ -239,7 +239,7 @@ fn controller_model_trims_where_the_plant_does() {
     let sim = trimmed();
     let t0 = std::time::Instant::now();
     let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
-    let model = animalopter::controller_model::controller_model(&sim, &speeds).unwrap();
+    let model = animalopter::control::controller_model::controller_model(&sim, &speeds).unwrap();
     println!(
         "controller model built in {:.2} s",
         t0.elapsed().as_secs_f64()

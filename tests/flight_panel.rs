@@ -9,7 +9,7 @@ use animalopter::flight::{AeroModel, FlightConfig, FlightSim, FlightState};
 
 fn clark() -> SectionModel {
     SectionModel::clark_y().expect(
-        "Clark Y polar fmus/animalopter/resources/clarky_polar.csv (from tests/reference/polar)",
+        "Clark Y polar crates/physics/data/clarky_polar.csv (from tests/reference/polar)",
     )
 }
 

@@ -2,19 +2,18 @@
 //! resource URI, a truncated or corrupted serialized FMU state. `fmi2Instantiate` returns NULL
 //! or the call returns fmi2Error, and the logged message says what to fix.
 
-#[path = "fmi_calls/mod.rs"]
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::fmi::types::fmi2FMUstate;
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::models::{Controller, Plant};
 use fmi_calls::{file_uri, Master};
 use std::ffi::CString;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::ptr::null_mut;
 
 fn resources() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/animalopter/resources")
+    animalopter_test_kit::resources::dir::<Plant>()
 }
 
 /// A scratch resources/ directory holding `polar` as clarky_polar.csv (None: no polar).

@@ -7,21 +7,19 @@
 //! `fmi2GetBooleanStatus(fmi2Terminated)` true, so a master that honours it stops there; the
 //! reason reaches the logger with debug logging off.
 
-#[path = "fmi_calls/mod.rs"]
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::fmi::ffi;
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::types::{fmi2FMUstate, FMI2_FALSE, FMI2_TERMINATED, FMI2_TRUE};
 use animalopter::models::Plant;
 use fmi_calls::{file_uri, Master};
-use std::path::Path;
 use std::ptr::{null, null_mut};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn plant() -> Master<Plant> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/animalopter/resources");
+    let dir = animalopter_test_kit::resources::dir::<Plant>();
     let m = Master::<Plant>::new(Some(&file_uri(&dir))).expect("instantiate");
     // A coarser strip model than the default (5 strips, 50 internal steps per cycle): the
     // divergences below are gross (tumbling, stall, ground), not a matter of resolution.
@@ -76,7 +74,7 @@ fn terminated(m: &Master<Plant>) -> i32 {
 /// (StepFailed), fmi2Terminate is accepted.
 #[test]
 fn the_papers_flapping_in_free_flight_ends_at_the_ground_with_fmi2_terminated() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/animalopter/resources");
+    let dir = animalopter_test_kit::resources::dir::<Plant>();
     let mut m = Master::<Plant>::new(Some(&file_uri(&dir))).expect("instantiate");
     // SAFETY: a live component, no categories.
     assert_eq!(
@@ -310,11 +308,11 @@ fn dive_into_the_ground_master_retries_with_smaller_steps() {
 #[test]
 fn replay_cl_nan_finding() {
     let data = std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
+        animalopter_test_kit::workspace_root()
             .join("fuzz/findings/plant-cl-nan-in-initialization-mode"),
     )
     .unwrap();
-    let target = fmi_calls::plant_target(env!("CARGO_MANIFEST_DIR"));
+    let target = fmi_calls::plant_target();
     fmi_calls::run::<Plant>(&target, &data);
 }
 

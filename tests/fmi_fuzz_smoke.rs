@@ -1,15 +1,13 @@
 //! CI smoke of the call-sequence fuzzer (`fuzz/`, docs/reliability.md) on stable Rust: the
-//! harness of `tests/fmi_calls/mod.rs` runs over the committed corpus seeds
+//! harness of `crates/test-kit/src/fmi_calls.rs` runs over the committed corpus seeds
 //! (`fuzz/seeds/<target>/`) and over random byte strings from a fixed-seed PRNG, through the
 //! same `animalopter::fmi::ffi` entry points the exported C symbols forward to. Any finding is
 //! a panic with the reason. No nightly toolchain, no cargo-fuzz.
 
-#[path = "fmi_calls/mod.rs"]
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::models::{Controller, Plant};
 use fmi_calls::{controller_target, plant_target, run, Stats, Target};
-use std::path::Path;
 
 /// Random sequences per model. Each is up to `MAX_CALLS` calls. 1000 keep CI's smoke near
 /// 20 s (a controller initialization builds its cycle-averaged strip-theory model, a few ms at
@@ -26,7 +24,7 @@ fn splitmix(state: &mut u64) -> u64 {
 }
 
 fn seeds(name: &str) -> Vec<(String, Vec<u8>)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+    let dir = animalopter_test_kit::workspace_root()
         .join("fuzz/seeds")
         .join(name);
     let mut out: Vec<_> = std::fs::read_dir(&dir)
@@ -106,12 +104,12 @@ fn smoke(name: &str, target: &Target, one: fn(&Target, &[u8]) -> Stats) {
 
 #[test]
 fn plant_call_sequences() {
-    let target = plant_target(env!("CARGO_MANIFEST_DIR"));
+    let target = plant_target();
     smoke("plant", &target, run::<Plant>);
 }
 
 #[test]
 fn controller_call_sequences() {
-    let target = controller_target(env!("CARGO_MANIFEST_DIR"));
+    let target = controller_target();
     smoke("controller", &target, run::<Controller>);
 }

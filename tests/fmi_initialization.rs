@@ -1,5 +1,5 @@
 //! Initialization as generic FMI masters do it, through the layer's entry points
-//! (`tests/fmi_calls`):
+//! (`crates/test-kit/src/fmi_calls.rs`):
 //!
 //! - the `ModelStructure` dependencies of both FMUs are those the models show: every known
 //!   (input and exact parameter) is perturbed in initialization mode and the initial unknowns
@@ -12,24 +12,21 @@
 //!   after `fmi2ExitInitializationMode`: alone with fixed controls and in the closed loop with
 //!   the controller, both orders give bit-identical trajectories.
 
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::{Causality, FmuModel, Initial, Value, VarType, Variable};
 use animalopter::models::plant::AeroModel;
 use animalopter::models::{Controller, Plant};
-use fmi_calls::{file_uri, Master};
+use fmi_calls::Master;
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
+use std::ffi::CString;
 
 type Deps = BTreeMap<&'static str, BTreeSet<&'static str>>;
 
 fn master<M: FmuModel>(setup: &[(&str, Value)]) -> Master<M> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(match M::MODEL_IDENTIFIER {
-        "Animalopter" => "fmus/animalopter/resources",
-        _ => "fmus/nid-controller/resources",
-    });
-    let m = Master::<M>::new(Some(&file_uri(&dir))).expect("instantiate");
+    let uri = CString::new(animalopter_test_kit::resources::uri::<M>()).unwrap();
+    let m = Master::<M>::new(Some(&uri)).expect("instantiate");
     for (name, x) in setup {
         let vr = M::variables().by_name(name).expect(name).vr;
         assert_eq!(m.set_value(vr, x), fmi2OK, "{name}");

@@ -11,8 +11,7 @@
 //! one lost 512-byte allocation per plant cycle 2.4 MiB; the allocator's own drift between
 //! equal cycles is far below that (see the printout).
 
-#[path = "fmi_calls/mod.rs"]
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::fmi::types::fmi2FMUstate;
 use animalopter::fmi::types::fmi2Status::*;
@@ -21,7 +20,6 @@ use animalopter::models::vehicle::WingSection;
 use animalopter::models::{Controller, Plant};
 use fmi_calls::{file_uri, Master};
 use std::ffi::CString;
-use std::path::Path;
 use std::ptr::null_mut;
 
 /// Plant lifecycles measured (and CYCLES / CONTROLLER_EVERY controller lifecycles).
@@ -63,9 +61,8 @@ fn cycle<M: FmuModel>(resources: Option<&CString>, pins: &[(&str, Value)], h: f6
 
 #[test]
 fn lifecycles_do_not_grow_resident_memory() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let plant_res = file_uri(&root.join("fmus/animalopter/resources"));
-    let ctrl_res = file_uri(&root.join("fmus/nid-controller/resources"));
+    let plant_res = file_uri(&animalopter_test_kit::resources::dir::<Plant>());
+    let ctrl_res = file_uri(&animalopter_test_kit::resources::dir::<Controller>());
     // The plant at its cheapest (1 strip, 8 internal steps per cycle; 4 are unstable on the lag
     // states and shortened to 7, tests/fmi_divergence.rs): the memory an instance
     // owns does not depend on the resolution except for the strip arrays, which are freed the

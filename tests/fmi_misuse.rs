@@ -26,18 +26,17 @@
 //! The logger: fmi2CallbackLogger is a C variadic function, and stable Rust cannot define one
 //! (`c_variadic` is unstable). Pretending a non-variadic Rust fn is variadic happens to work on
 //! x86-64 but is undefined behaviour, so instead the test compiles the test masters' C logger
-//! (`tests/common/c_logger.c`) with the system C compiler (`cc`, which cargo's linker needs anyway)
+//! (`crates/test-kit/src/c_logger.c`) with the system C compiler (`cc`, which cargo's linker needs anyway)
 //! into a tiny .so, dlopens it, and passes that function pointer to fmi2Instantiate. The C logger formats the message with vsnprintf and hands the
 //! result to a plain (non-variadic) Rust `extern "C"` sink through the componentEnvironment pointer.
 
-mod common;
 
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 
-use common::c_logger;
-use common::fmu_so::{shared_library, staged, Description, Var, MODEL_IDENTIFIERS};
+use animalopter_test_kit::c_logger;
+use animalopter_test_kit::fmu_so::{shared_library, staged, Description, Var, MODEL_IDENTIFIERS};
 
 // ---------------------------------------------------------------------------------------------
 // FMI 2.0 C types, from the standard's headers.
@@ -137,7 +136,7 @@ api! {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The logger: a C variadic function, `tests/common/c_logger.c` (see the module docs).
+// The logger: a C variadic function, `crates/test-kit/src/c_logger.c` (see the module docs).
 
 #[derive(Debug, Clone)]
 #[allow(dead_code)] // `message` is read through Debug, in assertion messages

@@ -3,15 +3,13 @@
 //! the same 8 runs one after the other. Every instance has different parameters and inputs,
 //! so a shared mutable anything (a cache, a buffer, a global logger state) would mix them up.
 
-#[path = "fmi_calls/mod.rs"]
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::fmi::types::fmi2FMUstate;
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::FmuModel;
 use animalopter::models::{Controller, Plant};
 use fmi_calls::{file_uri, Master};
-use std::path::Path;
 use std::ptr::null_mut;
 
 const INSTANCES: usize = 8;
@@ -22,7 +20,7 @@ const STEPS: usize = 100;
 type Trace = (Vec<Vec<u64>>, Vec<u8>);
 
 fn plant_run(k: usize) -> Trace {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/animalopter/resources");
+    let dir = animalopter_test_kit::resources::dir::<Plant>();
     let mut m = Master::<Plant>::new(Some(&file_uri(&dir))).unwrap();
     assert_eq!(m.set_integer("strip.count", 4), fmi2OK);
     assert_eq!(m.set_real("integrator.maxStepFraction", 0.02), fmi2OK);
@@ -35,7 +33,7 @@ fn plant_run(k: usize) -> Trace {
 }
 
 fn controller_run(k: usize) -> Trace {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/nid-controller/resources");
+    let dir = animalopter_test_kit::resources::dir::<Controller>();
     let mut m = Master::<Controller>::new(Some(&file_uri(&dir))).unwrap();
     assert_eq!(m.set_real("altitude_ref", 10.0 + k as f64), fmi2OK);
     assert_eq!(m.init(), fmi2OK);

@@ -4,9 +4,8 @@
 //!
 //! Uses `nm -D --defined-only` (binutils) on the staged .so that `fmu-build` packed.
 
-mod common;
 
-use common::fmu_so::{shared_library, MODEL_IDENTIFIERS};
+use animalopter_test_kit::fmu_so::{shared_library, MODEL_IDENTIFIERS};
 
 /// FMI 2.0: 25 common functions and 9 co-simulation functions (fmi2Functions.h).
 const FMI2_CS_FUNCTIONS: [&str; 34] = [

@@ -8,9 +8,7 @@ use animalopter::kinematics::{Side, WingKinematics};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
-#[path = "common/reference.rs"]
-mod reference;
-use reference::reference_dir;
+use animalopter_test_kit::reference_dir;
 
 /// A CSV file as a header and rows of strings.
 fn read_csv(rel: &str) -> (Vec<String>, Vec<Vec<String>>) {

@@ -1,7 +1,7 @@
 //! Every declared range holds: each Real parameter of both FMUs, set to its declared min and
 //! then to its declared max with every other variable at its start value, initializes and
 //! steps with finite outputs, through the FMI entry points (`animalopter::fmi::ffi`, what the
-//! exported `fmi2*` symbols forward to; `tests/fmi_calls/mod.rs`). The plant runs in the wind
+//! exported `fmi2*` symbols forward to; `crates/test-kit/src/fmi_calls.rs`). The plant runs in the wind
 //! tunnel (`windTunnel = true`): a free flight from an extreme vehicle may depart or hit the
 //! ground, which the step reports (`tests/fmi_divergence.rs`) and is not a range violation.
 //!
@@ -14,15 +14,13 @@
 //! Run: `cargo test --release --test parameter_ranges -- --nocapture` (prints each point, the
 //! internal step the plant chose, and the notes it logged).
 
-#[path = "fmi_calls/mod.rs"]
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::VarId;
 use animalopter::fmi::{Causality, FmuModel, VarType};
 use animalopter::models::{Controller, ControllerVar, Plant};
-use fmi_calls::{file_uri, Master};
-use std::path::Path;
+use fmi_calls::Master;
 
 /// Communication step (s): the FMUs' default (1 ms).
 const H: f64 = 1e-3;
@@ -30,8 +28,8 @@ const H: f64 = 1e-3;
 /// grid a range allows and for the controller to update its held control (5 ms) twice.
 const STEPS: usize = 12;
 
-fn resources(model: &str) -> std::ffi::CString {
-    file_uri(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("fmus/{model}/resources")))
+fn resources<M: FmuModel>() -> std::ffi::CString {
+    std::ffi::CString::new(animalopter_test_kit::resources::uri::<M>()).unwrap()
 }
 
 /// The Real parameters of `M` with their declared (min, max).
@@ -109,7 +107,7 @@ fn partner(name: &str) -> Option<String> {
 /// lower bound `xMin` set above its partner `xMax`'s default (or `xMax` below `xMin`'s) may
 /// be refused, with a message naming both: the relation xMin <= xMax, not a range.
 fn walk<M: FmuModel>(model: &str, setup: impl Fn(&Master<M>) + Copy) {
-    let res = resources(model);
+    let res = resources::<M>();
     let mut failed = Vec::new();
     let params = ranged::<M>();
     for &(name, lo, hi) in &params {
@@ -160,14 +158,14 @@ const FIXES: &[(&str, &str)] = &[
     ),
 ];
 
-/// The controller's narrowed vehicle ranges (`MODEL_RANGES` in src/models/controller.rs) are
+/// The controller's narrowed vehicle ranges (`MODEL_RANGES` in fmus/nid-controller/src/controller.rs) are
 /// needed and hold inside: for each bound that differs from the plant's, the plant's bound is
 /// refused by the controller, and 20 evenly spaced values from the declared bound to the
 /// default all initialize and step (the trim's existence is not monotonic near the edge, e.g.
 /// wing.span 0.055 m has none while 0.05 m and 0.06 m have one, so a bisection would not do).
 #[test]
 fn controller_model_ranges_are_needed_and_hold_inside() {
-    let res = resources("nid-controller");
+    let res = resources::<Controller>();
     let controller = Controller::variables();
     for v in &controller.variables {
         let Some(plant) = Plant::variables().by_name(v.name) else {
@@ -212,8 +210,7 @@ fn controller_at_plant_bound(name: &str, x: f64) -> String {
         .unwrap();
     values.set_real(var, x);
     let clark_y =
-        load_clark_y(&Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/nid-controller/resources"))
-            .unwrap();
+        load_clark_y(&animalopter_test_kit::resources::dir::<Controller>()).unwrap();
     let resolution = ModelResolution::of(&values);
     match Design::from_values(&values, |v| controller_model(v, resolution, Some(&clark_y)))
         .and_then(|d| d.build())

@@ -13,9 +13,7 @@ use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
-#[path = "common/reference.rs"]
-mod reference;
-use reference::reference_dir;
+use animalopter_test_kit::reference_dir;
 
 /// Rows of a CSV file as column → text maps.
 fn read_csv(rel: &str) -> Vec<HashMap<String, String>> {

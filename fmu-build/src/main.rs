@@ -1,11 +1,13 @@
 //! `cargo run --release -p fmu-build [-- OPTIONS]`: builds the two FMUs of this workspace.
 //!
-//! 1. builds both cdylib crates in release for the host or `--target` (`$CARGO build --release --target
-//!    TRIPLE -p animalopter-fmu -p nid-controller-fmu`), with the build's folders remapped so that the
-//!    binaries are the same in every clone (see `cargo_build_release`);
-//! 2. generates each `modelDescription.xml` from the model tables (`animalopter::fmi::model_description_xml`)
-//!    and writes the committed copies (top-level `modelDescription.xml` = Animalopter,
-//!    `fmus/nid-controller/modelDescription.xml` = NidController), or with `--check` only compares them;
+//! 1. builds each FMU crate's shared library in release for the host or `--target` (`$CARGO rustc
+//!    --release --target TRIPLE -p <crate> --lib --crate-type cdylib --features export`), with the
+//!    build's folders remapped so that the binaries are the same in every clone (see
+//!    `cargo_build_release`);
+//! 2. generates each `modelDescription.xml` from the model's variable table
+//!    (`animalopter_fmi::model_description_xml`) and writes the committed copy at the root of its
+//!    FMU crate (`fmus/animalopter/modelDescription.xml`, which the top-level `modelDescription.xml`
+//!    links to, and `fmus/nid-controller/modelDescription.xml`), or with `--check` only compares;
 //! 3. stages each FMU's tree in `OUT/<modelIdentifier>/` (tests dlopen the `.so` from there) and zips it
 //!    reproducibly into `OUT/<modelIdentifier>.fmu` (see `archive`);
 //! 4. prints every file it wrote with its size and SHA-256.
@@ -19,43 +21,47 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use animalopter::fmi::{documentation_html, model_description_xml};
-use animalopter::models::{Controller, Plant};
+use animalopter_fmi::{documentation_html, model_description_xml, FmuModel, Resource};
+use animalopter_fmu::Plant;
 use archive::Entry;
+use nid_controller_fmu::Controller;
 
-/// One FMU of the workspace: where its parts come from.
+/// One FMU of the workspace: its crate, and what the model declares.
 struct FmuSpec {
-    /// The cdylib package that exports the FMI functions for this model.
+    /// The FMU's crate; its `export` feature defines the FMI functions for the model.
     package: &'static str,
-    /// The committed copy of the generated modelDescription.xml, relative to the workspace root.
-    committed_xml: &'static str,
-    /// Files shipped under `resources/`, relative to the workspace root (may not exist).
-    resources: &'static str,
+    /// Its folder, relative to the workspace root: the committed `modelDescription.xml` is there.
+    folder: &'static str,
+    /// `CoSimulation@modelIdentifier`, which names the shared library inside the FMU.
+    model_identifier: &'static str,
+    /// The files of `resources/`.
+    resources: &'static [Resource],
     model_description: fn() -> String,
     documentation: fn() -> String,
 }
 
+impl FmuSpec {
+    const fn of<M: FmuModel>(package: &'static str, folder: &'static str) -> Self {
+        FmuSpec {
+            package,
+            folder,
+            model_identifier: M::MODEL_IDENTIFIER,
+            resources: M::RESOURCES,
+            model_description: model_description_xml::<M>,
+            documentation: documentation_html::<M>,
+        }
+    }
+}
+
 const FMUS: [FmuSpec; 2] = [
-    FmuSpec {
-        package: "animalopter-fmu",
-        committed_xml: "modelDescription.xml",
-        resources: "fmus/animalopter/resources",
-        model_description: model_description_xml::<Plant>,
-        documentation: documentation_html::<Plant>,
-    },
-    FmuSpec {
-        package: "nid-controller-fmu",
-        committed_xml: "fmus/nid-controller/modelDescription.xml",
-        resources: "fmus/nid-controller/resources",
-        model_description: model_description_xml::<Controller>,
-        documentation: documentation_html::<Controller>,
-    },
+    FmuSpec::of::<Plant>("animalopter-fmu", "fmus/animalopter"),
+    FmuSpec::of::<Controller>("nid-controller-fmu", "fmus/nid-controller"),
 ];
 
 const USAGE: &str = "\
 usage: cargo run --release -p fmu-build -- [--out DIR] [--check] [--target TRIPLE] [--skip-cargo]
   --out DIR        write the .fmu files and their staged trees to DIR (default: <target>/fmu)
-  --check          do not rewrite the committed modelDescription.xml copies; fail if they are stale
+  --check          do not rewrite the committed modelDescription.xml files; fail if they are stale
   --target TRIPLE  build the binaries for this Rust target (default: the host, e.g.
                    x86_64-unknown-linux-gnu -> binaries/linux64); the target's standard library
                    (`rustup target add TRIPLE`) and a linker for it must be installed
@@ -157,8 +163,9 @@ fn run(options: &Options) -> Result<bool, String> {
     let mut up_to_date = true;
     for spec in &FMUS {
         let xml = (spec.model_description)();
-        let id = model_identifier(&xml)?;
-        up_to_date &= sync_committed(&root.join(spec.committed_xml), &xml, options.check)?;
+        let id = spec.model_identifier;
+        let committed = root.join(spec.folder).join("modelDescription.xml");
+        up_to_date &= sync_committed(&committed, &xml, options.check)?;
 
         let library = (platform.library)(&spec.package.replace('-', "_"));
         let library_path = target.join(&platform.triple).join("release").join(&library);
@@ -182,9 +189,13 @@ fn run(options: &Options) -> Result<bool, String> {
                 executable: false,
             },
         ];
-        entries.extend(resource_entries(&root.join(spec.resources))?);
+        entries.extend(spec.resources.iter().map(|r| Entry {
+            path: format!("resources/{}", r.path),
+            data: r.bytes.to_vec(),
+            executable: false,
+        }));
 
-        stage(&out.join(&id), &entries)?;
+        stage(&out.join(id), &entries)?;
         let fmu_path = out.join(format!("{id}.fmu"));
         let bytes = archive::zip_bytes(&entries)?;
         fs::write(&fmu_path, &bytes).map_err(|e| format!("{}: {e}", fmu_path.display()))?;
@@ -289,23 +300,21 @@ fn cargo_build_release(root: &Path, target: &Path, platform: &Platform) -> Resul
     for (from, to) in remaps {
         flags.push(format!("--remap-path-prefix={}={to}", from.display()));
     }
-    let mut command = Command::new(cargo);
-    command
-        .current_dir(root)
-        .args(["build", "--release", "--target", &platform.triple])
-        .env("CARGO_ENCODED_RUSTFLAGS", flags.join("\x1f"))
-        .env_remove("RUSTFLAGS");
     for spec in &FMUS {
-        command.args(["-p", spec.package]);
+        let status = Command::new(&cargo)
+            .current_dir(root)
+            .args(["rustc", "--release", "--target", &platform.triple])
+            .args(["-p", spec.package, "--lib", "--crate-type", "cdylib"])
+            .args(["--features", "export"])
+            .env("CARGO_ENCODED_RUSTFLAGS", flags.join("\x1f"))
+            .env_remove("RUSTFLAGS")
+            .status()
+            .map_err(|e| format!("cannot run cargo: {e}"))?;
+        if !status.success() {
+            return Err(format!("building {} failed: {status}", spec.package));
+        }
     }
-    let status = command
-        .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("cargo build failed: {status}"))
-    }
+    Ok(())
 }
 
 /// Cargo's home folder (`$CARGO_HOME`, else `~/.cargo`), where the registry's sources are.
@@ -313,19 +322,6 @@ fn cargo_home() -> Option<PathBuf> {
     std::env::var_os("CARGO_HOME")
         .map(PathBuf::from)
         .or_else(|| std::env::var_os("HOME").map(|h| Path::new(&h).join(".cargo")))
-}
-
-/// `CoSimulation@modelIdentifier`, which names the shared library inside the FMU.
-fn model_identifier(xml: &str) -> Result<String, String> {
-    let key = "modelIdentifier=\"";
-    let start = xml
-        .find(key)
-        .ok_or("generated modelDescription.xml has no modelIdentifier")?
-        + key.len();
-    let len = xml[start..]
-        .find('"')
-        .ok_or("unterminated modelIdentifier")?;
-    Ok(xml[start..start + len].to_owned())
 }
 
 /// Writes the committed copy of a generated file, or with `check` only reports whether it is current.
@@ -344,37 +340,6 @@ fn sync_committed(path: &Path, generated: &str, check: bool) -> Result<bool, Str
     fs::write(path, generated).map_err(|e| format!("{}: {e}", path.display()))?;
     println!("updated {}", path.display());
     Ok(true)
-}
-
-/// Every regular file below `dir`, as `resources/<relative path>`. A missing dir means no resources.
-fn resource_entries(dir: &Path) -> Result<Vec<Entry>, String> {
-    let mut entries = Vec::new();
-    if dir.is_dir() {
-        collect_files(dir, dir, &mut entries)?;
-    }
-    Ok(entries)
-}
-
-fn collect_files(base: &Path, dir: &Path, entries: &mut Vec<Entry>) -> Result<(), String> {
-    let listing = fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    for item in listing {
-        let path = item.map_err(|e| e.to_string())?.path();
-        if path.is_dir() {
-            collect_files(base, &path, entries)?;
-        } else {
-            let relative = path.strip_prefix(base).expect("below base");
-            let parts: Vec<String> = relative
-                .components()
-                .map(|c| c.as_os_str().to_string_lossy().into_owned())
-                .collect();
-            entries.push(Entry {
-                path: format!("resources/{}", parts.join("/")),
-                data: fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?,
-                executable: false,
-            });
-        }
-    }
-    Ok(())
 }
 
 /// Replaces `dir` with exactly the archive's tree, so what tests load is what the .fmu holds.
@@ -406,16 +371,4 @@ fn report(path: &Path, data: &[u8]) {
         sha256::hex_digest(data),
         path.display()
     );
-}
-
-#[cfg(test)]
-mod tests {
-    use super::model_identifier;
-
-    #[test]
-    fn reads_model_identifier_attribute() {
-        let xml = r#"<fmiModelDescription><CoSimulation modelIdentifier="Animalopter" canHandleVariableCommunicationStepSize="true"/></fmiModelDescription>"#;
-        assert_eq!(model_identifier(xml).unwrap(), "Animalopter");
-        assert!(model_identifier("<fmiModelDescription/>").is_err());
-    }
 }

@@ -1,10 +1,10 @@
 //! libFuzzer target: random FMI call sequences on the `Plant` model through the layer's C entry
-//! points. The harness (decoding, shadow state machine, checks) is `tests/fmi_calls/mod.rs`,
+//! points. The harness (decoding, shadow state machine, checks) is the test kit's
+`fmi_calls` (`crates/test-kit/src/fmi_calls.rs`),
 //! shared with the stable smoke test `tests/fmi_fuzz_smoke.rs`.
 #![no_main]
 
-#[path = "../../tests/fmi_calls/mod.rs"]
-mod fmi_calls;
+use animalopter_test_kit::fmi_calls;
 
 use animalopter::models::Plant;
 use libfuzzer_sys::fuzz_target;
@@ -12,7 +12,7 @@ use std::sync::OnceLock;
 
 fn target() -> &'static fmi_calls::Target {
     static TARGET: OnceLock<fmi_calls::Target> = OnceLock::new();
-    TARGET.get_or_init(|| fmi_calls::plant_target(concat!(env!("CARGO_MANIFEST_DIR"), "/..")))
+    TARGET.get_or_init(fmi_calls::plant_target)
 }
 
 fuzz_target!(|data: &[u8]| {

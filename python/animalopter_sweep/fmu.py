@@ -75,7 +75,7 @@ class Instance:
 
     def _log_problems(self):
         # Errors and discards (why a step diverged) are always logged; warnings only with logging on in their
-        # categories (src/fmi/logger.rs). Set again after every reset, which may restore the defaults.
+        # categories (crates/fmi/src/logger.rs). Set again after every reset, which may restore the defaults.
         self.fmu.setDebugLogging(True, ["logStatusWarning", "logStatusDiscard"])
 
     def log_message(self, status, message):

@@ -1,5 +1,5 @@
 """The closed loop of plant and NID controller on fmpy, with the Rust master's `Ordered` coupling
-(fmu-build/examples/support/master.rs; wiring as in the interface: plant outputs V, alpha, theta, q, altitude
+(crates/test-kit/src/master.rs; wiring as in the interface: plant outputs V, alpha, theta, q, altitude
 → controller inputs of the same names, controller outputs featherAmplitude, tailDeflection → plant inputs).
 
 Shared by the sweep's closed-loop scenario and by tests/python/closed_loop.py (which checks it bitwise against

@@ -1,5 +1,5 @@
 """The animalopter closed loop in Python masters: fmpy's FMU2Slave (same coupling as the Rust master
-fmu-build/examples/support/master.rs), fmpy's SSP simulator on examples/ssp/SystemStructure.ssd, and a
+crates/test-kit/src/master.rs), fmpy's SSP simulator on examples/ssp/SystemStructure.ssd, and a
 container FMU made by fmu_manipulation_toolbox's fmucontainer. Shared by test_closed_loop.py.
 
 As a script: `python tests/python/closed_loop.py ssp|container` writes target/fmu/ClosedLoop.ssp (the shipped
@@ -297,7 +297,7 @@ def fly_container(sc, container):
 
 
 def run_rust(sc, out, coupling="ordered"):
-    """The Rust master (fmu-build/examples/closed_loop.rs) on the same scenario; returns (columns, rows)."""
+    """The Rust master (examples/closed_loop.rs) on the same scenario; returns (columns, rows)."""
     cmd = ["cargo", "run", "--quiet", "--release", "-p", "fmu-build", "--example", "closed_loop", "--",
            "--no-plots", "--out", str(out), "--fmu-dir", str(FMU_DIR), "--coupling", coupling] + sc.cli()
     run = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=1800)

@@ -1,6 +1,6 @@
 """The closed loop (plant + NID controller) in four masters, and the closed-loop requirements.
 
-Masters: the Rust master (fmu-build/examples/closed_loop.rs, rust-fmi), fmpy's FMU2Slave with the same
+Masters: the Rust master (examples/closed_loop.rs, rust-fmi), fmpy's FMU2Slave with the same
 coupling, fmpy's SSP simulator on examples/ssp/SystemStructure.ssd, and a container FMU made by
 fmu_manipulation_toolbox's fmucontainer, simulated by fmpy.
 
