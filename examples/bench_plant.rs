@@ -29,8 +29,8 @@ fn main() {
         .find_map(|a| a.strip_prefix("--steps-per-cycle="))
         .map(|s| s.parse().expect("internal steps per flapping cycle"));
     let steps = (seconds / 1e-3).round() as usize;
-    let section = SectionModel::clark_y()
-        .expect("Clark Y polar (crates/physics/data/clarky_polar.csv)");
+    let section =
+        SectionModel::clark_y().expect("Clark Y polar (crates/physics/data/clarky_polar.csv)");
     let mut cfg = FlightConfig::trimmed_default();
     if let Some(n) = steps_per_cycle {
         cfg.step_fraction = 1.0 / n;

@@ -1,14 +1,14 @@
-//! The controller's internal model (`controller_model_at`, the lag states on their periodic
+//! The controller's internal model (`build_at`, the lag states on their periodic
 //! orbit) against the resolution of its cycle averages, T/400 … T/25 (RK4 steps per flapping
-//! cycle; the controller's default is `controller_model::STEPS_PER_CYCLE`, its FMU parameter
+//! cycle; the controller's default is `cycle_model::STEPS_PER_CYCLE`, its FMU parameter
 //! `model.stepsPerCycle`): for each, the build time, the model's level trim at 10 m/s and the
 //! three largest changes of the 12 coefficients (at the 5 airspeeds of the controller's grid,
 //! relative to the column's largest value) against the finest fit, T/400.
 //!
 //! Run: `cargo run --release --example ctrl_model_resolution`
 use animalopter::aero::polar::SectionModel;
+use animalopter::control::cycle_model::{build_at, coefficient_columns};
 use animalopter::control::longitudinal::LongitudinalModel;
-use animalopter::control::controller_model::{coefficient_columns, controller_model_at};
 use animalopter::flight::{FlightConfig, FlightSim};
 
 const NAMES: [&str; 12] = [
@@ -22,7 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     cfg.warm_cycles = 0;
     let sim = FlightSim::new(cfg, SectionModel::clark_y()?)?;
     let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
-    let reference = controller_model_at(&sim, &speeds, 400)?;
+    let reference = build_at(&sim, &speeds, 400)?;
     let scale: Vec<f64> = (0..12)
         .map(|i| {
             speeds
@@ -59,7 +59,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     for steps in [400, 200, 100, 80, 64, 50, 40, 32, 25] {
         let t0 = std::time::Instant::now();
-        match controller_model_at(&sim, &speeds, steps) {
+        match build_at(&sim, &speeds, steps) {
             Ok(m) => report(format!("T/{steps}"), &m, t0.elapsed().as_secs_f64()),
             Err(e) => println!("T/{steps}: {e}"),
         }

@@ -45,8 +45,8 @@ fn cycle_means(
 }
 
 fn main() {
-    let section = SectionModel::clark_y()
-        .expect("Clark Y polar (crates/physics/data/clarky_polar.csv)");
+    let section =
+        SectionModel::clark_y().expect("Clark Y polar (crates/physics/data/clarky_polar.csv)");
     let args: Vec<String> = std::env::args().collect();
     let blend = match args.iter().position(|a| a == "--stall-blend") {
         Some(i) => args

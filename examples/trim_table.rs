@@ -59,7 +59,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         p.initial_speed, p.alpha, p.alpha.to_degrees(), p.theta, p.theta.to_degrees(), p.pitch_rate, p.feather_amplitude, p.feather_amplitude.to_degrees(), p.tail_deflection, p.tail_deflection.to_degrees());
     let t0 = std::time::Instant::now();
     let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
-    let model = animalopter::control::controller_model::controller_model(&sim, &speeds)?;
+    let model = animalopter::control::cycle_model::build(&sim, &speeds)?;
     println!(
         "\ncontroller model (LongitudinalModel) on V = {speeds:?} built in {:.3} s",
         t0.elapsed().as_secs_f64()

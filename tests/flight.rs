@@ -2,13 +2,13 @@
 
 use animalopter::aero::polar::SectionModel;
 use animalopter::aero::strip::{StripParams, StripTheory, WindTunnel};
+use animalopter::dynamics::Controls;
 use animalopter::flight::{AeroModel, FlightConfig, FlightError, FlightSim, FlightState};
 use animalopter::trim::{longitudinal_jacobian, Trim, DEFAULT_TRIM};
 
 fn clark() -> SectionModel {
-    SectionModel::clark_y().expect(
-        "Clark Y polar crates/physics/data/clarky_polar.csv (from tests/reference/polar)",
-    )
+    SectionModel::clark_y()
+        .expect("Clark Y polar crates/physics/data/clarky_polar.csv (from tests/reference/polar)")
 }
 
 fn trimmed() -> FlightSim {
@@ -23,7 +23,7 @@ fn wind_tunnel_mode_reproduces_the_wind_tunnel_runner() {
     cfg.warm_cycles = 0;
     cfg.initial.speed = 8.0;
     cfg.initial.alpha = 0.05;
-    cfg.controls = [0.2, 0.0];
+    cfg.controls = Controls::new(0.2, 0.0);
     let mut sim = FlightSim::new(cfg.clone(), clark()).unwrap();
     let n = sim.steps_per_cycle() as usize;
     let cycles = 4;
@@ -231,7 +231,7 @@ fn ten_seconds_of_free_flight_from_trim_stay_at_trim() {
 }
 
 #[test]
-fn controller_model_trims_where_the_plant_does() {
+fn the_controllers_cycle_model_trims_where_the_plant_does() {
     // The controller's LongitudinalModel filled from cycle-averaged strip-theory runs must trim
     // where the plant's cycle-averaged model does (same physics, affine fit about a base point
     // within ~0.5° of the trim: the fit's own error is second order in that distance) and near
@@ -239,7 +239,7 @@ fn controller_model_trims_where_the_plant_does() {
     let sim = trimmed();
     let t0 = std::time::Instant::now();
     let speeds = [8.0, 9.5, 11.0, 12.5, 14.0];
-    let model = animalopter::control::controller_model::controller_model(&sim, &speeds).unwrap();
+    let model = animalopter::control::cycle_model::build(&sim, &speeds).unwrap();
     println!(
         "controller model built in {:.2} s",
         t0.elapsed().as_secs_f64()

@@ -5,12 +5,12 @@
 use animalopter::aero::panel::PanelSolver;
 use animalopter::aero::polar::SectionModel;
 use animalopter::aero::BodyMotion;
+use animalopter::dynamics::Controls;
 use animalopter::flight::{AeroModel, FlightConfig, FlightSim, FlightState};
 
 fn clark() -> SectionModel {
-    SectionModel::clark_y().expect(
-        "Clark Y polar crates/physics/data/clarky_polar.csv (from tests/reference/polar)",
-    )
+    SectionModel::clark_y()
+        .expect("Clark Y polar crates/physics/data/clarky_polar.csv (from tests/reference/polar)")
 }
 
 /// Trimmed default plant on a coarse lattice (2 × 6 panels, 20 steps per cycle, 2 wake
@@ -32,7 +32,7 @@ fn wind_tunnel_mode_reproduces_a_direct_panel_solver_run() {
     cfg.wind_tunnel = true;
     cfg.initial.speed = 8.0;
     cfg.initial.alpha = 0.05;
-    cfg.controls = [0.2, 0.0];
+    cfg.controls = Controls::new(0.2, 0.0);
     cfg.panel.warm_cycles = 1;
     let mut sim = FlightSim::new(cfg.clone(), clark()).unwrap();
     let n = cfg.panel.steps_per_cycle;

@@ -30,7 +30,6 @@
 //! into a tiny .so, dlopens it, and passes that function pointer to fmi2Instantiate. The C logger formats the message with vsnprintf and hands the
 //! result to a plain (non-variadic) Rust `extern "C"` sink through the componentEnvironment pointer.
 
-
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
@@ -173,26 +172,8 @@ extern "C" fn sink(
 // ---------------------------------------------------------------------------------------------
 // One FMU under test.
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum State {
-    StartAndEnd,
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
-
-const STATES: [State; 7] = [
-    State::StartAndEnd,
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
-    State::StepFailed,
-    State::Terminated,
-    State::Error,
-];
+use animalopter_test_kit::states::State;
+const STATES: [State; 7] = State::ALL;
 
 struct Fmu {
     id: &'static str,
@@ -604,22 +585,6 @@ impl Fmu {
 
 use State::*;
 
-fn alive(s: State) -> bool {
-    s != StartAndEnd
-}
-fn readable(s: State) -> bool {
-    matches!(
-        s,
-        InitializationMode | StepComplete | StepFailed | Terminated
-    )
-}
-fn writable(s: State) -> bool {
-    matches!(s, Instantiated | InitializationMode | StepComplete)
-}
-fn status_queries(s: State) -> bool {
-    matches!(s, StepComplete | StepFailed | Terminated)
-}
-
 /// What a call may return. `Lenient` marks the Error state's "for debugging only" reads, which the
 /// standard allows but does not require to succeed.
 #[derive(Debug, Clone, Copy)]
@@ -643,7 +608,7 @@ fn ok_if(allowed: bool) -> Expect {
 
 /// Valid-argument reads: OK where readable, allowed-but-not-required in Error, Error elsewhere.
 fn read_expect(s: State) -> Expect {
-    if readable(s) {
+    if s.readable() {
         E_OK
     } else if s == Error {
         Expect::Lenient
@@ -657,7 +622,7 @@ fn read_expect(s: State) -> Expect {
 /// only before initialization ends; outputs, calculated parameters and the independent variable never.
 fn settable(var: &Var, s: State) -> bool {
     match (var.causality.as_str(), var.variability.as_str()) {
-        ("input", _) | ("parameter", "tunable") => writable(s),
+        ("input", _) | ("parameter", "tunable") => s.writable(),
         ("parameter", _) => matches!(s, Instantiated | InitializationMode),
         _ => false,
     }
@@ -741,14 +706,14 @@ impl Fmu {
         let state_fns = if s == Error {
             Expect::Lenient
         } else {
-            ok_if(alive(s))
+            ok_if(s.alive())
         };
         match function {
             "fmi2GetTypesPlatform" | "fmi2GetVersion" => vec![("", Expect::NoCrash)],
             "fmi2SetDebugLogging" => reject_null(vec![
-                ("on, all categories", ok_if(alive(s))),
-                ("off", ok_if(alive(s))),
-                ("each declared category", ok_if(alive(s))),
+                ("on, all categories", ok_if(s.alive())),
+                ("off", ok_if(s.alive())),
+                ("each declared category", ok_if(s.alive())),
                 ("n=1, categories=NULL", E_ERR),
             ]),
             "fmi2Instantiate" => vec![
@@ -772,7 +737,7 @@ impl Fmu {
             "fmi2Terminate" => {
                 reject_null(vec![("", ok_if(matches!(s, StepComplete | StepFailed)))])
             }
-            "fmi2Reset" => reject_null(vec![("", ok_if(alive(s)))]),
+            "fmi2Reset" => reject_null(vec![("", ok_if(s.alive()))]),
             "fmi2GetReal" | "fmi2GetInteger" | "fmi2GetBoolean" | "fmi2GetString" => {
                 reject_null(vec![
                     ("all variables of the type", read_expect(s)),
@@ -785,7 +750,7 @@ impl Fmu {
             "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString" => {
                 let kind = function.trim_start_matches("fmi2Set");
                 let mut list = vec![
-                    ("nvr=0, NULL arrays", ok_if(writable(s))),
+                    ("nvr=0, NULL arrays", ok_if(s.writable())),
                     ("unknown vr", E_ERR),
                     ("vr=NULL, nvr=1", E_ERR),
                     ("value=NULL, nvr=1", E_ERR),
@@ -798,7 +763,7 @@ impl Fmu {
             "fmi2GetFMUstate" => reject_null(vec![("valid", state_fns), ("FMUstate*=NULL", E_ERR)]),
             "fmi2SetFMUstate" => reject_null(vec![
                 // The recovery path after an fmi2Error: restoring an earlier state must work.
-                ("a state saved earlier", ok_if(alive(s))),
+                ("a state saved earlier", ok_if(s.alive())),
                 ("NULL", E_ERR),
             ]),
             "fmi2FreeFMUstate" => reject_null(vec![
@@ -834,7 +799,7 @@ impl Fmu {
                 let provided = self.md.capability("canInterpolateInputs");
                 reject_null(vec![(
                     "first derivative of one input",
-                    ok_if(provided && writable(s)),
+                    ok_if(provided && s.writable()),
                 )])
             }
             "fmi2GetRealOutputDerivatives" => {
@@ -866,7 +831,7 @@ impl Fmu {
             | "fmi2GetIntegerStatus"
             | "fmi2GetBooleanStatus"
             | "fmi2GetStringStatus" => {
-                let q = status_queries(s);
+                let q = s.status_queries();
                 // FMI 2.0 §4.2.3: a status the slave cannot give yields fmi2Discard.
                 let available = match function {
                     "fmi2GetRealStatus" | "fmi2GetBooleanStatus" => ok_if(q),

@@ -31,7 +31,10 @@ fn compare(relative: &str, generated: String) {
 
 #[test]
 fn plant_description_is_committed() {
-    compare("fmus/animalopter/modelDescription.xml", model_description_xml::<Plant>());
+    compare(
+        "fmus/animalopter/modelDescription.xml",
+        model_description_xml::<Plant>(),
+    );
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription.xml");
     let link = std::fs::read_link(&root).expect("the top-level modelDescription.xml is a link");
     assert_eq!(link, Path::new("fmus/animalopter/modelDescription.xml"));
@@ -55,8 +58,8 @@ mod rules {
     use animalopter::fmi::*;
     use animalopter::models::{Controller, Plant};
     use quick_xml::events::attributes::Attributes;
-    use quick_xml::Reader;
     use quick_xml::events::Event;
+    use quick_xml::Reader;
     use std::collections::{BTreeMap, BTreeSet, HashMap};
 
     type Attrs = HashMap<String, String>;

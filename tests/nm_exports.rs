@@ -4,7 +4,6 @@
 //!
 //! Uses `nm -D --defined-only` (binutils) on the staged .so that `fmu-build` packed.
 
-
 use animalopter_test_kit::fmu_so::{shared_library, MODEL_IDENTIFIERS};
 
 /// FMI 2.0: 25 common functions and 9 co-simulation functions (fmi2Functions.h).

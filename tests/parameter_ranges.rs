@@ -164,7 +164,7 @@ const FIXES: &[(&str, &str)] = &[
 /// default all initialize and step (the trim's existence is not monotonic near the edge, e.g.
 /// wing.span 0.055 m has none while 0.05 m and 0.06 m have one, so a bisection would not do).
 #[test]
-fn controller_model_ranges_are_needed_and_hold_inside() {
+fn the_controllers_vehicle_ranges_are_needed_and_hold_inside() {
     let res = resources::<Controller>();
     let controller = Controller::variables();
     for v in &controller.variables {
@@ -198,9 +198,7 @@ fn controller_model_ranges_are_needed_and_hold_inside() {
 /// What the controller says at the plant's bound `x` of `name`, through the library (the
 /// FMU refuses to set a value outside the controller's range).
 fn controller_at_plant_bound(name: &str, x: f64) -> String {
-    use animalopter::models::controller::{
-        controller_model, load_clark_y, Design, ModelResolution,
-    };
+    use animalopter::models::controller::{internal_model, load_clark_y, Design, ModelResolution};
     let table = Controller::variables();
     let mut values = table.start_values();
     let vr = table.by_name(name).unwrap().vr;
@@ -209,10 +207,9 @@ fn controller_at_plant_bound(name: &str, x: f64) -> String {
         .find(|v| v.vr() == vr)
         .unwrap();
     values.set_real(var, x);
-    let clark_y =
-        load_clark_y(&animalopter_test_kit::resources::dir::<Controller>()).unwrap();
+    let clark_y = load_clark_y(&animalopter_test_kit::resources::dir::<Controller>()).unwrap();
     let resolution = ModelResolution::of(&values);
-    match Design::from_values(&values, |v| controller_model(v, resolution, Some(&clark_y)))
+    match Design::from_values(&values, |v| internal_model(v, resolution, Some(&clark_y)))
         .and_then(|d| d.build())
     {
         Ok(_) => {

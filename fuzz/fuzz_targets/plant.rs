@@ -1,6 +1,6 @@
 //! libFuzzer target: random FMI call sequences on the `Plant` model through the layer's C entry
 //! points. The harness (decoding, shadow state machine, checks) is the test kit's
-`fmi_calls` (`crates/test-kit/src/fmi_calls.rs`),
+//! `fmi_calls` (`crates/test-kit/src/fmi_calls.rs`),
 //! shared with the stable smoke test `tests/fmi_fuzz_smoke.rs`.
 #![no_main]
 

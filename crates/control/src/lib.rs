@@ -9,7 +9,7 @@
 //! * [`ripple_filter`], [`predictor`]: removing the flapping ripple from the measurements and
 //!   compensating the delay that costs;
 //! * [`altitude_hold`]: the outer altitude → pitch loop with anti-windup;
-//! * [`controller_model`]: that model filled from the plant's cycle averages;
+//! * [`cycle_model`]: that model filled from the plant's cycle averages;
 //! * [`autopilot`]: all of it assembled as the `NidController` FMU runs it.
 //!
 //! The design, the FMU's variables and the tests' numbers: `docs/nid-controller.md`.
@@ -17,7 +17,7 @@
 pub mod affine;
 pub mod altitude_hold;
 pub mod autopilot;
-pub mod controller_model;
+pub mod cycle_model;
 pub mod lie;
 pub mod longitudinal;
 pub mod nid;

@@ -28,7 +28,7 @@
 //! affine in u (Eq. 4).
 //!
 //! Every coefficient is a [`Spline`] in airspeed, so cycle-averaged strip-theory runs on a
-//! small grid of V can fill the model at initialization ([`crate::controller_model`]: forward
+//! small grid of V can fill the model at initialization ([`crate::cycle_model`]: forward
 //! differences at a base point per airspeed). [`fit_affine_in_control`] measures how far
 //! coefficients tabulated over γ0 are from the affine-in-γ0 assumption.
 
@@ -106,7 +106,7 @@ impl LongitudinalModel {
     /// I_yy = 1e-4 kg m² (a 0.2 m body), aspect ratio 5 lift slope, tail-sized stability and
     /// control derivatives, with a trim near 8 m/s at γ0 ≈ 14 deg. **Not** from strip theory:
     /// the test vehicle of the control library; the FMU's model is filled from cycle-averaged
-    /// strip theory ([`crate::controller_model`]).
+    /// strip theory ([`crate::cycle_model`]).
     pub fn placeholder() -> Self {
         let k = Spline::constant;
         Self {
@@ -257,7 +257,7 @@ impl<T: AdScalar> Coefficients<T> {
 
 impl AeroCoefficients {
     /// The twelve splines in field order (the order of the fit's columns,
-    /// [`crate::controller_model::coefficient_columns`]).
+    /// [`crate::cycle_model::coefficient_columns`]).
     pub fn splines(&self) -> [&Spline; 12] {
         [
             &self.cl0,

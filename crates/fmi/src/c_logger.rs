@@ -4,7 +4,7 @@
 //! master would show.
 
 use super::logger::CLoggerFn;
-use super::types::{fmi2ComponentEnvironment, fmi2Status};
+use crate::fmi2::types::{fmi2ComponentEnvironment, fmi2Status};
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_void, CStr};
 

@@ -1,31 +1,37 @@
-//! The generic FMI 2.0 co-simulation layer: the only place in the project with `unsafe`.
+//! The generic FMI co-simulation layer: the only place in the project with `unsafe`.
 //!
 //! A model implements [`FmuModel`] (its variable table, its start-up and its step) and a cdylib
 //! crate exports it with one line, `animalopter_fmi::export_fmi2!(crate::Model);`, which defines exactly
 //! the 34 `fmi2*` C functions of FMI 2.0 CS. Everything an FMU must get right regardless of the
-//! model (docs/fmi-layer.md, "FMI 2.0 rules the layer enforces") lives here once:
-//! * [`ffi`]: the C entry points: pointer checks, panic containment, the state mask;
-//! * [`instance`]: the state machine, value get/set with validation, steps, FMU states;
+//! model (docs/fmi-layer.md, "FMI 2.0 rules the layer enforces") lives here once.
+//!
+//! At the crate root, the parts a front end for any version of the standard builds on:
+//! * [`FmuModel`] and its types: what a model is, its start-up, its step, its checkpoint;
 //! * [`variables`]: the declarative variable table and the value store;
-//! * [`description`]: `modelDescription.xml`, the documentation and the GUID, generated from
-//!   the table;
-//! * [`logger`], [`uri`], [`fmu_state`], [`hash`], [`units`], [`types`]: the parts.
+//! * [`logger`], [`uri`], [`hash`], [`units`]: the parts.
+//!
+//! Under [`fmi2`], the FMI 2.0 front end: its C types, its entry points and the
+//! [`export_fmi2!`] macro, its state machine, the instance around a model, the serialized FMU
+//! state and the `modelDescription.xml` writer. Its modules are re-exported here at the paths
+//! the FMU crates and tests use (`animalopter_fmi::ffi`, `animalopter_fmi::types`, ...).
+//!
+//! A front end for FMI 3.0 would be a sibling module `fmi3/` with its own C types, entry
+//! points, export macro, state machine, instance and description writer, on the same
+//! [`FmuModel`] and [`VariableTable`], so the models would not change. Of the root parts,
+//! [`logger`] is written in FMI 2.0's terms (its statuses are `fmi2Status`, its sink the FMI
+//! 2.0 logger callback), and [`FmuModel::guid`] defaults to the FMI 2.0 description's hash.
 
-pub mod description;
-pub mod ffi;
-pub mod fmu_state;
+pub mod fmi2;
 pub mod hash;
-pub mod instance;
 pub mod logger;
-pub mod state_machine;
-pub mod types;
 pub mod units;
 pub mod uri;
 pub mod variables;
 
-pub use description::{documentation_html, guid, model_description_xml};
+pub use fmi2::description::{documentation_html, guid, model_description_xml};
+pub use fmi2::state_machine::State;
+pub use fmi2::{description, ffi, fmu_state, instance, state_machine, types};
 pub use logger::{Category, Logger};
-pub use state_machine::State;
 pub use variables::{
     Causality, EnumerationType, FmiEnum, Initial, Value, Values, VarId, VarType, Variability,
     Variable, VariableTable,
@@ -194,12 +200,10 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
 macro_rules! cached_guid {
     () => {{
         static GUID: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-        GUID.get_or_init($crate::description::guid::<Self>)
+        GUID.get_or_init($crate::fmi2::description::guid::<Self>)
             .clone()
     }};
 }
 
 #[cfg(test)]
 mod c_logger;
-#[cfg(test)]
-mod tests;

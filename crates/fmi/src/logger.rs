@@ -20,7 +20,7 @@
 //!   enables all); `fmi2SetDebugLogging(false, n, cats)` disables the named ones. An unknown
 //!   category name is an `fmi2Error` and changes nothing.
 
-use super::types::{fmi2ComponentEnvironment, fmi2Status, fmi2String};
+use crate::fmi2::types::{fmi2ComponentEnvironment, fmi2Status, fmi2String};
 use std::cell::RefCell;
 use std::ffi::CString;
 

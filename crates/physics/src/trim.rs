@@ -15,7 +15,7 @@
 //! **Linearization**: central differences of f̄ in the longitudinal states (u, w, q, θ).
 
 use crate::aero::polar::SectionModel;
-use crate::dynamics::{EulerAngles, RigidBodyState};
+use crate::dynamics::{Controls, EulerAngles, RigidBodyState};
 use crate::flight::{FlightConfig, FlightSim};
 pub use crate::trim_point::{TrimPoint, DEFAULT_TRIM};
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
@@ -118,7 +118,7 @@ fn level(speed: f64, alpha: f64) -> RigidBodyState<f64> {
 /// Mean accelerations (u̇, ẇ, Q̇) at level flight.
 fn residual(sim: &FlightSim, speed: f64, z: &Vector3<f64>) -> Vector3<f64> {
     let a = sim
-        .cycle_average(&level(speed, z[0]), [z[1], z[2]])
+        .cycle_average(&level(speed, z[0]), Controls::new(z[1], z[2]))
         .acceleration;
     Vector3::new(a[0], a[2], a[4])
 }
@@ -210,10 +210,7 @@ impl Trim {
         {
             return Err(TrimError::ControlOutOfLimits { point });
         }
-        let avg = sim.cycle_average(
-            &level(speed, z[0]),
-            [point.feather_amplitude, point.tail_deflection],
-        );
+        let avg = sim.cycle_average(&level(speed, z[0]), point.controls());
         Ok(Trim {
             point,
             mean_alpha: point.alpha,
@@ -232,7 +229,7 @@ impl Trim {
         c.initial.alpha = self.point.alpha;
         c.initial.theta = self.point.theta;
         c.initial.pitch_rate = self.point.pitch_rate;
-        c.controls = [self.point.feather_amplitude, self.point.tail_deflection];
+        c.controls = self.point.controls();
         c
     }
 }
@@ -265,7 +262,7 @@ fn body_of(z: &Vector6<f64>) -> RigidBodyState<f64> {
 fn shoot(sim: &FlightSim, speed: f64, z: &Vector6<f64>, lag: &[f64], means: [f64; 3]) -> Shot {
     let mut s = sim.clone();
     let b0 = body_of(z);
-    s.restart_from(b0, [z[4], z[5]], lag.to_vec(), means)
+    s.restart_from(b0, Controls::new(z[4], z[5]), lag.to_vec(), means)
         .expect("lag layout of the same plant");
     let n = s.steps_per_cycle();
     let (mut v_sum, mut a_sum, mut t_sum) = (0.0, 0.0, 0.0);
@@ -342,7 +339,7 @@ impl Trim {
             c.initial.alpha = start.alpha;
             c.initial.theta = start.theta;
             c.initial.pitch_rate = start.pitch_rate;
-            c.controls = [z[4], z[5]];
+            c.controls = Controls::new(z[4], z[5]);
             FlightSim::new(c, sim.theory().params().section.clone()).map_err(TrimError::Config)?
         };
         let (mut lag, mut means) = (held.state().lag.clone(), held.state().means.last);
@@ -415,7 +412,7 @@ impl Trim {
         // Mean actuator power over the converged cycle (outputs at every internal step).
         let power = {
             let mut s = sim.clone();
-            s.restart_from(body_of(&z), [z[4], z[5]], lag.clone(), means)
+            s.restart_from(body_of(&z), Controls::new(z[4], z[5]), lag.clone(), means)
                 .map_err(TrimError::Config)?;
             let n = s.steps_per_cycle();
             let mut p = 0.0;
@@ -473,9 +470,7 @@ pub fn longitudinal_jacobian(sim: &FlightSim, trim: &TrimPoint) -> Matrix4<f64> 
             Vector3::new(x[0], 0.0, x[1]),
             Vector3::new(0.0, x[2], 0.0),
         );
-        let a = sim
-            .cycle_average(&b, [trim.feather_amplitude, trim.tail_deflection])
-            .acceleration;
+        let a = sim.cycle_average(&b, trim.controls()).acceleration;
         nalgebra::Vector4::new(a[0], a[2], a[4], x[2])
     };
     let steps = [0.05, 0.05, 0.05, 0.005];
@@ -540,7 +535,7 @@ pub fn floquet_exponents(
     c.initial.alpha = trim.alpha;
     c.initial.theta = trim.theta;
     c.initial.pitch_rate = trim.pitch_rate;
-    c.controls = [trim.feather_amplitude, trim.tail_deflection];
+    c.controls = trim.controls();
     c.wind_tunnel = false;
     let relaxed =
         FlightSim::new(c, sim.theory().params().section.clone()).map_err(TrimError::Config)?;

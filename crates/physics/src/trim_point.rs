@@ -3,6 +3,8 @@
 //! which computes trim points and re-exports these). Plain data: no dependency on the rest of
 //! the crate.
 
+use crate::dynamics::Controls;
+
 use serde::{Deserialize, Serialize};
 
 /// A level-flight trim point (SI, rad): the plant's initial state at t = 0 (flapping phase 0)
@@ -24,6 +26,13 @@ pub struct TrimPoint {
     pub feather_amplitude: f64,
     /// δ_H, tailDeflection (rad).
     pub tail_deflection: f64,
+}
+
+impl TrimPoint {
+    /// The trim's controls (γ0, δ_H).
+    pub fn controls(&self) -> Controls<f64> {
+        Controls::new(self.feather_amplitude, self.tail_deflection)
+    }
 }
 
 /// The committed start values of the default plant: its periodic trim at 10 m/s, which the

@@ -172,8 +172,7 @@ pub fn plant_target() -> Target {
 /// and 10 leaves a margin for the vehicle parameters the fuzzer sets.
 pub fn controller_target() -> Target {
     Target {
-        resources: CString::new(crate::resources::uri::<nid_controller_fmu::Controller>())
-            .unwrap(),
+        resources: CString::new(crate::resources::uri::<nid_controller_fmu::Controller>()).unwrap(),
         pins: vec![
             ("model.stripCount", Value::Integer(1)),
             ("model.stepsPerCycle", Value::Integer(10)),
@@ -234,18 +233,9 @@ impl<'a> Bytes<'a> {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The shadow state machine (FMI 2.0 §4.2.4, Fig. 7),
-// written here independently of `animalopter_fmi::state_machine`.
+// The shadow of each instance, on the state table of [`crate::states`].
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum S {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
+pub use crate::states::State as S;
 
 /// What the master knows about an instance (or about a saved FMU state of it).
 #[derive(Clone, Copy, Debug)]
@@ -268,19 +258,6 @@ impl Shadow {
 }
 
 use S::*;
-
-fn readable(s: S) -> bool {
-    matches!(
-        s,
-        InitializationMode | StepComplete | StepFailed | Terminated
-    )
-}
-fn writable(s: S) -> bool {
-    matches!(s, Instantiated | InitializationMode | StepComplete)
-}
-fn status_queries(s: S) -> bool {
-    matches!(s, StepComplete | StepFailed | Terminated)
-}
 
 // ---------------------------------------------------------------------------------------------
 // The run.
@@ -698,7 +675,8 @@ impl<M: FmuModel> Run<'_, M> {
                     return;
                 }
                 StepComplete => ("fmi2Terminate", ffi::terminate::<M>(c)),
-                StepFailed | Error | Terminated => {
+                // A slot's shadow is never StartAndEnd: a freed instance leaves its slot.
+                StepFailed | Error | Terminated | StartAndEnd => {
                     let k = b.below(3);
                     if let (Some(saved), true) = (&self.saved[k], b.bool()) {
                         let restored = saved.shadow;
@@ -917,7 +895,7 @@ impl<M: FmuModel> Run<'_, M> {
             }
             let s = run.live(slot).unwrap().1.state;
             let args_ok = n == 0 || (known && !null_vr && !null_value);
-            let allowed = readable(s) || (s == Error && st == fmi2OK);
+            let allowed = s.readable() || (s == Error && st == fmi2OK);
             run.expect_allowed(slot, "fmi2Get*", allowed && args_ok, st);
             if st == fmi2OK && n > 0 {
                 match ty {
@@ -945,7 +923,7 @@ impl<M: FmuModel> Run<'_, M> {
                     }
                     _ => {}
                 }
-            } else if st != fmi2OK && readable(s) && args_ok {
+            } else if st != fmi2OK && s.readable() && args_ok {
                 finding!(
                     "fmi2Get* with valid arguments in {s:?} returned {st:?}: {}",
                     run.log.last_error.borrow()
@@ -1052,7 +1030,7 @@ impl<M: FmuModel> Run<'_, M> {
             run.expect_allowed(
                 slot,
                 "fmi2Set*",
-                writable(s) && (n == 0 || !(null_vr || null_value)),
+                s.writable() && (n == 0 || !(null_vr || null_value)),
                 st,
             );
             if st == fmi2OK && ty == VarType::Real {
@@ -1452,7 +1430,7 @@ impl<M: FmuModel> Run<'_, M> {
             run.expect_allowed(
                 slot,
                 "fmi2Get*Status",
-                status_queries(s.state) && !null_value && (0..=3).contains(&kind),
+                s.state.status_queries() && !null_value && (0..=3).contains(&kind),
                 st,
             );
             if st == fmi2OK {
@@ -1578,6 +1556,9 @@ pub fn file_uri(dir: &std::path::Path) -> CString {
     CString::new(crate::resources::file_uri(dir)).unwrap()
 }
 
+// The master hands the FMU its own saved states back, as a C master does: the pointers these
+// methods take are the ones `get_state`/`deserialize` returned, never arbitrary ones.
+#[allow(clippy::not_unsafe_ptr_arg_deref)]
 impl<M: FmuModel> Master<M> {
     /// `fmi2Instantiate` with debug logging on and every category enabled; `Err` carries what
     /// the FMU logged when it returned NULL.

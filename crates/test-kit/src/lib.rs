@@ -5,6 +5,7 @@
 //!   shadow of the FMI 2.0 state machine as the oracle (the fuzz targets and their smoke test);
 //! * [`fmu_so`]: where `fmu-build` put the FMUs, and the facts of their `modelDescription.xml`
 //!   the C-level tests read;
+//! * [`states`]: the FMI 2.0 co-simulation state table the masters' oracles check against;
 //! * [`resources`]: an FMU model's declared resources as a folder, as a master unpacks them;
 //! * [`master`] (feature `master`): the fixed-step closed-loop master on rust-fmi.
 
@@ -14,6 +15,7 @@ pub mod fmu_so;
 #[cfg(feature = "master")]
 pub mod master;
 pub mod resources;
+pub mod states;
 
 use std::path::{Path, PathBuf};
 

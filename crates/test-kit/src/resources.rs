@@ -33,6 +33,9 @@ pub fn uri<M: FmuModel>() -> String {
 /// A `file://` URI of a folder, with `%` and space percent-encoded (RFC 3986), as masters
 /// write them.
 pub fn file_uri(dir: &std::path::Path) -> String {
-    let path = dir.to_string_lossy().replace('%', "%25").replace(' ', "%20");
+    let path = dir
+        .to_string_lossy()
+        .replace('%', "%25")
+        .replace(' ', "%20");
     format!("file://{path}")
 }

@@ -6,21 +6,21 @@
 //! inputs and reads outputs from. The Clark Y section polar is loaded from the FMU's
 //! `resources/clarky_polar.csv` at instantiation.
 
-use crate::{model_variables, vehicle_param_list};
 use crate::vehicle::{
-    Vehicle, WingSection, TRIM_FEATHER_AMPLITUDE,
-    TRIM_TAIL_DEFLECTION, WING_SECTION,
+    Vehicle, WingSection, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION, WING_SECTION,
 };
-use animalopter_physics::aero::panel::Camber;
-use animalopter_physics::aero::polar::{PolarTable, SectionModel, CLARK_Y_POLAR};
-use animalopter_physics::flight::{
-    AeroModel as FlightAero, FlightConfig, FlightError, FlightSim, FlightState, InitialCondition,
-    Outputs, PanelSettings, StripSettings,
-};
+use crate::{model_variables, vehicle_param_list};
 use animalopter_fmi::logger::num;
 use animalopter_fmi::{
-    DefaultExperiment, Resource, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
-    StepResult, Values, VarId, Variable, VariableTable,
+    DefaultExperiment, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
+    Resource, StepResult, Value, Values, VarId, Variable, VariableTable,
+};
+use animalopter_physics::aero::panel::Camber;
+use animalopter_physics::aero::polar::{PolarTable, SectionModel};
+use animalopter_physics::dynamics::Controls;
+use animalopter_physics::flight::{
+    AeroModel as FlightAero, FlightConfig, FlightError, FlightSim, FlightState, Outputs,
+    PanelSettings,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
@@ -96,10 +96,59 @@ const LOADS_INDEPENDENT_OF: &[PlantVar] = &[
 ];
 
 /// The library's default flight ([`FlightConfig::trimmed_default`]): the start value of each
-/// parameter that sets one of its fields is that field, as the vehicle parameters' are the
-/// default vehicle's (`super::vehicle`), so each default is written once.
+/// parameter that sets one of its fields is that field ([`start`]), as the vehicle parameters'
+/// are the default vehicle's (`crate::vehicle`), so each default is written once.
 fn default_config() -> FlightConfig {
     FlightConfig::trimmed_default()
+}
+
+/// A field of [`FlightConfig`] that a parameter sets.
+enum Slot<'a> {
+    Real(&'a mut f64),
+    /// A count (an FMI Integer).
+    Count(&'a mut usize),
+    Flag(&'a mut bool),
+}
+
+impl PlantVar {
+    /// The field of `c` this parameter sets: the one place that pairs the plant's flight
+    /// parameters with the configuration, for their start values ([`start`]) and for reading
+    /// them back ([`config_of`]). `None` for every other variable (the vehicle parameters go
+    /// through [`crate::vehicle::VehicleParam::slot`]; `aeroModel` and `wing.section` are
+    /// enumerations that [`config_of`] reads).
+    fn slot(self, c: &mut FlightConfig) -> Option<Slot<'_>> {
+        use PlantVar::*;
+        use Slot::*;
+        Some(match self {
+            WindTunnel => Flag(&mut c.wind_tunnel),
+            V0 => Real(&mut c.initial.speed),
+            Alpha0 => Real(&mut c.initial.alpha),
+            Theta0 => Real(&mut c.initial.theta),
+            Q0 => Real(&mut c.initial.pitch_rate),
+            Altitude0 => Real(&mut c.initial.altitude),
+            AeroViscous => Flag(&mut c.strip.viscous),
+            StripCount => Count(&mut c.strip.count),
+            StripStallBlend => Real(&mut c.strip.stall_blend),
+            PanelChordwise => Count(&mut c.panel.chordwise),
+            PanelSpanwise => Count(&mut c.panel.spanwise),
+            PanelStepsPerCycle => Count(&mut c.panel.steps_per_cycle),
+            PanelWakeCycles => Count(&mut c.panel.wake_cycles),
+            PanelFreeWake => Flag(&mut c.panel.free_wake),
+            IntegratorMaxStepFraction => Real(&mut c.step_fraction),
+            _ => return None,
+        })
+    }
+}
+
+/// The start value of a flight parameter: its field of the default flight.
+fn start(v: PlantVar) -> Value {
+    let mut c = default_config();
+    match v.slot(&mut c) {
+        Some(Slot::Real(x)) => Value::Real(*x),
+        Some(Slot::Count(n)) => Value::Integer(*n as i32),
+        Some(Slot::Flag(b)) => Value::Boolean(*b),
+        None => panic!("{v:?} sets no field of the flight configuration"),
+    }
 }
 
 vehicle_param_list!(model_variables! {
@@ -111,24 +160,24 @@ vehicle_param_list!(model_variables! {
 
         // Configuration and initial state.
         AeroModel => Variable::enumeration("aeroModel", "AeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(self::AeroModel::of(default_config().aero_model) as i32),
-        WindTunnel => Variable::boolean("windTunnel", "true: the body is held fixed in a uniform stream (the paper's wind-tunnel experiment); false: free flight").parameter(default_config().wind_tunnel),
-        V0 => r("V0", "Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)").parameter(default_config().initial.speed).unit("m/s").range(0.1, 60.0),
-        Alpha0 => r("alpha0", "Initial angle of attack; in the wind tunnel, the body's incidence to the stream").parameter(default_config().initial.alpha).angle().range(-90.0 * DEG, 90.0 * DEG),
-        Theta0 => r("theta0", "Initial pitch angle (free flight)").parameter(default_config().initial.theta).angle().range(-90.0 * DEG, 90.0 * DEG),
-        Q0 => r("q0", "Initial pitch rate Q (free flight; the periodic trim's value at t = 0)").parameter(default_config().initial.pitch_rate).rate().range(-100.0, 100.0),
-        Altitude0 => r("altitude0", "Initial altitude above the flat earth").parameter(default_config().initial.altitude).unit("m").range(-1.0e4, 1.0e5),
+        WindTunnel => Variable::boolean("windTunnel", "true: the body is held fixed in a uniform stream (the paper's wind-tunnel experiment); false: free flight").parameter(start(PlantVar::WindTunnel)),
+        V0 => r("V0", "Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)").parameter(start(PlantVar::V0)).unit("m/s").range(0.1, 60.0),
+        Alpha0 => r("alpha0", "Initial angle of attack; in the wind tunnel, the body's incidence to the stream").parameter(start(PlantVar::Alpha0)).angle().range(-90.0 * DEG, 90.0 * DEG),
+        Theta0 => r("theta0", "Initial pitch angle (free flight)").parameter(start(PlantVar::Theta0)).angle().range(-90.0 * DEG, 90.0 * DEG),
+        Q0 => r("q0", "Initial pitch rate Q (free flight; the periodic trim's value at t = 0)").parameter(start(PlantVar::Q0)).rate().range(-100.0, 100.0),
+        Altitude0 => r("altitude0", "Initial altitude above the flat earth").parameter(start(PlantVar::Altitude0)).unit("m").range(-1.0e4, 1.0e5),
         FollowControls => Variable::boolean("init.followControls", "true: controls set between fmi2ExitInitializationMode and the first step fly the warm-up again, so the flight does not depend on when the master passes them. false: the warm-up keeps the controls held at fmi2ExitInitializationMode").parameter(true),
 
         // Aerodynamic model options.
-        AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(default_config().strip.viscous),
-        StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(default_config().strip.count as i32).range(1.0, 500.0),
-        StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within this angle of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow. 0 gives his sharp switch").parameter(default_config().strip.stall_blend).angle().range(0.0, 10.0 * DEG),
-        PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(default_config().panel.chordwise as i32).range(1.0, 50.0),
-        PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(default_config().panel.spanwise as i32).range(1.0, 200.0),
-        PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(default_config().panel.steps_per_cycle as i32).range(8.0, 5000.0),
-        PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(default_config().panel.wake_cycles as i32).range(0.0, 1000.0),
-        PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(default_config().panel.free_wake),
-        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period. A step above the RK4 stability limit of the aerodynamic lag states is shortened to that limit, with a warning in the log").parameter(default_config().step_fraction).dimensionless().range(1e-4, 0.25),
+        AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(start(PlantVar::AeroViscous)),
+        StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(start(PlantVar::StripCount)).range(1.0, 500.0),
+        StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within this angle of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow. 0 gives his sharp switch").parameter(start(PlantVar::StripStallBlend)).angle().range(0.0, 10.0 * DEG),
+        PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(start(PlantVar::PanelChordwise)).range(1.0, 50.0),
+        PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(start(PlantVar::PanelSpanwise)).range(1.0, 200.0),
+        PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(start(PlantVar::PanelStepsPerCycle)).range(8.0, 5000.0),
+        PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(start(PlantVar::PanelWakeCycles)).range(0.0, 1000.0),
+        PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(start(PlantVar::PanelFreeWake)),
+        IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period. A step above the RK4 stability limit of the aerodynamic lag states is shortened to that limit, with a warning in the log").parameter(start(PlantVar::IntegratorMaxStepFraction)).dimensionless().range(1e-4, 0.25),
 
         // Outputs: flight state (no direct feedthrough).
         V => r("V", "Airspeed").output(NONE).unit("m/s").initially(&[PlantVar::V0, PlantVar::Alpha0]),
@@ -262,46 +311,44 @@ fn section_for(
 }
 
 /// The flight configuration the parameters and inputs describe.
+/// The controls the master set (`featherAmplitude`, `tailDeflection`).
+fn controls_of(values: &Values) -> Controls<f64> {
+    Controls::new(
+        values.real(PlantVar::FeatherAmplitude),
+        values.real(PlantVar::TailDeflection),
+    )
+}
+
 fn config_of(values: &Values) -> (FlightConfig, WingSection) {
     use PlantVar::*;
     let vehicle = Vehicle::from_values(Plant::table(), values);
-    let config = FlightConfig {
+    let mut config = FlightConfig {
         vehicle: vehicle.params,
-        strip: StripSettings {
-            count: values.integer(StripCount).max(1) as usize,
-            viscous: values.boolean(AeroViscous),
-            stall_blend: values.real(StripStallBlend),
-        },
         aero_model: match values.item(AeroModel) {
             Some(self::AeroModel::Panel) => FlightAero::Panel,
             Some(self::AeroModel::Strip) | None => FlightAero::Strip,
         },
-        wind_tunnel: values.boolean(WindTunnel),
-        initial: InitialCondition {
-            speed: values.real(V0),
-            alpha: values.real(Alpha0),
-            theta: values.real(Theta0),
-            altitude: values.real(Altitude0),
-            pitch_rate: values.real(Q0),
-        },
-        controls: [values.real(FeatherAmplitude), values.real(TailDeflection)],
-        step_fraction: values.real(IntegratorMaxStepFraction),
+        controls: controls_of(values),
         // A step above the lag states' stability limit is shortened to it (and logged).
         limit_step_to_stability: true,
         panel: PanelSettings {
-            chordwise: values.integer(PanelChordwise) as usize,
-            spanwise: values.integer(PanelSpanwise) as usize,
-            steps_per_cycle: values.integer(PanelStepsPerCycle) as usize,
-            wake_cycles: values.integer(PanelWakeCycles) as usize,
-            free_wake: values.boolean(PanelFreeWake),
             camber: match vehicle.section {
                 crate::vehicle::WingSection::ClarkY => Camber::ClarkY,
                 crate::vehicle::WingSection::FlatPlate => Camber::Flat,
             },
             ..PanelSettings::default()
         },
-        ..FlightConfig::trimmed_default()
+        ..default_config()
     };
+    for &v in PlantVar::all() {
+        match v.slot(&mut config) {
+            Some(Slot::Real(x)) => *x = values.real(v),
+            // The declared ranges keep counts positive (strip.count at least 1).
+            Some(Slot::Count(n)) => *n = values.integer(v).max(0) as usize,
+            Some(Slot::Flag(b)) => *b = values.boolean(v),
+            None => {}
+        }
+    }
     (config, vehicle.section)
 }
 
@@ -346,7 +393,7 @@ impl Plant {
         if !values.boolean(FollowControls) {
             return Ok(false);
         }
-        let held = [values.real(FeatherAmplitude), values.real(TailDeflection)];
+        let held = controls_of(values);
         match &self.sim {
             Some(sim) if sim.time() == 0.0 && sim.config().controls != held => {}
             _ => return Ok(false),
@@ -359,21 +406,46 @@ impl Plant {
     }
 }
 
-/// The outputs that are functions of the body state alone ([`Outputs::of_body`]).
-const BODY_OUTPUTS: [PlantVar; 15] = {
-    use PlantVar::*;
-    [
-        V, Alpha, Beta, U, Vb, W, P, Q, R, Phi, Theta, Psi, X, Y, Altitude,
-    ]
-};
+/// One output of the table with the [`Outputs`] quantity it shows.
+#[derive(Clone, Copy, Debug)]
+struct OutputSlot {
+    /// The output's value reference.
+    vr: u32,
+    /// Its index in [`Outputs::values`].
+    index: usize,
+    /// Whether the body state alone gives it ([`Outputs::FROM_BODY`]).
+    from_body: bool,
+}
 
-/// The values of [`BODY_OUTPUTS`] in `o`.
-fn body_outputs(o: &Outputs) -> [(PlantVar, f64); 15] {
-    let x = [
-        o.V, o.alpha, o.beta, o.u, o.v, o.w, o.p, o.q, o.r, o.phi, o.theta, o.psi, o.x, o.y,
-        o.altitude,
-    ];
-    std::array::from_fn(|i| (BODY_OUTPUTS[i], x[i]))
+/// The table's outputs, each paired by name with the physics' quantity of the same name: the
+/// outputs are declared once in the physics ([`Outputs`]), and the table gives them their FMI
+/// description, unit and dependencies. Every output of the table has its quantity and every
+/// quantity but `time` (the FMI time itself) its output; the tests check both.
+fn output_slots() -> &'static [OutputSlot] {
+    static SLOTS: OnceLock<Vec<OutputSlot>> = OnceLock::new();
+    SLOTS.get_or_init(|| {
+        let table = Plant::table();
+        Outputs::NAMES
+            .iter()
+            .enumerate()
+            .filter_map(|(index, name)| {
+                let v = table.by_name(name)?;
+                Some(OutputSlot {
+                    vr: v.vr,
+                    index,
+                    from_body: Outputs::FROM_BODY[index],
+                })
+            })
+            .collect()
+    })
+}
+
+/// Writes the outputs in `o` that `keep` selects into `values`.
+fn write_outputs(o: &Outputs, values: &mut Values, keep: impl Fn(&OutputSlot) -> bool) {
+    let x = o.values();
+    for slot in output_slots().iter().filter(|s| keep(s)) {
+        values.set(slot.vr, Value::Real(x[slot.index]));
+    }
 }
 
 impl FmuModel for Plant {
@@ -381,16 +453,8 @@ impl FmuModel for Plant {
     const MODEL_NAME: &'static str = "Animalopter";
     const DESCRIPTION: &'static str =
         "Flapping-wing micro air vehicle (animalopter): rigid flapping and feathering wings, strip theory or panel method, 6-DOF flight";
-    const RESOURCES: &'static [Resource] = &[
-        Resource {
-            path: "README.txt",
-            bytes: include_bytes!("../resources/README.txt"),
-        },
-        Resource {
-            path: "clarky_polar.csv",
-            bytes: CLARK_Y_POLAR.as_bytes(),
-        },
-    ];
+    const RESOURCES: &'static [Resource] =
+        &crate::vehicle::resources(include_bytes!("../resources/README.txt"));
     const DOCUMENTATION: &'static str = "<p>The plant of the animalopter study: a micro air vehicle with two rigid wings \
 that flap about hinge lines along the body x-axis (&delta;(t) = &delta;<sub>0</sub> sin &omega;t) and feather about their span axes \
 (&gamma;(t) = &gamma;<sub>m</sub> + &gamma;<sub>0</sub> sin(&omega;t + &lambda;)). The wing loads come from a modified strip theory \
@@ -495,26 +559,8 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
                 }
             }
         };
-        sim.set_controls(values.real(FeatherAmplitude), values.real(TailDeflection));
-        let o = sim.outputs();
-        for (var, x) in body_outputs(&o).into_iter().chain([
-            (FlapAngle, o.flapAngle),
-            (FeatherAngle, o.featherAngle),
-            (CL, o.CL),
-            (CD, o.CD),
-            (Cm, o.Cm),
-            (CLMean, o.CL_mean),
-            (CDMean, o.CD_mean),
-            (Fx, o.Fx),
-            (Fy, o.Fy),
-            (Fz, o.Fz),
-            (Mx, o.Mx),
-            (My, o.My),
-            (Mz, o.Mz),
-            (Power, o.power),
-        ]) {
-            values.set_real(var, x);
-        }
+        sim.set_controls(controls_of(values));
+        write_outputs(&sim.outputs(), values, |_| true);
     }
 
     /// In initialization mode a get of body outputs alone (what a master reads to start a
@@ -526,7 +572,7 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
         if phase != Phase::Initialization
             || !vrs
                 .iter()
-                .all(|&vr| BODY_OUTPUTS.iter().any(|v| v.vr() == vr))
+                .all(|&vr| output_slots().iter().any(|s| s.vr == vr && s.from_body))
         {
             return false;
         }
@@ -537,9 +583,7 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
             return false;
         }
         let o = Outputs::of_body(0.0, &config.initial_body());
-        for (var, x) in body_outputs(&o) {
-            values.set_real(var, x);
-        }
+        write_outputs(&o, values, |s| s.from_body);
         true
     }
 
@@ -564,7 +608,7 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
         let Some(sim) = self.sim.as_mut() else {
             return StepResult::Error("the simulation was not initialized".into());
         };
-        sim.set_controls(values.real(FeatherAmplitude), values.real(TailDeflection));
+        sim.set_controls(controls_of(values));
         if let Err(e) = sim.advance(h) {
             // The layer restores the state of the step's start and tells the master the flight
             // is over.
@@ -589,17 +633,15 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
     /// failed [`FlightSim::advance`] already leaves the state as it found it, so the
     /// checkpoint is the controls before the step and the cycle count: no copy of the state at
     /// every communication point.
-    type Checkpoint = (Option<[f64; 2]>, u64);
+    type Checkpoint = (Option<Controls<f64>>, u64);
 
     fn checkpoint(&self) -> Self::Checkpoint {
         (self.sim.as_ref().map(|s| s.state().controls), self.cycles)
     }
 
     fn restore(&mut self, (controls, cycles): Self::Checkpoint) {
-        if let (Some(sim), Some([feather_amplitude, tail_deflection])) =
-            (self.sim.as_mut(), controls)
-        {
-            sim.set_controls(feather_amplitude, tail_deflection);
+        if let (Some(sim), Some(controls)) = (self.sim.as_mut(), controls) {
+            sim.set_controls(controls);
         }
         self.cycles = cycles;
     }
@@ -727,6 +769,30 @@ mod tests {
         assert_eq!(out.real(PlantVar::Power), o.power);
     }
 
+    /// The table's outputs and the physics' quantities pair up by name, one to one: every
+    /// output shows a quantity, and every quantity but the time is shown.
+    #[test]
+    fn every_output_is_a_physics_quantity_and_back() {
+        let table = Plant::table();
+        let outputs: Vec<&str> = table
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.name)
+            .collect();
+        let shown: Vec<&str> = output_slots()
+            .iter()
+            .map(|s| Outputs::NAMES[s.index])
+            .collect();
+        assert_eq!(outputs, shown);
+        let unshown: Vec<&str> = Outputs::NAMES
+            .iter()
+            .copied()
+            .filter(|n| !shown.contains(n))
+            .collect();
+        assert_eq!(unshown, ["time"]);
+    }
+
     /// In initialization mode a get of body outputs alone is answered from the initial
     /// condition without the warm-up, with the values the full calculation gives afterwards,
     /// bit for bit (from a start off the trim: pitch rate, α and θ apart); a get that includes
@@ -739,7 +805,12 @@ mod tests {
         values.set_real(PlantVar::Alpha0, 0.07);
         values.set_real(PlantVar::Theta0, 0.11);
         values.set_real(PlantVar::Q0, -0.2);
-        let body: Vec<u32> = BODY_OUTPUTS.iter().map(|v| v.vr()).collect();
+        let body: Vec<u32> = output_slots()
+            .iter()
+            .filter(|s| s.from_body)
+            .map(|s| s.vr)
+            .collect();
+        assert_eq!(body.len(), 15);
         let mut alone = values.clone();
         assert!(plant.calculate_only(Phase::Initialization, 0.0, &mut alone, &body));
         assert!(plant.sim.is_none(), "no simulation built for them");
@@ -750,8 +821,12 @@ mod tests {
         let mut full = values.clone();
         plant.calculate_outputs(Phase::Initialization, 0.0, &mut full);
         assert!(plant.sim.is_some());
-        for v in BODY_OUTPUTS {
-            assert_eq!(alone.real(v).to_bits(), full.real(v).to_bits(), "{v:?}");
+        for &vr in &body {
+            let bits = |values: &Values| match values.get(vr) {
+                Some(Value::Real(x)) => x.to_bits(),
+                other => panic!("{vr}: {other:?}"),
+            };
+            assert_eq!(bits(&alone), bits(&full), "vr {vr}");
         }
         assert_ne!(full.real(PlantVar::Q), 0.0);
     }
@@ -885,7 +960,8 @@ mod tests {
         assert_eq!(run(&mut g, 250), first);
         // The outputs did move (the feathering angle follows the kinematics), so the
         // comparison above compared something.
-        let feather: std::collections::HashSet<_> = first.chunks(outs.len()).map(|c| c[1]).collect();
+        let feather: std::collections::HashSet<_> =
+            first.chunks(outs.len()).map(|c| c[1]).collect();
         assert!(feather.len() > 100);
         assert_eq!(f.free_state(&mut st), fmi2OK);
         assert_eq!(g.free_state(&mut st2), fmi2OK);

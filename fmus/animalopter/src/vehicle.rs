@@ -9,8 +9,9 @@
 //! 5 Hz, ±20° no plausible vehicle of this wing flies level (`docs/vehicle.md`). Set
 //! `flap.frequency = 5` and `flap.amplitude = 20 deg` for the paper's wind-tunnel case.
 
+use animalopter_fmi::{EnumerationType, FmiEnum, Resource, Value, Values, Variable, VariableTable};
+use animalopter_physics::aero::polar::CLARK_Y_POLAR;
 use animalopter_physics::dynamics::VehicleParams;
-use animalopter_fmi::{EnumerationType, FmiEnum, Value, Values, Variable, VariableTable};
 use animalopter_physics::kinematics::WingKinematics;
 use animalopter_physics::trim::DEFAULT_TRIM;
 use serde::{Deserialize, Serialize};
@@ -92,6 +93,21 @@ macro_rules! vehicle_param_enum {
 }
 
 vehicle_param_list!(vehicle_param_enum! {});
+
+/// The `resources/` of an FMU of this vehicle: its `README.txt` and the Clark Y polar
+/// ([`CLARK_Y_POLAR`]) that `wing.section = clarkY` reads at instantiation.
+pub const fn resources(readme: &'static [u8]) -> [Resource; 2] {
+    [
+        Resource {
+            path: "README.txt",
+            bytes: readme,
+        },
+        Resource {
+            path: "clarky_polar.csv",
+            bytes: CLARK_Y_POLAR.as_bytes(),
+        },
+    ]
+}
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -273,5 +289,4 @@ mod tests {
         assert!(close(k.feather_axis, p.feather_axis) && close(k.root_offset, p.root_offset));
         assert_eq!(v.section, WingSection::ClarkY);
     }
-
 }

@@ -3,7 +3,7 @@
 //!
 //! The variable table below is the complete interface; the law is
 //! [`LongitudinalAutopilot`] (`docs/nid-controller.md`), built at the end of initialization
-//! around the internal model [`controller_model`] of the controller's own vehicle parameters.
+//! around the internal model [`internal_model`] of the controller's own vehicle parameters.
 //!
 //! Timing: the controller is sampled at the communication points. At a point t the outputs are
 //! the control for the inputs (measurements and commands) set at t — direct feedthrough, so a
@@ -17,13 +17,6 @@
 //! ([`LongitudinalAutopilot::step`]); the held output and the update clock are part of the FMU
 //! state.
 
-use animalopter_fmu::vehicle::WingSection;
-use animalopter_fmu::{model_variables, vehicle_param_list};
-use animalopter_fmu::vehicle::{
-    Vehicle, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION,
-    WING_SECTION,
-};
-use animalopter_physics::aero::polar::{PolarTable, SectionModel, CLARK_Y_POLAR};
 use animalopter_control::altitude_hold::AltitudeHoldParams;
 use animalopter_control::autopilot::{
     AutopilotOutput, AutopilotParams, AutopilotState, LongitudinalAutopilot, Measurement, Reference,
@@ -31,11 +24,18 @@ use animalopter_control::autopilot::{
 use animalopter_control::longitudinal::LongitudinalModel;
 use animalopter_control::nid::{ControlLimits, Inversion, SingularityGuard};
 use animalopter_control::ripple_filter::RippleFilterKind;
-use animalopter_physics::flight::{FlightConfig, FlightSim, StripSettings};
 use animalopter_fmi::{
-    DefaultExperiment, Resource, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
-    StepResult, Value, Values, VarId, Variable, VariableTable,
+    DefaultExperiment, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
+    Resource, StepResult, Value, Values, VarId, Variable, VariableTable,
 };
+use animalopter_fmu::vehicle::WingSection;
+use animalopter_fmu::vehicle::{
+    Vehicle, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION, WING_SECTION,
+};
+use animalopter_fmu::{model_variables, vehicle_param_list};
+use animalopter_physics::aero::polar::{PolarTable, SectionModel};
+use animalopter_physics::aero::strip::DEFAULT_STRIP_COUNT;
+use animalopter_physics::flight::{FlightConfig, FlightSim, StripSettings};
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};
 
@@ -253,7 +253,7 @@ fn model_range(v: ControllerVar, declared: Variable) -> Variable {
     }
 }
 
-/// Airspeeds (m/s) at which [`controller_model`] fits the coefficients: the trimmable range of
+/// Airspeeds (m/s) at which [`internal_model`] fits the coefficients: the trimmable range of
 /// the default vehicle and a margin (`examples/trim_table.rs`).
 pub const MODEL_SPEEDS: [f64; 5] = [8.0, 9.5, 11.0, 12.5, 14.0];
 
@@ -267,10 +267,11 @@ pub struct ModelResolution {
     pub steps_per_cycle: usize,
 }
 
-/// The default: the plant's default strips and [`animalopter_control::controller_model::STEPS_PER_CYCLE`].
+/// The default: the plant's default strips ([`DEFAULT_STRIP_COUNT`]) and
+/// [`animalopter_control::cycle_model::STEPS_PER_CYCLE`].
 pub const DEFAULT_MODEL_RESOLUTION: ModelResolution = ModelResolution {
-    strips: 20,
-    steps_per_cycle: animalopter_control::controller_model::STEPS_PER_CYCLE,
+    strips: DEFAULT_STRIP_COUNT,
+    steps_per_cycle: animalopter_control::cycle_model::STEPS_PER_CYCLE,
 };
 
 impl ModelResolution {
@@ -285,16 +286,16 @@ impl ModelResolution {
 
 /// The controller's internal model of the vehicle from its own copy of the vehicle parameters:
 /// the cycle-averaged strip-theory coefficients of that vehicle
-/// ([`animalopter_control::controller_model::controller_model`]) on [`MODEL_SPEEDS`], with
+/// ([`animalopter_control::cycle_model::build`]) on [`MODEL_SPEEDS`], with
 /// [`model_steps_per_cycle`] steps per cycle. `clark_y` is the Clark Y section (from the FMU's
 /// resources), needed unless `wing.section` is `flatPlate`.
-pub fn controller_model(
+pub fn internal_model(
     vehicle: &Vehicle,
     resolution: ModelResolution,
     clark_y: Option<&SectionModel>,
 ) -> Result<LongitudinalModel, String> {
     let (sim, steps) = model_plant(vehicle, resolution, clark_y)?;
-    animalopter_control::controller_model::controller_model_at(&sim, &MODEL_SPEEDS, steps)
+    animalopter_control::cycle_model::build_at(&sim, &MODEL_SPEEDS, steps)
 }
 
 /// The RK4 steps per flapping cycle the internal model's cycle averages take:
@@ -321,7 +322,7 @@ fn model_plant(
              FMU's resources/ (pass fmuResourceLocation) or wing.section = flatPlate",
         )?,
     };
-    // Only the configuration and the section are used (`controller_model` sets its own
+    // Only the configuration and the section are used (`internal_model` sets its own
     // states): no warm-up (at the plant's resolution it would cost more than the model), and
     // its own step, which the fit replaces, is shortened rather than refused.
     let config = FlightConfig {
@@ -380,7 +381,7 @@ impl ModelCache {
         match &self.0 {
             Some((v, r, m)) if v == vehicle && *r == resolution => Ok(m.clone()),
             _ => {
-                let m = controller_model(vehicle, resolution, clark_y)?;
+                let m = internal_model(vehicle, resolution, clark_y)?;
                 self.0 = Some((vehicle.clone(), resolution, m.clone()));
                 Ok(m)
             }
@@ -653,16 +654,8 @@ impl FmuModel for Controller {
     const MODEL_NAME: &'static str = "NidController";
     const DESCRIPTION: &'static str =
         "Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop";
-    const RESOURCES: &'static [Resource] = &[
-        Resource {
-            path: "README.txt",
-            bytes: include_bytes!("../resources/README.txt"),
-        },
-        Resource {
-            path: "clarky_polar.csv",
-            bytes: CLARK_Y_POLAR.as_bytes(),
-        },
-    ];
+    const RESOURCES: &'static [Resource] =
+        &animalopter_fmu::vehicle::resources(include_bytes!("../resources/README.txt"));
     const DOCUMENTATION: &'static str = "<p>The controller of the animalopter study (paper Section 7). It owns a \
 control-affine model x' = F(x) + G(x) u (Eq. 4) of the vehicle's cycle-averaged longitudinal motion, computes the Lie derivatives \
 (Eqs. 7, 9) and relative degrees of the tracked outputs y = h(x) (Eq. 5), inverts the decoupling matrix D(x) (Eq. 7) in the law \
@@ -869,10 +862,7 @@ mod tests {
                 assert_eq!(t.enumeration(E::TYPE.name), Some(&E::TYPE));
             }
         }
-        let (plant, controller) = (
-            animalopter_fmu::Plant::table(),
-            Controller::table(),
-        );
+        let (plant, controller) = (animalopter_fmu::Plant::table(), Controller::table());
         check::<AeroModel>(
             &[AeroModel::Strip as i32, AeroModel::Panel as i32],
             &[plant],
@@ -899,19 +889,23 @@ mod tests {
     /// parameter reaches its field, and no field is left to a default the table doesn't show.
     #[test]
     fn start_values_are_the_default_vehicle() {
-        for table in [
-            animalopter_fmu::Plant::table(),
-            Controller::table(),
-        ] {
+        for table in [animalopter_fmu::Plant::table(), Controller::table()] {
             let v = animalopter_fmu::vehicle::Vehicle::from_values(table, &table.start_values());
-            assert_eq!(v.params, animalopter_physics::dynamics::VehicleParams::default());
+            assert_eq!(
+                v.params,
+                animalopter_physics::dynamics::VehicleParams::default()
+            );
         }
         // Each parameter moves its own field.
         for &p in VehicleParam::ALL {
             let mut v = animalopter_physics::dynamics::VehicleParams::default();
             let Some(slot) = p.slot(&mut v) else { continue };
             *slot += 1.0;
-            assert_ne!(v, animalopter_physics::dynamics::VehicleParams::default(), "{p:?}");
+            assert_ne!(
+                v,
+                animalopter_physics::dynamics::VehicleParams::default(),
+                "{p:?}"
+            );
         }
     }
 
@@ -976,7 +970,7 @@ mod tests {
                 Value::Integer(steps),
             );
             let vehicle = Vehicle::from_values(Controller::table(), &v);
-            controller_model(&vehicle, ModelResolution::of(&v), c.clark_y.as_deref()).unwrap()
+            internal_model(&vehicle, ModelResolution::of(&v), c.clark_y.as_deref()).unwrap()
         };
         assert_eq!(c.design().unwrap().model, model(steps as i32));
         assert_eq!(model(8), model(steps as i32));

@@ -557,7 +557,11 @@ mod tests {
 
     /// The repository's reference data (`tests/reference/`, see its README).
     pub(crate) fn reference_dir() -> std::path::PathBuf {
-        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/reference")).to_path_buf()
+        Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/reference"
+        ))
+        .to_path_buf()
     }
 
     #[test]

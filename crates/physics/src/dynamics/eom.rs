@@ -84,20 +84,9 @@ impl<T: RealField + Copy> From<&Loads> for Wrench<T> {
 
 /// The generalized forces `(F', M')` of the module docs: external loads and gravity minus the
 /// inertial loads that do not depend on the unknowns (transport, centripetal, Coriolis,
-/// relative and gyroscopic terms of every part).
+/// relative and gyroscopic terms of every part). `sys` is the parts' [`SystemMass`] (it depends
+/// on time only, so the plant sums it once per time point).
 pub fn generalized_forces<T: RealField + Copy>(
-    parts: &[PartMotion<T>],
-    v: &Vector3<T>,
-    omega: &Vector3<T>,
-    gravity: &Vector3<T>,
-    ext: &Wrench<T>,
-) -> (Vector3<T>, Vector3<T>) {
-    generalized_forces_of(parts, &SystemMass::of(parts), v, omega, gravity, ext)
-}
-
-/// [`generalized_forces`] with the parts' [`SystemMass`] already summed (it depends on time
-/// only, so the plant computes it once per time point).
-pub fn generalized_forces_of<T: RealField + Copy>(
     parts: &[PartMotion<T>],
     sys: &SystemMass<T>,
     v: &Vector3<T>,
@@ -125,13 +114,9 @@ pub fn generalized_forces_of<T: RealField + Copy>(
     (f, m)
 }
 
-/// The 6×6 mass matrix `[[m E, −[S]×], [[S]×, I_O]]` of the unknowns `[v̇; ω̇]`.
-pub fn mass_matrix<T: RealField + Copy>(parts: &[PartMotion<T>]) -> Matrix6<T> {
-    mass_matrix_of(&SystemMass::of(parts))
-}
-
-/// [`mass_matrix`] from the summed [`SystemMass`].
-pub fn mass_matrix_of<T: RealField + Copy>(sys: &SystemMass<T>) -> Matrix6<T> {
+/// The 6×6 mass matrix `[[m E, −[S]×], [[S]×, I_O]]` of the unknowns `[v̇; ω̇]`, from the
+/// parts' summed [`SystemMass`].
+pub fn mass_matrix<T: RealField + Copy>(sys: &SystemMass<T>) -> Matrix6<T> {
     let s = sys.static_moment.cross_matrix();
     let mut mm = Matrix6::zeros();
     mm.fixed_view_mut::<3, 3>(0, 0)
@@ -153,7 +138,7 @@ pub fn accelerations<T: RealField + Copy>(
     ext: &Wrench<T>,
 ) -> (Vector3<T>, Vector3<T>) {
     let sys = SystemMass::of(parts);
-    let (f, m) = generalized_forces(parts, v, omega, gravity, ext);
+    let (f, m) = generalized_forces(parts, &sys, v, omega, gravity, ext);
     // Block elimination: the Schur complement of m E is I_G.
     let omega_dot = match sys.inertia_cg.cholesky() {
         Some(ch) => ch.solve(&(m - sys.cg.cross(&f))),
@@ -166,24 +151,11 @@ pub fn accelerations<T: RealField + Copy>(
 /// As [`accelerations`], with external loads that depend linearly on the accelerations:
 /// `ext_total = ext − A [v̇; ω̇]` with the (6×6, body axes, about O) added-mass matrix `A` of,
 /// e.g., the wings' apparent mass. Solves `(M + A) [v̇; ω̇] = [F'; M']` by Cholesky, with LU
-/// where that fails (A need not be symmetric). Returns NaNs if singular.
-pub fn accelerations_with_added_mass<T: RealField + Copy>(
-    parts: &[PartMotion<T>],
-    v: &Vector3<T>,
-    omega: &Vector3<T>,
-    gravity: &Vector3<T>,
-    ext: &Wrench<T>,
-    added_mass: &Matrix6<T>,
-) -> (Vector3<T>, Vector3<T>) {
-    let sys = SystemMass::of(parts);
-    let mm = mass_matrix_of(&sys);
-    accelerations_with_added_mass_of(parts, &sys, &mm, v, omega, gravity, ext, added_mass)
-}
-
-/// [`accelerations_with_added_mass`] with the time-dependent mass properties already at hand:
-/// the parts' [`SystemMass`] and its [`mass_matrix_of`] (bit-identical results).
+/// where that fails (A need not be symmetric). Returns NaNs if singular. `sys` and
+/// `mass_matrix` are the parts' [`SystemMass`] and its [`mass_matrix`] (they depend on time
+/// only, so the plant computes them once per time point).
 #[allow(clippy::too_many_arguments)]
-pub fn accelerations_with_added_mass_of<T: RealField + Copy>(
+pub fn accelerations_with_added_mass<T: RealField + Copy>(
     parts: &[PartMotion<T>],
     sys: &SystemMass<T>,
     mass_matrix: &Matrix6<T>,
@@ -193,7 +165,7 @@ pub fn accelerations_with_added_mass_of<T: RealField + Copy>(
     ext: &Wrench<T>,
     added_mass: &Matrix6<T>,
 ) -> (Vector3<T>, Vector3<T>) {
-    let (f, m) = generalized_forces_of(parts, sys, v, omega, gravity, ext);
+    let (f, m) = generalized_forces(parts, sys, v, omega, gravity, ext);
     let rhs = Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
     // The generalized mass of body, wings and apparent air mass is the matrix of a kinetic
     // energy: symmetric positive definite, so Cholesky (half the work of LU, no pivoting;

@@ -560,9 +560,10 @@ fn full_6x6_solve_agrees_with_block_elimination_and_added_mass_acts_as_mass() {
     };
     let (vd, wd) = accelerations(&parts, &v, &w, &g, &ext);
     let zero = nalgebra::Matrix6::zeros();
-    let (vd2, wd2) = accelerations_with_added_mass(&parts, &v, &w, &g, &ext, &zero);
+    let sys = SystemMass::of(&parts);
+    let mmat = mass_matrix(&sys);
+    let (vd2, wd2) = accelerations_with_added_mass(&parts, &sys, &mmat, &v, &w, &g, &ext, &zero);
     assert!((vd - vd2).norm() < 1e-12 * vd.norm() && (wd - wd2).norm() < 1e-12 * wd.norm());
-    let mmat = mass_matrix(&parts);
     assert!((mmat - mmat.transpose()).norm() == 0.0 && mmat.cholesky().is_some());
 
     let point = MassModel {
@@ -580,7 +581,9 @@ fn full_6x6_solve_agrees_with_block_elimination_and_added_mass_acts_as_mass() {
         added[(i, i)] = a;
     }
     let z = Vector3::zeros();
-    let (vd, wd) = accelerations_with_added_mass(&parts, &v, &z, &g, &ext, &added);
+    let sys = SystemMass::of(&parts);
+    let (vd, wd) =
+        accelerations_with_added_mass(&parts, &sys, &mass_matrix(&sys), &v, &z, &g, &ext, &added);
     let expect = (ext.force + g * 0.05) / (0.05 + a);
     assert!(
         (vd - expect).norm() < 1e-14 * expect.norm(),

@@ -37,13 +37,23 @@ pub struct VehicleParams {
     pub gravity: f64,
 }
 
-/// The plant's control inputs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The plant's control inputs, in the plant's state, configuration and equations of motion.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Controls<T> {
     /// γ0, feathering amplitude (rad) (`featherAmplitude`).
     pub feather_amplitude: T,
     /// δ_H, tail deflection (rad), positive trailing edge down (`tailDeflection`).
     pub tail_deflection: T,
+}
+
+impl<T> Controls<T> {
+    /// The controls γ0 (rad) and δ_H (rad).
+    pub fn new(feather_amplitude: T, tail_deflection: T) -> Self {
+        Self {
+            feather_amplitude,
+            tail_deflection,
+        }
+    }
 }
 
 impl Default for VehicleParams {

@@ -244,6 +244,15 @@ fn mirror_loads(l: &Loads) -> Loads {
     }
 }
 
+/// The evaluation points of one step in one [`Field`], with the velocity induced at them:
+/// per stored wing its collocation points, wing edge midpoints and (free wake) wake vertices.
+struct StepField {
+    field: Field,
+    /// Per stored wing: where its collocation points, edge midpoints and wake vertices start
+    /// in `field`.
+    offsets: Vec<(usize, usize, usize)>,
+}
+
 /// The unsteady vortex-lattice solver for the wing pair.
 ///
 /// Serializable (serde) as a whole — lattice, wake, circulations and clock — so that a
@@ -575,6 +584,11 @@ impl PanelSolver {
     }
 
     /// Advance one step with the body moving as `body`; returns the loads at this step.
+    ///
+    /// The steps in order, as PteraSoftware's unsteady solver takes them: the lattices take
+    /// the wings' poses, the wake and bound rings' influences on the collocation points, the
+    /// ring strengths, the solved bound rings' velocity at the edges and wake vertices, the
+    /// loads, the shedding of a new wake row and the wake's convection.
     pub fn step(&mut self, body: &BodyMotion) -> StepLoads {
         let asymmetric = body.velocity.y != 0.0 || body.rates.x != 0.0 || body.rates.z != 0.0;
         if self.mirror && asymmetric {
@@ -582,13 +596,36 @@ impl PanelSolver {
             self.wings.push(left);
             self.mirror = false;
         }
-        let (nc, ns) = (self.cfg.chordwise, self.cfg.spanwise);
-        let cols = ns + 1;
-        let np = nc * ns;
+        let t = self.time;
+        self.place_lattices(body);
+        let (mut points, a, rhs) = self.influences(body);
+        self.strengths(a, &rhs);
+        self.add_bound_velocities(&mut points);
+        self.loads(body, &points);
+        self.shed();
+        self.convect(body, &points);
+
+        let right = self.wings[0].loads;
+        let left = if self.mirror {
+            mirror_loads(&right)
+        } else {
+            self.wings[1].loads
+        };
+        self.step += 1;
+        self.time = t + self.dt;
+        StepLoads {
+            time: t,
+            wings: [right, left],
+        }
+    }
+
+    /// Geometry: every stored wing's lattice at its pose at the step's time tₙ (body axes, m),
+    /// the previous collocation points and edge midpoints kept for the motion's backward
+    /// differences. At the first step the "previous" lattice is the pose one step earlier,
+    /// so the wing starts already moving rather than from an impulsive jerk of motion.
+    fn place_lattices(&mut self, body: &BodyMotion) {
         let dt = self.dt;
         let t = self.time;
-        // Geometry. At the first step the "previous" lattice is the pose one step earlier,
-        // so the wing starts already moving rather than from an impulsive jerk of motion.
         for w in 0..self.wings.len() {
             let side = self.wings[w].side;
             if self.step == 0 {
@@ -605,7 +642,19 @@ impl PanelSolver {
             let pose = self.kin.pose(side, &self.kin.angles(t));
             self.place(w, &pose, body);
         }
+    }
 
+    /// Influences: the evaluation points of the step (collocation points, wing edge
+    /// midpoints, wake vertices when the wake is free) with the velocity the wakes induce at
+    /// them (m/s, body axes), and the no-penetration system over all stored wings' panels
+    /// (step 2 of the module docs): `A` the normal velocity at collocation point i of bound
+    /// ring j at unit strength, `b` minus the normal velocity of the free stream, the wing's
+    /// motion and the wakes there.
+    fn influences(&self, body: &BodyMotion) -> (StepField, DMatrix<f64>, DVector<f64>) {
+        let (nc, ns) = (self.cfg.chordwise, self.cfg.spanwise);
+        let cols = ns + 1;
+        let np = nc * ns;
+        let dt = self.dt;
         // Evaluation points: collocation, wing edge midpoints, wake vertices (free wake).
         let mut field = Field::default();
         let mut offsets = Vec::new();
@@ -690,7 +739,15 @@ impl PanelSolver {
                 rhs[wi * np + i] = -v.dot(&w.normal[i]);
             }
         }
-        let gamma = a.lu().solve(&rhs).expect("singular vortex-lattice system");
+        (StepField { field, offsets }, a, rhs)
+    }
+
+    /// Strengths: the bound ring circulations Γ (m²/s, positive for positive lift on either
+    /// wing) solving `A Γ = b` of [`Self::influences`], the previous step's kept for the
+    /// dΓ/dt term of the loads.
+    fn strengths(&mut self, a: DMatrix<f64>, rhs: &DVector<f64>) {
+        let np = self.cfg.chordwise * self.cfg.spanwise;
+        let gamma = a.lu().solve(rhs).expect("singular vortex-lattice system");
         for (wi, w) in self.wings.iter_mut().enumerate() {
             w.gamma_prev = std::mem::take(&mut w.gamma);
             w.gamma = gamma.rows(wi * np, np).iter().copied().collect();
@@ -699,11 +756,16 @@ impl PanelSolver {
                 w.gamma_prev = vec![0.0; np];
             }
         }
+    }
+
+    /// Adds the velocity induced by the bound rings at their solved strengths (m/s, body
+    /// axes) at the edge midpoints and wake vertices of `points` (the collocation points are
+    /// not needed any more). The edges (the loads) take the exact sum; the wake vertices,
+    /// most of them far downstream of the wings, the tree when the wake uses it.
+    fn add_bound_velocities(&self, points: &mut StepField) {
+        let StepField { field, offsets } = points;
+        let threads = self.cfg.threads;
         let bound_seg = self.bound_segments();
-        // Velocities induced by the bound rings at the edges and wake vertices (the
-        // collocation points are not needed any more). The edges (the loads) take the exact
-        // sum; the wake vertices, most of them far downstream of the wings, the tree when
-        // the wake uses it.
         let (mut edges, mut verts) = (Field::default(), Field::default());
         let (mut edge_index, mut vert_index) = (Vec::new(), Vec::new());
         for (wi, &(_, o_e, o_w)) in offsets.iter().enumerate() {
@@ -731,10 +793,20 @@ impl PanelSolver {
                 field.w[i] += f.w[k];
             }
         }
+    }
 
-        // Loads.
+    /// Loads (step 3 of the module docs): per stored wing, the Kutta–Joukowski force on every
+    /// bound filament with its net circulation and local relative velocity, plus each panel's
+    /// dΓ/dt force along its normal; their sum, moment about O (body axes, N and N·m) and the
+    /// power the actuators deliver (W), and the forces attributed to the panels.
+    fn loads(&mut self, body: &BodyMotion, points: &StepField) {
+        let (nc, ns) = (self.cfg.chordwise, self.cfg.spanwise);
+        let cols = ns + 1;
+        let np = nc * ns;
+        let dt = self.dt;
+        let t = self.time;
+        let StepField { field, offsets } = points;
         let rho = self.cfg.rho;
-        let mirror = self.mirror;
         let kin = self.kin;
         for (wi, w) in self.wings.iter_mut().enumerate() {
             let (_, o_e, _) = offsets[wi];
@@ -801,8 +873,35 @@ impl PanelSolver {
             }
             w.loads = loads;
         }
+    }
 
-        // Shed and convect the wake.
+    /// Shedding (Kutta condition, step 4 of the module docs): the trailing-edge rings'
+    /// strengths become the newest wake ring row, of age Δt, and every older row ages by Δt
+    /// (s). The new row's vertices are the trailing-edge rings' back legs, which
+    /// [`Self::convect`] carries into the wake with the rest.
+    fn shed(&mut self) {
+        let (nc, ns) = (self.cfg.chordwise, self.cfg.spanwise);
+        let dt = self.dt;
+        for w in self.wings.iter_mut() {
+            let te_row = (nc - 1) * ns;
+            w.wake_gamma
+                .extend_from_slice(&w.gamma[te_row..te_row + ns]);
+            // PteraSoftware's age of wake row c (0 = newest) when it next induces velocity:
+            // (c + 1) Δt — the newest row has lived through the step that shed it.
+            w.wake_age.iter_mut().for_each(|a| *a += dt);
+            w.wake_age.push(dt);
+        }
+    }
+
+    /// Convection: every wake vertex and the trailing-edge rings' back legs move over Δt with
+    /// the local velocity (body axes, m/s): the free stream plus everything induced at them
+    /// (a force-free wake, `points`) or the free stream only. The rows beyond the wake's
+    /// length (`wake_cycles`) then leave, oldest first.
+    fn convect(&mut self, body: &BodyMotion, points: &StepField) {
+        let cols = self.cfg.spanwise + 1;
+        let ns = self.cfg.spanwise;
+        let dt = self.dt;
+        let StepField { field, offsets } = points;
         let max_rows = self.max_wake_rows();
         let free = self.cfg.free_wake;
         for (wi, w) in self.wings.iter_mut().enumerate() {
@@ -821,13 +920,6 @@ impl PanelSolver {
                 }
             }
             w.wake = new;
-            let te_row = (nc - 1) * ns;
-            w.wake_gamma
-                .extend_from_slice(&w.gamma[te_row..te_row + ns]);
-            // PteraSoftware's age of wake row c (0 = newest) when it next induces velocity:
-            // (c + 1) Δt — the newest row has lived through the step that shed it.
-            w.wake_age.iter_mut().for_each(|a| *a += dt);
-            w.wake_age.push(dt);
             let rows = w.wake_rows();
             if rows > max_rows {
                 let k = rows - max_rows;
@@ -835,19 +927,6 @@ impl PanelSolver {
                 w.wake_gamma.drain(..k * ns);
                 w.wake_age.drain(..k);
             }
-        }
-
-        let right = self.wings[0].loads;
-        let left = if mirror {
-            mirror_loads(&right)
-        } else {
-            self.wings[1].loads
-        };
-        self.step += 1;
-        self.time = t + dt;
-        StepLoads {
-            time: t,
-            wings: [right, left],
         }
     }
 

@@ -1,96 +1,34 @@
 //! Modified unsteady strip theory of the flapping wing pair (the paper's Section 4 method,
-//! compared with the panel method in Section 5), after DeLaurier (1993), in the time domain.
-//! The equations (S1)-(S12) cited below are those of `docs/strip-theory.md`.
+//! compared with the panel method in Section 5): DeLaurier's (1993) model written in the time
+//! domain, so that it holds for any motion (free flight, closed loop). The derivation, the
+//! equations (S1)-(S12) that the code cites, the section data, the verification and the limits
+//! are in `docs/strip-theory.md`.
 //!
-//! Each wing is cut into `strip.count` spanwise strips of equal width (uniform spacing; the
-//! strips do not interact, so the span integral is a midpoint rule of a smooth integrand
-//! except where the stall boundary crosses a strip). For each strip and any motion:
+//! Each wing is cut into `strip.count` spanwise strips of equal width that do not interact.
+//! A strip's attached loads are thin-airfoil loads at its ¾-chord flow angle, passed through
+//! a circulatory lag ([`super::wagner`]) and a finite-span factor, plus apparent mass; past
+//! static stall (smoothly over a band of angles) a cross-flow branch takes over.
 //!
-//! 1. **Relative flow.** The velocity of the strip's ¼-, ½- and ¾-chord points relative to the
-//!    air follows from the body's velocity and rates and the wing's flapping and feathering
-//!    (`crate::kinematics`). In the strip's own axes (chordwise e_c, upper normal e_n) the
-//!    air comes at the section with chordwise speed u and upwash w (normal velocity of the air
-//!    relative to the point, positive from below). The section speed is U = (u² + w½²)^½ at
-//!    mid-chord (spanwise flow is ignored, as in any strip theory). The pitch rate
-//!    θ̇ = (Ω + ω_rel)·e_p, e_p = e_n × e_c, is positive leading edge up.
-//! 2. **Quasi-steady angle** at ¾ chord, α¾ = w¾/U (the sine of the flow angle: Γ = πcU sin α
-//!    is the exact flat-plate circulation), so y = α¾ − α_L0 is the angle above zero lift
-//!    (S1). This is DeLaurier's α + θ̄ + α0 (his α0 = −α_L0) for any motion: pitch-rate,
-//!    plunge, body-rate and flapping contributions all come in through w¾.
-//! 3. **Circulatory lag** (S2): y passes through the indicial model of [`super::wagner`]
-//!    (states per strip, in reduced time of the strip's own U), giving ỹ; the finite-aspect-ratio
-//!    factor κ = πAR/(πAR + a) (= AR/(2 + AR) for the lift slope a = 2π) turns it into the
-//!    effective angle α_e = κ ỹ (S3). Multiplying the *total* angle by κ is DeLaurier's
-//!    AR/(2+AR) factor on the oscillating part together with his mean-downwash term
-//!    w0/U = 2(α0 + θ̄)/(2 + AR) on the mean: the two are the same for a steady mean plus
-//!    harmonics, and the product form needs no "mean" in arbitrary motion.
-//!    Lag by default: the four-term fit to Theodorsen's C(k) ([`IndicialLag::theodorsen_fit`]),
-//!    so that the 2-D limit (`aspect_ratio = None`, κ = 1) is Theodorsen's theory and the
-//!    finite wing is its Jones-type AR/(2+AR) correction. DeLaurier's own lag, Scherer's fit
-//!    of Jones's finite-span C′(k) (one term, [`IndicialLag::scherer`]), is an option; at
-//!    AR = 5 it lags much less (C′ = 0.94 − 0.13i against C = 0.77 − 0.19i at k = 0.157), and
-//!    as AR → ∞ it tends to a one-term 2-D lag that misses Theodorsen's C by several per cent
-//!    in F and more in G, so it cannot give the 2-D limit (`examples/strip_wind_tunnel.rs`
-//!    compares both lags with PteraSoftware's UVLM in the reference flapping case).
-//! 4. **Normal force**: circulatory dNc = ½ρ U V¼ c a α_e dy at ¼ chord (S5), with
-//!    V¼ = (u² + (U(α_e + α_L0) − ½cθ̇)²)^½ the relative speed at ¼ chord (S4);
-//!    apparent mass dNa = (ρπc²/4) ẇ½ dy at mid-chord (S6), ẇ½ the rate of change of
-//!    the mid-chord upwash, computed analytically from the kinematics (it contains DeLaurier's
-//!    Uα̇ − ¼cθ̈, and Theodorsen's ḧ + Uα̇ − baα̈). Body translational and angular
-//!    accelerations enter ẇ½ only when passed ([`BodyAcceleration`]); [`StripTheory::evaluate`]
-//!    neglects them (zero in the wind tunnel).
-//! 5. **Chordwise force** (positive forward, S7): leading-edge suction
-//!    ηs a (α_e + α_L0 − ¼cθ̇/U)² ½ρUV¼ c dy, camber −a α_L0 (α_e + α_L0) ½ρUV¼ c dy and
-//!    profile (friction) drag cd0(Re) ½ρu² c dy.
-//! 6. **Moments** (S8): Cm_ac ½ρUV¼c² dy and the apparent-mass couple about mid-chord
-//!    −(ρπc³Uθ̇/16 + ρπc⁴θ̈/128) dy (= Theodorsen's non-circulatory moment).
-//! 7. **Stall** (S10, S11): if the flow angle at the leading edge, α_e + α_L0 − ¾cθ̇/U, leaves
-//!    the section's static stall range, the strip is separated: normal force
-//!    Cd,cf ½ρ V̂ Vn c dy (Cd,cf = 1.98, Vn = w½, V̂ = (u² + Vn²)^½) at mid-chord plus half
-//!    the apparent mass, no chordwise force (DeLaurier's separated branch, no dynamic-stall
-//!    delay). The lag states keep following y, so reattachment is continuous in them.
-//!    **Stall band** (S12; a departure from DeLaurier, [`StripParams::stall_blend`], default
-//!    ±1.5°): within w of either stall angle the strip is a fraction s attached, s rising from
-//!    0 at `stall_min − w` to 1 at `stall_min + w` and falling back to 0 from `stall_max − w`
-//!    to `stall_max + w` (quintic smootherstep, C²), and every load is s times the attached
-//!    branch plus (1 − s) times the separated one: the forces, the couple, the apparent-mass
-//!    share (1 → ½) and the apparent-mass couple (1 → 0) in the added-mass matrix, hence the
-//!    power. Why: the sharp switch makes the strip loads jump in time whenever a strip stalls
-//!    or reattaches, and RK4 then converges at first order only (the step straddling a jump
-//!    errs by O(h)), so in free flight the internal step, not the model, sets the accuracy of
-//!    slow modes such as the phugoid (`examples/step_fraction.rs` measures it). With the band
-//!    the loads are C² in time and RK4 is fourth order again; real sections do not stall
-//!    instantaneously either (the Clark Y polar rounds off over a few degrees before CL_max).
-//!    `w = 0` is the sharp switch, and outside the band exactly the sharp switch's arithmetic.
+//! State: the lag states, `n_lag` per strip (4 for the default lag), of both wings, right wing
+//! first ([`StripTheory::n_states`]). [`StripTheory::evaluate`] and its variants are the ODE's
+//! right-hand side: the loads of both wings and the states' derivatives.
 //!
-//! Forces act in body axes (N along e_n, chordwise force along −e_c) at the points named;
-//! moments are summed about O. Power per wing is what the actuators deliver against the air:
-//! P = −ω_rel · M_A with M_A the aerodynamic moment about the pivot A (each wing rotates
-//! relative to the body about A).
+//! Units SI (m, s, rad, N, N·m, W). Frames: the body's motion relative to still air is given in
+//! body axes ([`BodyMotion`], optionally [`BodyAcceleration`]); each strip works in its own axes
+//! (chordwise e_c from leading to trailing edge, upper normal e_n, pitch axis e_p = e_n × e_c);
+//! the loads of each wing are the force and the moment about O in body axes and the power its
+//! actuators deliver against the air.
 //!
-//! `aero.viscous = false` ([`StripParams::viscous`]): section lift slope 2π, the mean line's
-//! thin-airfoil α_L0 and Cm_ac, no friction, no stall, ηs = 1.
-//!
-//! # Verification (`tests/strip_theory.rs`, tolerances asserted; the tests print the errors)
-//! * 2-D limit, small-amplitude plunge and plunge + pitch (a = −1, −½) at all 48 reference
-//!   stations/speeds (`tests/reference/theodorsen/`): lift amplitude within 2 %, phase within
-//!   2 deg of exact Theodorsen; mean thrust within 3 % of Garrick; flapping efficiency T·U/P
-//!   within 1 % of Garrick's (F² + G²)/F.
-//! * Steady wing: CL within 1 % of lifting line 2πAR/(2+AR)(α − α_L0), CD within 3 % of
-//!   CL²/(πAR), Cm_O = Cm_ac − CL/4.
-//! * Step in feathering: lift builds up along Wagner's φ(s) (within 0.012 of R.T. Jones's).
-//! * Symmetric motion: mirrored loads to 1e-12; 20 → 40 strips changes the means < 0.5 %.
-//!
-//! # Limits
-//! Strips do not interact: no spanwise flow and a uniform finite-span factor κ instead of a
-//! lifting-line solution (no tip loss at the root gap, elliptic loading assumed). Static
-//! stall (sharp or over the ±w band) without dynamic-stall delay; the band's width is a
-//! numerical choice of the right order for a real section, not fitted to data. Profile drag
-//! is the polar's minimum CD (no drag rise with angle below stall).
+//! The wind-tunnel rig that runs the model on its own ([`WindTunnel`], [`simulate`]) is in
+//! [`wind_tunnel`].
+
+pub mod wind_tunnel;
+
+pub use wind_tunnel::{first_harmonic, simulate, simulate_from, WindTunnel, WindTunnelResult};
 
 use super::polar::{SectionConstants, SectionLookup, SectionModel};
 use super::wagner::IndicialLag;
-use super::{BodyMotion, Coefficients, Loads};
+use super::{BodyMotion, Loads};
 use crate::kinematics::{WingKinematics, WingPose};
 use nalgebra::{Matrix6, Vector3, Vector6};
 use std::f64::consts::PI;
@@ -117,12 +55,13 @@ pub struct StripParams {
     /// Aspect ratio AR = b²/S of the whole wing for the finite-span correction; `None` is the
     /// 2-D limit ("2-D strip theory": κ = 1, no downwash).
     pub aspect_ratio: Option<f64>,
-    /// Circulatory lag (S2); `None` is the four-term fit to Theodorsen's C(k) (module docs, item 3;
-    /// DeLaurier's own finite-span lag is `Some(IndicialLag::scherer(ar))`).
+    /// Circulatory lag (S2); `None` is the four-term fit to Theodorsen's C(k)
+    /// (`docs/strip-theory.md`, "Circulatory lag"; DeLaurier's own finite-span lag is
+    /// `Some(IndicialLag::scherer(ar))`).
     pub lag: Option<IndicialLag>,
     /// Half-width w of the stall band (rad, `strip.stallBlend`): within w of either static
     /// stall angle the strip's loads are a smooth blend of the attached and the separated
-    /// branch (module docs, item 7; (S12)). 0 is DeLaurier's sharp switch.
+    /// branch (S12). 0 is DeLaurier's sharp switch.
     pub stall_blend: f64,
 }
 
@@ -176,6 +115,33 @@ pub struct AddedMass {
     pub matrix: Matrix6<f64>,
     /// Gradient of the wings' actuator power P with respect to a (W per unit acceleration).
     pub power: Vector6<f64>,
+}
+
+impl AddedMass {
+    /// No added mass: the sums' starting value.
+    fn zero() -> Self {
+        Self {
+            matrix: Matrix6::zeros(),
+            power: Vector6::zeros(),
+        }
+    }
+}
+
+/// No body acceleration: the apparent mass of [`StripTheory::evaluate`] and the wind tunnel.
+const AT_REST: BodyAcceleration = BodyAcceleration {
+    linear: Vector3::new(0.0, 0.0, 0.0),
+    angular: Vector3::new(0.0, 0.0, 0.0),
+};
+
+/// What one pass over the strips evaluates at: the wing geometry and motion, both wings' poses
+/// at the time of evaluation (`kin.poses(t)`), and the body's motion relative to the air and
+/// its accelerations (body axes; zero where the apparent mass neglects them).
+#[derive(Clone, Copy)]
+struct Condition<'a> {
+    kin: &'a WingKinematics<f64>,
+    poses: &'a [WingPose<f64>; 2],
+    body: &'a BodyMotion,
+    acc: &'a BodyAcceleration,
 }
 
 /// A strip: its span station and width as fractions of the wing length, so that the strips
@@ -238,7 +204,7 @@ impl StripForce {
 }
 
 /// Attached share s ∈ [0, 1] of a strip whose leading-edge flow angle is `angle` (rad), for
-/// the static stall range [`lo`, `hi`] and the band half-width `w` ((S12), module docs, item 7;
+/// the static stall range [`lo`, `hi`] and the band half-width `w` ((S12);
 /// `inv_band` = 1/(2w), precomputed):
 /// the product of a rise from 0 at lo − w to 1 at lo + w and a fall from 1 at hi − w to 0 at
 /// hi + w, each the quintic smootherstep (C², so that RK4's local error where a strip
@@ -342,20 +308,16 @@ impl StripTheory {
     pub fn initial_states(&self, t: f64, kin: &WingKinematics<f64>, body: &BodyMotion) -> Vec<f64> {
         let mut x = vec![0.0; self.n_states()];
         let mut d = vec![0.0; self.n_states()];
-        self.visit(
+        let at = Condition {
             kin,
-            &kin.poses(t),
+            poses: &kin.poses(t),
             body,
-            &BodyAcceleration::default(),
-            &x.clone(),
-            &mut d,
-            None,
-            false,
-            |k, y, _| {
-                let n = self.lag.n;
-                self.lag.equilibrium(y, &mut x[k * n..(k + 1) * n]);
-            },
-        );
+            acc: &AT_REST,
+        };
+        self.visit(at, &x.clone(), &mut d, None, false, |k, y, _| {
+            let n = self.lag.n;
+            self.lag.equilibrium(y, &mut x[k * n..(k + 1) * n]);
+        });
         x
     }
 
@@ -371,17 +333,15 @@ impl StripTheory {
             .iter()
             .fold(0.0_f64, |m, &b| m.max(b));
         let mut fastest = 0.0_f64;
-        self.visit(
+        let at = Condition {
             kin,
-            &kin.poses(t),
+            poses: &kin.poses(t),
             body,
-            &BodyAcceleration::default(),
-            &x,
-            &mut d,
-            None,
-            true,
-            |_, _, rate| fastest = fastest.max(rate * b_max),
-        );
+            acc: &AT_REST,
+        };
+        self.visit(at, &x, &mut d, None, true, |_, _, rate| {
+            fastest = fastest.max(rate * b_max)
+        });
         fastest
     }
 
@@ -408,18 +368,13 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> [Loads; 2] {
-        let acc = BodyAcceleration::default();
-        self.visit(
+        let at = Condition {
             kin,
             poses,
             body,
-            &acc,
-            states,
-            dstates,
-            None,
-            true,
-            |_, _, _| {},
-        )
+            acc: &AT_REST,
+        };
+        self.loads(at, states, dstates, None)
     }
 
     /// As [`Self::evaluate`], with the body's accelerations in the apparent-mass term.
@@ -432,17 +387,13 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> [Loads; 2] {
-        self.visit(
+        let at = Condition {
             kin,
-            &kin.poses(t),
+            poses: &kin.poses(t),
             body,
             acc,
-            states,
-            dstates,
-            None,
-            true,
-            |_, _, _| {},
-        )
+        };
+        self.loads(at, states, dstates, None)
     }
 
     /// As [`Self::evaluate`] (loads at zero body acceleration), and in the same pass over the
@@ -480,22 +431,14 @@ impl StripTheory {
         states: &[f64],
         dstates: &mut [f64],
     ) -> ([Loads; 2], AddedMass) {
-        let mut added = AddedMass {
-            matrix: Matrix6::zeros(),
-            power: Vector6::zeros(),
-        };
-        let acc = BodyAcceleration::default();
-        let loads = self.visit(
+        let mut added = AddedMass::zero();
+        let at = Condition {
             kin,
             poses,
             body,
-            &acc,
-            states,
-            dstates,
-            Some(&mut added),
-            true,
-            |_, _, _| {},
-        );
+            acc: &AT_REST,
+        };
+        let loads = self.loads(at, states, dstates, Some(&mut added));
         (loads, added)
     }
 
@@ -511,10 +454,7 @@ impl StripTheory {
         states: &[f64],
         loads0: &Loads,
     ) -> AddedMass {
-        let mut added = AddedMass {
-            matrix: Matrix6::zeros(),
-            power: Vector6::zeros(),
-        };
+        let mut added = AddedMass::zero();
         let mut scratch = vec![0.0; self.n_states()];
         for k in 0..6 {
             let mut acc = BodyAcceleration::default();
@@ -536,21 +476,37 @@ impl StripTheory {
         added
     }
 
-    /// The strip loop; `seen(k, y, r)` receives each strip's (global index, lag input y,
-    /// reduced-time rate r = 2U/c in 1/s).
-    #[allow(clippy::too_many_arguments)]
+    /// The loads of both wings and the lag-state derivatives at `at`, with the added mass
+    /// when `added` is given: the strip loop of every `evaluate*` (any symmetric motion
+    /// mirrored, no per-strip observer).
+    fn loads(
+        &self,
+        at: Condition,
+        states: &[f64],
+        dstates: &mut [f64],
+        added: Option<&mut AddedMass>,
+    ) -> [Loads; 2] {
+        self.visit(at, states, dstates, added, true, |_, _, _| {})
+    }
+
+    /// The strip loop at `at`; `seen(k, y, r)` receives each strip's (global index, lag input
+    /// y, reduced-time rate r = 2U/c in 1/s). `mirror_ok = false` evaluates the left wing also
+    /// in exactly symmetric motion (every strip seen).
     fn visit(
         &self,
-        kin: &WingKinematics<f64>,
-        poses: &[WingPose<f64>; 2],
-        body: &BodyMotion,
-        acc: &BodyAcceleration,
+        at: Condition,
         states: &[f64],
         dstates: &mut [f64],
         mut added: Option<&mut AddedMass>,
         mirror_ok: bool,
         mut seen: impl FnMut(usize, f64, f64),
     ) -> [Loads; 2] {
+        let Condition {
+            kin,
+            poses,
+            body,
+            acc,
+        } = at;
         assert_eq!(states.len(), self.n_states(), "state vector length");
         assert_eq!(dstates.len(), self.n_states(), "state derivative length");
         let nl = self.lag.n;
@@ -903,7 +859,8 @@ impl SectionFactors {
     }
 }
 
-/// The flow one strip sees (module docs, item 1): m/s, rad/s, m/s², rad/s².
+/// The flow one strip sees (`docs/strip-theory.md`, "Strips and their flow"): m/s, rad/s,
+/// m/s², rad/s².
 #[derive(Clone, Copy, Debug, Default)]
 struct SectionFlow {
     /// Chordwise air speed, positive from leading to trailing edge.
@@ -970,150 +927,6 @@ fn upwash_rate_slope(
         + pose.alpha_rel.cross(e)
         + pose.omega_rel.cross(&p_dot);
     v_dot.dot(e_n) + v1.dot(&pose.omega_rel.cross(e_n))
-}
-
-/// Wind-tunnel run of the strip theory: body fixed, stream `v0` at incidence `alpha0`, wings
-/// flapping and feathering; classic RK4 with a fixed step, a fraction of the period.
-#[derive(Clone, Debug)]
-pub struct WindTunnel {
-    /// The aerodynamic model.
-    pub theory: StripTheory,
-    /// Wing geometry and motion.
-    pub kin: WingKinematics<f64>,
-    /// Stream speed (m/s).
-    pub v0: f64,
-    /// Body incidence (rad).
-    pub alpha0: f64,
-}
-
-/// Time histories and last-cycle statistics of a [`WindTunnel`] run.
-#[derive(Clone, Debug, Default)]
-pub struct WindTunnelResult {
-    /// Sample times (s), one per step, including t = 0.
-    pub t: Vec<f64>,
-    /// Total loads of both wings at the sample times.
-    pub loads: Vec<Loads>,
-    /// Coefficients (S = 2·span·chord, reference length chord).
-    pub coefficients: Vec<Coefficients>,
-    /// Mean CL over the last complete cycle.
-    pub cl_mean: f64,
-    /// Mean CD over the last complete cycle.
-    pub cd_mean: f64,
-    /// Mean Cm over the last complete cycle.
-    pub cm_mean: f64,
-    /// Amplitude of the first harmonic of CL over the last cycle.
-    pub cl_amplitude: f64,
-    /// Mean actuator power of both wings over the last cycle (W).
-    pub power_mean: f64,
-}
-
-/// Integrates the strip theory's lag states with classic RK4 at the fixed step `h` (s) for
-/// `steps` steps from t = 0, the body moving as `motion(t)` prescribes (velocity, rates and
-/// their rates for the apparent mass), states starting in equilibrium with the initial flow.
-/// Returns the sample times (steps + 1, including both ends) and the loads of both wings.
-pub fn simulate(
-    theory: &StripTheory,
-    kin: &WingKinematics<f64>,
-    motion: &dyn Fn(f64) -> (BodyMotion, BodyAcceleration),
-    h: f64,
-    steps: usize,
-) -> (Vec<f64>, Vec<[Loads; 2]>) {
-    let (b0, _) = motion(0.0);
-    let x0 = theory.initial_states(0.0, kin, &b0);
-    simulate_from(theory, kin, motion, x0, h, steps)
-}
-
-/// As [`simulate`], from the lag states `x0` (e.g. in equilibrium with an earlier motion:
-/// indicial responses).
-pub fn simulate_from(
-    theory: &StripTheory,
-    kin: &WingKinematics<f64>,
-    motion: &dyn Fn(f64) -> (BodyMotion, BodyAcceleration),
-    x0: Vec<f64>,
-    h: f64,
-    steps: usize,
-) -> (Vec<f64>, Vec<[Loads; 2]>) {
-    let n = theory.n_states();
-    assert_eq!(x0.len(), n, "initial state length");
-    let mut x = x0;
-    let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let mut tmp = vec![0.0; n];
-    let mut ts = Vec::with_capacity(steps + 1);
-    let mut out = Vec::with_capacity(steps + 1);
-    for i in 0..=steps {
-        let t = i as f64 * h;
-        let (b, a) = motion(t);
-        out.push(theory.evaluate_accelerating(t, kin, &b, &a, &x, &mut k1));
-        ts.push(t);
-        if i == steps {
-            break;
-        }
-        let mut stage = |tt: f64, k: &[f64], f: f64, dk: &mut Vec<f64>| {
-            for m in 0..n {
-                tmp[m] = x[m] + f * k[m];
-            }
-            let (b, a) = motion(tt);
-            theory.evaluate_accelerating(tt, kin, &b, &a, &tmp, dk);
-        };
-        stage(t + 0.5 * h, &k1, 0.5 * h, &mut k2);
-        stage(t + 0.5 * h, &k2, 0.5 * h, &mut k3);
-        stage(t + h, &k3, h, &mut k4);
-        for m in 0..n {
-            x[m] += h / 6.0 * (k1[m] + 2.0 * k2[m] + 2.0 * k3[m] + k4[m]);
-        }
-    }
-    (ts, out)
-}
-
-/// Mean and complex first harmonic (c₁ with x ≈ mean + Re(c₁ e^{iωt})) of samples `x` at
-/// times `t` covering one period exactly (one end point only).
-pub fn first_harmonic(t: &[f64], x: &[f64], omega: f64) -> (f64, (f64, f64)) {
-    let m = x.len() as f64;
-    let mean = x.iter().sum::<f64>() / m;
-    let (re, im) = x.iter().zip(t).fold((0.0, 0.0), |s, (v, t)| {
-        (s.0 + v * (omega * t).cos(), s.1 - v * (omega * t).sin())
-    });
-    (mean, (2.0 * re / m, 2.0 * im / m))
-}
-
-impl WindTunnel {
-    /// Runs `cycles` flapping periods with `steps_per_cycle` RK4 steps each.
-    pub fn run(&self, cycles: usize, steps_per_cycle: usize) -> WindTunnelResult {
-        let body = BodyMotion::wind_tunnel(self.v0, self.alpha0);
-        let period = 1.0 / self.kin.frequency;
-        let h = period / steps_per_cycle as f64;
-        let s_ref = 2.0 * self.kin.span * self.kin.chord;
-        let rho = self.theory.params.density;
-        let total = cycles * steps_per_cycle;
-        let still = |_t: f64| (body, BodyAcceleration::default());
-        let (t, wings) = simulate(&self.theory, &self.kin, &still, h, total);
-        let loads: Vec<Loads> = wings.iter().map(|[r, l]| *r + *l).collect();
-        let coefficients = loads
-            .iter()
-            .map(|l| Coefficients::of(l, &body, rho, s_ref, self.kin.chord))
-            .collect();
-        let mut res = WindTunnelResult {
-            t,
-            loads,
-            coefficients,
-            ..Default::default()
-        };
-        // Last complete cycle: the last steps_per_cycle samples (one end point; periodic).
-        if cycles > 0 {
-            let from = total + 1 - steps_per_cycle;
-            let cs = &res.coefficients[from..];
-            let ts = &res.t[from..];
-            let m = cs.len() as f64;
-            let cl: Vec<f64> = cs.iter().map(|c| c.cl).collect();
-            let (cl_mean, (re, im)) = first_harmonic(ts, &cl, self.kin.omega());
-            res.cl_mean = cl_mean;
-            res.cl_amplitude = (re * re + im * im).sqrt();
-            res.cd_mean = cs.iter().map(|c| c.cd).sum::<f64>() / m;
-            res.cm_mean = cs.iter().map(|c| c.cm).sum::<f64>() / m;
-            res.power_mean = res.loads[from..].iter().map(|l| l.power).sum::<f64>() / m;
-        }
-        res
-    }
 }
 
 #[cfg(test)]
@@ -1248,21 +1061,14 @@ mod tests {
         let n = theory.n_states();
         let zero = BodyAcceleration::default();
         let full = |t: f64, body: &BodyMotion, x: &[f64], d: &mut [f64]| {
-            let mut a = AddedMass {
-                matrix: Matrix6::zeros(),
-                power: Vector6::zeros(),
-            };
-            let l = theory.visit(
-                &kin,
-                &kin.poses(t),
+            let mut a = AddedMass::zero();
+            let at = Condition {
+                kin: &kin,
+                poses: &kin.poses(t),
                 body,
-                &zero,
-                x,
-                d,
-                Some(&mut a),
-                false,
-                |_, _, _| {},
-            );
+                acc: &zero,
+            };
+            let l = theory.visit(at, x, d, Some(&mut a), false, |_, _, _| {});
             (l, a)
         };
         let (mut d, mut d_full) = (vec![0.0; n], vec![0.0; n]);

@@ -1,6 +1,8 @@
-//! The FMI 2.0 co-simulation state machine (FMI 2.0 §4.2.4; docs/fmi-layer.md): the states
-//! and, for every exported function, the mask of states it may be called in.
+//! The FMI 2.0 co-simulation state machine (FMI 2.0 §4.2.4; docs/fmi-layer.md): the states,
+//! for every exported function the mask of states it may be called in, and for every variable
+//! the states the master may set it in ([`Variable::settable_in`]).
 
+use crate::variables::{Causality, Initial, Variability, Variable};
 use serde::{Deserialize, Serialize};
 
 /// States of a co-simulation slave. `StartAndEnd` is the state before `fmi2Instantiate` and
@@ -240,9 +242,49 @@ impl Call {
     }
 }
 
+/// Which variables a master may set in which state (FMI 2.0 §4.2.4).
+impl Variable {
+    /// Whether the master may set this variable in `state` (FMI 2.0 §4.2.4); `Err` says why not.
+    ///
+    /// Outputs, calculated parameters, locals and the independent variable are never set by
+    /// the master: the FMU calculates them.
+    pub fn settable_in(&self, state: State) -> Result<(), &'static str> {
+        match self.causality {
+            Causality::Parameter | Causality::Input => {}
+            _ => {
+                return Err(
+                    "only parameters and inputs can be set; this variable is calculated by the FMU",
+                )
+            }
+        }
+        if self.variability == Variability::Constant {
+            return Err("a constant can never be set");
+        }
+        let input = self.causality == Causality::Input;
+        match state {
+            State::Instantiated if input || self.initial_is_given() => Ok(()),
+            State::Instantiated => Err("in Instantiated only inputs and variables with initial exact/approx can be set"),
+            State::InitializationMode if input || self.initial == Some(Initial::Exact) => Ok(()),
+            State::InitializationMode => Err("in InitializationMode only inputs and variables with initial exact can be set"),
+            State::StepComplete if input || self.variability == Variability::Tunable => Ok(()),
+            State::StepComplete => Err("after initialization only inputs and tunable parameters can be set; this parameter is fixed"),
+            _ => Err("no variable can be set in this state"),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::variables::VariableTable;
+
+    crate::fmi_variables! {
+        enum T {
+            P => Variable::real("a.p", "a parameter").parameter(1.0).unit("m").range(0.0, 2.0),
+            I => Variable::real("u", "an input").input(0.5).angle(),
+            O => Variable::real("y[1]", "an output").output(&[T::I]).unit("N"),
+        }
+    }
 
     #[test]
     fn masks_follow_the_checklist() {
@@ -266,5 +308,32 @@ mod tests {
             );
             assert_eq!(call.allowed().contains(Fatal), expect, "{}", call.name());
         }
+    }
+
+    #[test]
+    fn settability_follows_the_state() {
+        let t = VariableTable::new::<T>(vec![]);
+        let (p, i, o) = (&t.variables[0], &t.variables[1], &t.variables[2]);
+        assert!(p.settable_in(State::Instantiated).is_ok());
+        assert!(p.settable_in(State::InitializationMode).is_ok());
+        assert!(
+            p.settable_in(State::StepComplete).is_err(),
+            "fixed parameter"
+        );
+        assert!(Variable {
+            variability: Variability::Tunable,
+            ..p.clone()
+        }
+        .settable_in(State::StepComplete)
+        .is_ok());
+        for s in [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+        ] {
+            assert!(i.settable_in(s).is_ok());
+            assert!(o.settable_in(s).is_err());
+        }
+        assert!(i.settable_in(State::Terminated).is_err());
     }
 }

@@ -1,11 +1,11 @@
 //! `modelDescription.xml`, `documentation/index.html` and the GUID, generated from a model's
 //! variable table (FMI 2.0 §2.2 and §4.3). The output is deterministic: no clock, no map ordering.
 
-use super::hash::guid_of;
-use super::logger::Category;
-use super::units;
-use super::variables::{format_real, Causality, VarType, Variable, VariableTable};
-use super::FmuModel;
+use crate::hash::guid_of;
+use crate::logger::Category;
+use crate::units;
+use crate::variables::{format_real, Causality, VarType, Variable, VariableTable};
+use crate::FmuModel;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
 use std::collections::BTreeSet;

@@ -2,11 +2,11 @@
 //! rules for get, set and step. Safe code; [`super::ffi`] turns C arguments into the slices
 //! used here and checks the state mask before calling in.
 
-use super::logger::{num, Category, Logger};
 use super::state_machine::State;
 use super::types::fmi2Status::{self, *};
-use super::variables::{Causality, Value, Values, VarType, Variable};
-use super::{FmuModel, InstantiateContext, Phase, StepResult};
+use crate::logger::{num, Category, Logger};
+use crate::variables::{Causality, Value, Values, VarType, Variable};
+use crate::{FmuModel, InstantiateContext, Phase, StepResult};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 
@@ -260,7 +260,7 @@ impl<M: FmuModel> Instance<M> {
         self.string_buffer = values
             .iter()
             .map(|v| match v {
-                Value::String(s) => super::logger::c_string(s),
+                Value::String(s) => crate::logger::c_string(s),
                 _ => unreachable!("resolved as String"),
             })
             .collect();

@@ -6,7 +6,7 @@ use super::ffi::*;
 use super::state_machine::{Call, State};
 use super::types::fmi2Status::{self, *};
 use super::types::*;
-use super::*;
+use crate::*;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::ffi::{CStr, CString};
@@ -50,7 +50,8 @@ pub struct Probe<const V: u8> {
 }
 
 impl<const V: u8> FmuModel for Probe<V> {
-    const MODEL_IDENTIFIER: &'static str = "Probe";
+    /// `Probe<2>` is another model, with another identifier (the tag of its components).
+    const MODEL_IDENTIFIER: &'static str = if V == 2 { "OtherProbe" } else { "Probe" };
     const MODEL_NAME: &'static str = "Probe";
     const DESCRIPTION: &'static str = "test model";
     const DOCUMENTATION: &'static str = "<p>probe</p>";
@@ -142,11 +143,11 @@ type P0 = Probe<0>;
 // ---------------------------------------------------------------------------------------------
 // A minimal master: the C calls, with the log captured.
 
-use super::c_logger::CapturingEnv;
+use crate::c_logger::CapturingEnv;
 
 fn callbacks(env: &CapturingEnv) -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
-        logger: Some(super::c_logger::logger()),
+        logger: Some(crate::c_logger::logger()),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
@@ -244,7 +245,8 @@ impl<M: FmuModel> Fmu<M> {
     // Test-only peek behind the C pointer (the master owns the instance, as in C).
     #[allow(clippy::mut_from_ref)]
     fn handle(&self) -> &mut instance::Instance<M> {
-        // The layout of ffi::Handle: two u64 then the instance (repr(C)).
+        // The layout of the handle behind a component (ffi/guard.rs): two u64 then the instance
+        // (repr(C)).
         unsafe { &mut *((self.c as *mut u8).add(16) as *mut instance::Instance<M>) }
     }
     fn state(&self) -> State {
@@ -963,7 +965,7 @@ fn instances_are_independent() {
     // A component of another model is refused without a crash.
     let mut x = 0.0;
     assert_eq!(
-        unsafe { get_real::<Probe<1>>(a.c, &0, 1, &mut x) },
+        unsafe { get_real::<Probe<2>>(a.c, &0, 1, &mut x) },
         fmi2Error
     );
     assert_eq!(

@@ -14,10 +14,10 @@
 //! Every way bytes can be wrong (foreign, truncated, padded, corrupted, from another model or
 //! another format version) is detected before anything is decoded into a live instance.
 
-use super::hash::fnv1a64;
 use super::instance::Core;
 use super::state_machine::State;
-use super::FmuModel;
+use crate::hash::fnv1a64;
+use crate::FmuModel;
 
 /// First bytes of every serialized state.
 pub const MAGIC: &[u8; 8] = b"ANMLFMU2";

@@ -26,9 +26,9 @@
 //! three of the mirrored pair, and the free vehicle's derivative at the 4 × N grid points, at
 //! T/[`STEPS_PER_CYCLE`] = T/100 (`docs/nid-controller.md`, "Internal model").
 
-use animalopter_physics::aero::BodyMotion;
 use crate::longitudinal::{AeroCoefficients, LongitudinalModel};
 use crate::spline::Spline;
+use animalopter_physics::aero::BodyMotion;
 use animalopter_physics::dynamics::{RigidBodyState, SystemMass};
 use animalopter_physics::flight::{CycleAverage, FlightSim};
 
@@ -74,17 +74,17 @@ fn own_step_names(e: &str, steps_per_cycle: usize) -> String {
     )
 }
 
-/// Builds the controller model from `plant` on the airspeed grid `speeds` (m/s, increasing):
+/// Builds the controller's [`LongitudinalModel`] from `plant` on the airspeed grid `speeds` (m/s, increasing):
 /// cheaper model plant (module docs), base points from [`base_point`].
-pub fn controller_model(plant: &FlightSim, speeds: &[f64]) -> Result<LongitudinalModel, String> {
-    controller_model_at(plant, speeds, STEPS_PER_CYCLE)
+pub fn build(plant: &FlightSim, speeds: &[f64]) -> Result<LongitudinalModel, String> {
+    build_at(plant, speeds, STEPS_PER_CYCLE)
 }
 
-/// [`controller_model`] with `steps_per_cycle` RK4 steps per cycle in the cycle averages
+/// [`build`] with `steps_per_cycle` RK4 steps per cycle in the cycle averages
 /// (the strips are the plant's), on the periodic orbits of the lag states solved for
 /// ([`LagOrbit`]). Fails if a coefficient is not finite or the lag states are unstable on the
 /// step (at the grid's higher airspeeds).
-pub fn controller_model_at(
+pub fn build_at(
     plant: &FlightSim,
     speeds: &[f64],
     steps_per_cycle: usize,
@@ -369,6 +369,7 @@ impl LagOrbit {
 mod tests {
     use super::*;
     use animalopter_physics::aero::polar::SectionModel;
+    use animalopter_physics::dynamics::Controls;
     use animalopter_physics::flight::FlightConfig;
 
     /// The default vehicle's plant at T/100 in the wind tunnel, as the fit builds it.
@@ -410,7 +411,7 @@ mod tests {
         assert!(worst < 1e-12, "{worst:e}");
         // The warm-up's residual after 150 cycles is below 1e-10 relative (it falls by a
         // factor ≈ 0.85 per cycle): 1e-9 of the force.
-        let direct = sim.cycle_average(&body, [g, d]);
+        let direct = sim.cycle_average(&body, Controls::new(g, d));
         let along = sim
             .cycle_averages_along(&body, g, &orbit.states, &[d])
             .unwrap()[0];
