@@ -1,5 +1,6 @@
 //! The closed loop through the C ABI: both FMUs loaded from their `.fmu` files by rust-fmi and
-//! coupled by the example's master (`examples/support/master.rs`).
+//! coupled by the test kit's master (`animalopter_test_kit::master`), the one the
+//! closed-loop example flies.
 //!
 //! The FMUs come from `fmu-build` (`$ANIMALOPTER_FMU_DIR`, default `<workspace>/target/fmu`).
 //! The flight requirements (settling, tracking, model mismatch) are checked in

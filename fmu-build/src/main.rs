@@ -271,8 +271,8 @@ impl Platform {
     }
 }
 
-/// Runs cargo (the one that runs us, from `$CARGO`) to build both cdylibs in release for
-/// `platform`, into `<target>/<triple>/release/`.
+/// Runs cargo (the one that runs us, from `$CARGO`) to build both cdylibs in release with fat
+/// LTO for `platform`, into `<target>/<triple>/release/`.
 ///
 /// The build is the same wherever the sources and the target folder are: rustc remaps the
 /// workspace root, the target folder and cargo's home (registry sources) to fixed names, so no
@@ -306,6 +306,11 @@ fn cargo_build_release(root: &Path, target: &Path, platform: &Platform) -> Resul
             .args(["rustc", "--release", "--target", &platform.triple])
             .args(["-p", spec.package, "--lib", "--crate-type", "cdylib"])
             .args(["--features", "export"])
+            // One shared library from the physics, the FMI layer and the model crates:
+            // optimized as one program, so the crate boundaries cost nothing at run time
+            // (fat LTO inlines across them; without it the plant FMU steps 5 % slower,
+            // `cargo run --release --example bench_closed_loop`).
+            .env("CARGO_PROFILE_RELEASE_LTO", "fat")
             .env("CARGO_ENCODED_RUSTFLAGS", flags.join("\x1f"))
             .env_remove("RUSTFLAGS")
             .status()

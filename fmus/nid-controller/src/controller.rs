@@ -911,7 +911,7 @@ mod tests {
 
     /// The Clark Y polar of the FMUs' resources.
     fn test_resources() -> std::path::PathBuf {
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmus/nid-controller/resources")
+        animalopter_test_kit::resources::dir::<Controller>()
     }
 
     /// A controller instantiated with the FMUs' resources, and its memory logger.

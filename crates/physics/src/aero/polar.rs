@@ -392,7 +392,8 @@ impl SectionModel {
         })
     }
 
-    /// The Clark Y from the polar file shipped with the plant FMU.
+    /// The Clark Y section from the built-in polar ([`CLARK_Y_POLAR`], the table both FMUs
+    /// ship).
     pub fn clark_y() -> Result<Self, String> {
         Self::from_table(&PolarTable::clark_y()?)
     }

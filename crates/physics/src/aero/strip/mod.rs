@@ -479,6 +479,12 @@ impl StripTheory {
     /// The loads of both wings and the lag-state derivatives at `at`, with the added mass
     /// when `added` is given: the strip loop of every `evaluate*` (any symmetric motion
     /// mirrored, no per-strip observer).
+    ///
+    /// Inlined, with [`Self::visit`], into each `evaluate*`, so that each gets its own copy of
+    /// the loop with its constant arguments folded in (no added mass, the body at rest): one
+    /// shared copy that tests them at run time costs 15 % per evaluation
+    /// (`cargo run --release --example bench_strip`).
+    #[inline(always)]
     fn loads(
         &self,
         at: Condition,
@@ -491,7 +497,9 @@ impl StripTheory {
 
     /// The strip loop at `at`; `seen(k, y, r)` receives each strip's (global index, lag input
     /// y, reduced-time rate r = 2U/c in 1/s). `mirror_ok = false` evaluates the left wing also
-    /// in exactly symmetric motion (every strip seen).
+    /// in exactly symmetric motion (every strip seen). Inlined into its callers, see
+    /// [`Self::loads`].
+    #[inline(always)]
     fn visit(
         &self,
         at: Condition,
