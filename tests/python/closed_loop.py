@@ -298,7 +298,7 @@ def fly_container(sc, container):
 
 def run_rust(sc, out, coupling="ordered"):
     """The Rust master (examples/closed_loop.rs) on the same scenario; returns (columns, rows)."""
-    cmd = ["cargo", "run", "--quiet", "--release", "-p", "fmu-build", "--example", "closed_loop", "--",
+    cmd = ["cargo", "run", "--quiet", "--release", "--example", "closed_loop", "--",
            "--no-plots", "--out", str(out), "--fmu-dir", str(FMU_DIR), "--coupling", coupling] + sc.cli()
     run = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=1800)
     if run.returncode != 0:
