@@ -98,7 +98,7 @@ fn time_interleaved(fs: &mut [&mut dyn FnMut()]) -> Vec<Timing> {
 /// A closure calling `StripTheory::evaluate` with `strips` strips per wing, viscous Clark Y,
 /// at 8 m/s, walking through the cycle so the timing averages over the stroke (stall or not).
 fn evaluation(kin: WingKinematics<f64>, strips: usize) -> Result<impl FnMut(), String> {
-    let mut p = StripParams::new(&kin, SectionModel::clark_y()?);
+    let mut p = StripParams::new(&kin.wing(), SectionModel::clark_y()?);
     p.count = strips;
     let theory = StripTheory::new(p)?;
     let body = BodyMotion::wind_tunnel(8.0, 0.0);
@@ -121,7 +121,7 @@ fn main() -> Result<(), String> {
     };
     println!("strip theory, viscous Clark Y, 8 m/s, feathering 10 deg; {SAMPLES} samples each");
     let wt = WindTunnel {
-        theory: StripTheory::new(StripParams::new(&kin, SectionModel::clark_y()?))?,
+        theory: StripTheory::new(StripParams::new(&kin.wing(), SectionModel::clark_y()?))?,
         kin,
         v0: 8.0,
         alpha0: 0.0,

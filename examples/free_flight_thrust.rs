@@ -23,14 +23,14 @@ fn main() -> Result<(), String> {
             (14.0, 35.0),
         ] {
             for g0 in [0.0, 5.0, 10.0, 20.0] {
-                let kin = animalopter::kinematics::WingKinematics {
+                let wing = animalopter::kinematics::Wing {
                     frequency: f,
                     flap_amplitude: f64::to_radians(d0),
-                    feather_amplitude: f64::to_radians(g0),
                     ..p.wing
                 };
+                let kin = wing.kinematics(f64::to_radians(g0));
                 let wt = WindTunnel {
-                    theory: StripTheory::new(StripParams::new(&kin, clark.clone()))?,
+                    theory: StripTheory::new(StripParams::new(&wing, clark.clone()))?,
                     kin,
                     v0,
                     alpha0: alpha.to_radians(),

@@ -52,7 +52,7 @@ fn main() -> Result<(), String> {
         println!("{name}");
         println!("   V   model                 CL_mean  CD_mean  CL_amp1  power_W");
         for v0 in [8.0, 12.0, 14.0, 16.0] {
-            let mut p = StripParams::new(&kin, clark.clone());
+            let mut p = StripParams::new(&kin.wing(), clark.clone());
             let scherer = Some(IndicialLag::scherer(
                 p.aspect_ratio.unwrap_or(f64::INFINITY),
             ));

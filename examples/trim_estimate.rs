@@ -25,12 +25,9 @@ fn residual(
     x: &Vector3<f64>,
 ) -> (Vector3<f64>, f64, f64) {
     let (alpha, dh, g0) = (x[0], x[1], x[2]);
-    let kin = animalopter::kinematics::WingKinematics {
-        feather_amplitude: g0,
-        ..p.wing
-    };
+    let kin = p.kinematics(g0);
     let wt = WindTunnel {
-        theory: StripTheory::new(StripParams::new(&kin, clark.clone())).unwrap(),
+        theory: StripTheory::new(StripParams::new(&p.wing, clark.clone())).unwrap(),
         kin,
         v0,
         alpha0: alpha,

@@ -29,7 +29,7 @@ fn wind_tunnel_mode_reproduces_the_wind_tunnel_runner() {
     let cycles = 4;
     let kin = cfg.vehicle.kinematics(0.2);
     let wt = WindTunnel {
-        theory: StripTheory::new(StripParams::new(&kin, clark())).unwrap(),
+        theory: StripTheory::new(StripParams::new(&cfg.vehicle.wing, clark())).unwrap(),
         kin,
         v0: 8.0,
         alpha0: 0.05,

@@ -45,7 +45,7 @@ const SEMISPAN: f64 = 0.2;
 /// The 2-D limit: inviscid flat plate, no finite-span correction (Theodorsen fit lag).
 fn two_d_theory(count: usize) -> StripTheory {
     let kin = WingKinematics::paper();
-    let mut p = StripParams::new(&kin, SectionModel::flat_plate());
+    let mut p = StripParams::new(&kin.wing(), SectionModel::flat_plate());
     p.viscous = false;
     p.aspect_ratio = None;
     p.count = count;
@@ -193,7 +193,7 @@ fn steady_wing_matches_lifting_line() {
                 feather_mean: deg.to_radians(),
                 ..kin0
             };
-            let mut p = StripParams::new(&kin, section.clone());
+            let mut p = StripParams::new(&kin.wing(), section.clone());
             p.viscous = false;
             let wt = WindTunnel {
                 theory: StripTheory::new(p).unwrap(),
@@ -228,7 +228,7 @@ fn paper_tunnel(count: usize, viscous: bool, v0: f64) -> WindTunnel {
         feather_amplitude: 10f64.to_radians(),
         ..WingKinematics::paper()
     };
-    let mut p = StripParams::new(&kin, SectionModel::clark_y().unwrap());
+    let mut p = StripParams::new(&kin.wing(), SectionModel::clark_y().unwrap());
     p.count = count;
     p.viscous = viscous;
     WindTunnel {
@@ -339,7 +339,7 @@ fn feathering_step_builds_lift_up_like_wagner() {
     // Independent comparison: R.T. Jones's classic approximation of φ, which is itself good
     // to about 0.005-0.01; tolerance 0.012 in φ.
     let kin = WingKinematics::paper();
-    let mut p = StripParams::new(&kin, SectionModel::flat_plate());
+    let mut p = StripParams::new(&kin.wing(), SectionModel::flat_plate());
     p.aspect_ratio = None;
     let jones = IndicialLag::rt_jones();
     let hist = feather_step(p.clone(), 10.0, 0.5f64.to_radians());
@@ -441,7 +441,7 @@ fn a_wing_held_still_takes_no_power() {
         feather_amplitude: 0.0,
         ..WingKinematics::paper()
     };
-    let p = StripParams::new(&kin, SectionModel::clark_y().unwrap());
+    let p = StripParams::new(&kin.wing(), SectionModel::clark_y().unwrap());
     let th = StripTheory::new(p).unwrap();
     let body = BodyMotion::wind_tunnel(10.0, 0.1);
     let x = th.initial_states(0.0, &kin, &body);
@@ -468,7 +468,7 @@ fn steady_two_d_section_reproduces_its_polar_and_separates_past_stall() {
         feather_amplitude: 0.0,
         ..WingKinematics::paper()
     };
-    let mut p = StripParams::new(&kin0, SectionModel::clark_y().unwrap());
+    let mut p = StripParams::new(&kin0.wing(), SectionModel::clark_y().unwrap());
     p.aspect_ratio = None;
     let u = 6e4 * p.viscosity / (p.density * kin0.chord);
     for deg in [0.0f64, 2.0, 4.0, 6.0, 20.0] {

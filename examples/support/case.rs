@@ -57,7 +57,7 @@ pub fn strip(
     v0: f64,
     viscous: bool,
 ) -> Result<WindTunnelResult, String> {
-    let mut p = StripParams::new(kin, SectionModel::clark_y()?);
+    let mut p = StripParams::new(&kin.wing(), SectionModel::clark_y()?);
     p.viscous = viscous;
     let wt = WindTunnel {
         theory: StripTheory::new(p)?,

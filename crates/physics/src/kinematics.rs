@@ -72,6 +72,50 @@ pub struct WingKinematics<T> {
 }
 
 impl WingKinematics<f64> {
+    /// The paper's wing ([`Wing::paper`]) without feathering amplitude (γ0 = 0).
+    pub fn paper() -> Self {
+        Wing::paper().kinematics(0.0)
+    }
+
+    /// The wing pair without its feathering amplitude.
+    pub fn wing(&self) -> Wing {
+        Wing {
+            flap_amplitude: self.flap_amplitude,
+            frequency: self.frequency,
+            feather_mean: self.feather_mean,
+            feather_phase: self.feather_phase,
+            feather_axis: self.feather_axis,
+            root_offset: self.root_offset,
+            span: self.span,
+            chord: self.chord,
+        }
+    }
+}
+
+/// The wing pair of a vehicle: its geometry and prescribed motion, all of [`WingKinematics`]
+/// but the feathering amplitude γ0, which is a control ([`crate::dynamics::Controls`]) and
+/// joins at [`Wing::kinematics`]. SI units, angles in rad.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Wing {
+    /// Flapping amplitude δ0 (rad).
+    pub flap_amplitude: f64,
+    /// Flapping frequency f = ω/2π (Hz).
+    pub frequency: f64,
+    /// Mean feathering angle γm (rad).
+    pub feather_mean: f64,
+    /// Phase λ of feathering ahead of flapping (rad).
+    pub feather_phase: f64,
+    /// Chordwise position of the feathering axis, fraction of chord behind the leading edge.
+    pub feather_axis: f64,
+    /// Distance from the plane of symmetry to each wing root (m).
+    pub root_offset: f64,
+    /// Length of one wing, root to tip (m).
+    pub span: f64,
+    /// Chord (m).
+    pub chord: f64,
+}
+
+impl Wing {
     /// The paper's wing (Section 6): 0.2 m × 0.08 m, 5 Hz, ±20 deg flapping, 10 deg mean
     /// feathering, feathering 90 deg ahead of flapping, quarter-chord feathering axis.
     pub fn paper() -> Self {
@@ -79,12 +123,27 @@ impl WingKinematics<f64> {
             flap_amplitude: 20f64.to_radians(),
             frequency: 5.0,
             feather_mean: 10f64.to_radians(),
-            feather_amplitude: 0.0,
             feather_phase: 90f64.to_radians(),
             feather_axis: 0.25,
             root_offset: 0.001,
             span: 0.2,
             chord: 0.08,
+        }
+    }
+
+    /// The wing's kinematics in scalar `T` with the feathering amplitude `gamma0` (rad).
+    pub fn kinematics<T: RealField + Copy>(&self, gamma0: T) -> WingKinematics<T> {
+        let cv = |x: f64| -> T { nalgebra::convert(x) };
+        WingKinematics {
+            flap_amplitude: cv(self.flap_amplitude),
+            frequency: cv(self.frequency),
+            feather_mean: cv(self.feather_mean),
+            feather_amplitude: gamma0,
+            feather_phase: cv(self.feather_phase),
+            feather_axis: cv(self.feather_axis),
+            root_offset: cv(self.root_offset),
+            span: cv(self.span),
+            chord: cv(self.chord),
         }
     }
 }

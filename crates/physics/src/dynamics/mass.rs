@@ -9,7 +9,7 @@
 //! `S = Σ mᵢ rᵢ`, CG `r_G = S/m` and inertia about O, `I_O = Σ [I_cᵢ + mᵢ(|rᵢ|² E − rᵢ rᵢᵀ)]`,
 //! follow from those (paper, Eq. 1: `J_S`, `J_S^w`, `J_B`, `J_B^R`, `J_B^L`).
 
-use crate::kinematics::{Side, WingKinematics, WingPose};
+use crate::kinematics::{Side, Wing, WingPose};
 use nalgebra::{Matrix3, RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -40,8 +40,8 @@ impl PartMass {
     /// ξ ∈ [a c − c, a c] (chordwise, wing axes from the pivot), η ∈ [0, b], ζ = 0.
     /// CG and inertia about the pivot A in wing axes. Thickness and camber are neglected (a
     /// 12 % section changes I_ξξ by about t²/b² ≈ 0.2 %).
-    pub fn flat_plate_wing(kin: &WingKinematics<f64>, mass: f64) -> Self {
-        let (b, c, a) = (kin.span, kin.chord, kin.feather_axis);
+    pub fn flat_plate_wing(wing: &Wing, mass: f64) -> Self {
+        let (b, c, a) = (wing.span, wing.chord, wing.feather_axis);
         let (x0, x1) = (a * c - c, a * c);
         let mean_x = 0.5 * (x0 + x1);
         let mean_x2 = (x1.powi(3) - x0.powi(3)) / (3.0 * c);
@@ -190,6 +190,7 @@ impl<T: RealField + Copy> SystemMass<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::WingKinematics;
 
     fn kin() -> WingKinematics<f64> {
         WingKinematics {
@@ -206,7 +207,7 @@ mod tests {
                 cg: [-0.03, 0.0, 0.01],
                 inertia: [[2e-5, 0.0, 1e-6], [0.0, 6e-5, 0.0], [1e-6, 0.0, 7e-5]],
             },
-            wing: PartMass::flat_plate_wing(&k, 0.00025),
+            wing: PartMass::flat_plate_wing(&k.wing(), 0.00025),
         }
     }
 

@@ -9,7 +9,7 @@ use super::integrator::rk4_step;
 use super::mass::{MassModel, PartMass, SystemMass};
 use super::state::{EulerAngles, RigidBodyState, StateVector};
 use super::vehicle::{Controls, VehicleParams};
-use crate::kinematics::WingKinematics;
+use crate::kinematics::{Wing, WingKinematics};
 use nalgebra::Vector3;
 
 /// Integrate `rhs` with fixed-step RK4 from `s0` over `n` steps of `h`, renormalizing the
@@ -48,7 +48,7 @@ fn heavy_wing_model(kin: &WingKinematics<f64>, wing_mass: f64) -> MassModel {
                 [-4.0e-6, 1.0e-6, 2.6e-4],
             ],
         },
-        wing: PartMass::flat_plate_wing(kin, wing_mass),
+        wing: PartMass::flat_plate_wing(&kin.wing(), wing_mass),
     }
 }
 
@@ -231,7 +231,7 @@ fn symmetric_top_precesses_at_the_analytic_rate() {
             cg: [-0.02, 0.0, 0.01],
             inertia: [[i1, 0.0, 0.0], [0.0, i1, 0.0], [0.0, 0.0, i3]],
         },
-        wing: PartMass::flat_plate_wing(&WingKinematics::paper(), 0.0),
+        wing: PartMass::flat_plate_wing(&Wing::paper(), 0.0),
     };
     let kin = WingKinematics::paper();
     let parts = mm.parts(&kin.poses(0.0));
@@ -374,7 +374,7 @@ fn symmetric_flight_stays_symmetric_and_lateral_disturbance_is_finite() {
     );
     let rhs =
         |t: f64, s: &RigidBodyState<f64>| p.derivative(t, s, &ctl, &toy_wing_loads(&p, s), 0.5);
-    let h = p.wing.period() / 200.0;
+    let h = p.kinematics(0.0).period() / 200.0;
     let mut worst = 0.0f64;
     let end = run(s0, h, 2000, rhs, |_, s| {
         let e = s.euler();
@@ -572,7 +572,7 @@ fn full_6x6_solve_agrees_with_block_elimination_and_added_mass_acts_as_mass() {
             cg: [0.0; 3],
             inertia: [[1e-4, 0.0, 0.0], [0.0, 2e-4, 0.0], [0.0, 0.0, 3e-4]],
         },
-        wing: PartMass::flat_plate_wing(&kin, 0.0),
+        wing: PartMass::flat_plate_wing(&kin.wing(), 0.0),
     };
     let parts = point.parts(&kin.poses(0.0));
     let a = 0.002;

@@ -6,7 +6,7 @@ use super::eom::{state_derivative, Wrench};
 use super::mass::{MassModel, PartMass};
 use super::state::{RigidBodyState, StateDerivative};
 use super::tail::{body_drag, HorizontalTail, VerticalTail};
-use crate::kinematics::WingKinematics;
+use crate::kinematics::{Wing, WingKinematics};
 use nalgebra::{RealField, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -16,8 +16,9 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 /// Everything the flight dynamics needs to know about the vehicle. SI units, angles in rad.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VehicleParams {
-    /// Wing geometry and kinematics. Its `feather_amplitude` is the default of the control γ0.
-    pub wing: WingKinematics<f64>,
+    /// The wing pair: geometry and prescribed motion (γ0, a control, joins at
+    /// [`Self::kinematics`]).
+    pub wing: Wing,
     /// Mass of one wing (kg) (`wing.mass`).
     pub wing_mass: f64,
     /// Right wing's mass properties about its pivot in wing axes; `None`: uniform flat plate of
@@ -62,10 +63,10 @@ impl Default for VehicleParams {
     /// plausible vehicle of this wing flies level. Its level-flight trim at 10 m/s is
     /// [`crate::trim_point::DEFAULT_TRIM`] (trims at other speeds: `docs/flight.md`).
     fn default() -> Self {
-        let wing = WingKinematics {
+        let wing = Wing {
             frequency: 10.0,
             flap_amplitude: 30f64.to_radians(),
-            ..WingKinematics::paper()
+            ..Wing::paper()
         };
         let wing_aspect = 2.0 * wing.span / wing.chord;
         Self {
@@ -122,18 +123,7 @@ impl VehicleParams {
 
     /// The wing kinematics in scalar `T` with feathering amplitude `gamma0`.
     pub fn kinematics<T: RealField + Copy>(&self, gamma0: T) -> WingKinematics<T> {
-        let w = &self.wing;
-        WingKinematics {
-            flap_amplitude: cv(w.flap_amplitude),
-            frequency: cv(w.frequency),
-            feather_mean: cv(w.feather_mean),
-            feather_amplitude: gamma0,
-            feather_phase: cv(w.feather_phase),
-            feather_axis: cv(w.feather_axis),
-            root_offset: cv(w.root_offset),
-            span: cv(w.span),
-            chord: cv(w.chord),
-        }
+        self.wing.kinematics(gamma0)
     }
 
     /// Loads of the tails and the body drag about O, body axes.

@@ -29,7 +29,7 @@ pub use wind_tunnel::{first_harmonic, simulate, simulate_from, WindTunnel, WindT
 use super::polar::{SectionConstants, SectionLookup, SectionModel};
 use super::wagner::IndicialLag;
 use super::{BodyMotion, Loads};
-use crate::kinematics::{WingKinematics, WingPose};
+use crate::kinematics::{Wing, WingKinematics, WingPose};
 use nalgebra::{Matrix6, Vector3, Vector6};
 use std::f64::consts::PI;
 
@@ -80,7 +80,7 @@ pub const DEFAULT_STRIP_COUNT: usize = 20;
 impl StripParams {
     /// Defaults for a wing: 20 strips, sea-level air, viscous, ηs = 0.98, AR of the wing pair
     /// 2·span/chord (DeLaurier's b²/S; the 1 mm root gap is ignored).
-    pub fn new(kin: &WingKinematics<f64>, section: SectionModel) -> Self {
+    pub fn new(wing: &Wing, section: SectionModel) -> Self {
         Self {
             count: DEFAULT_STRIP_COUNT,
             density: 1.225,
@@ -88,7 +88,7 @@ impl StripParams {
             section,
             viscous: true,
             suction_efficiency: 0.98,
-            aspect_ratio: Some(2.0 * kin.span / kin.chord),
+            aspect_ratio: Some(2.0 * wing.span / wing.chord),
             lag: None,
             stall_blend: DEFAULT_STALL_BLEND,
         }
@@ -947,7 +947,7 @@ mod tests {
         let kin = crate::dynamics::VehicleParams::default()
             .kinematics(crate::trim_point::DEFAULT_TRIM.feather_amplitude);
         let section = SectionModel::clark_y().unwrap();
-        let theory = StripTheory::new(StripParams::new(&kin, section)).unwrap();
+        let theory = StripTheory::new(StripParams::new(&kin.wing(), section)).unwrap();
         (kin, theory)
     }
 
@@ -959,7 +959,8 @@ mod tests {
         let mut kin = WingKinematics::paper();
         kin.flap_amplitude = 0.0;
         kin.feather_amplitude = 0.0;
-        let theory = StripTheory::new(StripParams::new(&kin, SectionModel::flat_plate())).unwrap();
+        let theory =
+            StripTheory::new(StripParams::new(&kin.wing(), SectionModel::flat_plate())).unwrap();
         let v = 10.0;
         let body = BodyMotion::wind_tunnel(v, 0.05);
         let lag = IndicialLag::theodorsen_fit();
@@ -992,7 +993,7 @@ mod tests {
             ..WingKinematics::paper()
         };
         let normal = |w: f64, deg: f64| {
-            let mut p = StripParams::new(&kin, SectionModel::flat_plate());
+            let mut p = StripParams::new(&kin.wing(), SectionModel::flat_plate());
             p.aspect_ratio = None;
             p.count = 1;
             p.stall_blend = w;
