@@ -137,37 +137,8 @@ api! {
 // ---------------------------------------------------------------------------------------------
 // The logger: a C variadic function, `crates/test-kit/src/c_logger.c` (see the module docs).
 
-#[derive(Debug, Clone)]
-#[allow(dead_code)] // `message` is read through Debug, in assertion messages
-struct LogRecord {
-    status: Status,
-    message: String,
-}
-
-/// What componentEnvironment points at. `repr(C)` so the C logger finds `sink` at offset 0.
-#[repr(C)]
-struct LogEnv {
-    sink: c_logger::Sink,
-    records: RefCell<Vec<LogRecord>>,
-}
-
-extern "C" fn sink(
-    env: *mut c_void,
-    _instance: *const c_char,
-    status: c_int,
-    _category: *const c_char,
-    message: *const c_char,
-) {
-    // SAFETY: env is the LogEnv this test passed as componentEnvironment; message is the C logger's
-    // NUL-terminated buffer. A panic here would unwind into C, so nothing in here can panic.
-    let env = unsafe { &*(env as *const LogEnv) };
-    let message = unsafe { CStr::from_ptr(message) }
-        .to_string_lossy()
-        .into_owned();
-    if let Ok(mut records) = env.records.try_borrow_mut() {
-        records.push(LogRecord { status, message });
-    }
-}
+/// The test kit's recorder keeps every message the FMU logs.
+use animalopter_test_kit::c_logger::{Record as LogRecord, Recorder as LogEnv};
 
 // ---------------------------------------------------------------------------------------------
 // One FMU under test.
@@ -237,16 +208,13 @@ impl Fmu {
         });
         let api = unsafe { Api::load(handle) };
         let md = Description::read(id);
-        let log = Box::new(LogEnv {
-            sink,
-            records: RefCell::new(Vec::new()),
-        });
+        let log = LogEnv::new(true);
         let callbacks = Box::new(CallbackFunctions {
             logger,
             allocate_memory: Some(libc::calloc),
             free_memory: Some(libc::free),
             step_finished: null(),
-            component_environment: &*log as *const LogEnv as *mut c_void,
+            component_environment: log.env(),
         });
         let resources = format!("file://{}/resources", staged(id).display());
         let step = md.step_size.unwrap_or(1e-3);
@@ -268,7 +236,7 @@ impl Fmu {
     }
 
     fn take_log(&self) -> Vec<LogRecord> {
-        std::mem::take(&mut *self.log.records.borrow_mut())
+        self.log.take_records()
     }
 
     fn vars(&self, kind: &str) -> Vec<&Var> {

@@ -34,7 +34,6 @@ use animalopter_fmi::ffi;
 use animalopter_fmi::types::fmi2Status::{self, *};
 use animalopter_fmi::types::*;
 use animalopter_fmi::{Causality, FmuModel, Value, VarType};
-use std::cell::Cell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 
@@ -48,66 +47,8 @@ pub const MAX_STEP: f64 = 0.05;
 
 use crate::c_logger;
 
-/// What componentEnvironment points at (`sink` first, for the C logger).
-#[repr(C)]
-pub struct LogEnv {
-    sink: c_logger::Sink,
-    /// Messages with status >= fmi2Error since the counter was last read.
-    pub errors: Cell<usize>,
-    /// Every message.
-    pub messages: Cell<usize>,
-    /// The last error message (for reports).
-    pub last_error: std::cell::RefCell<String>,
-    /// Whether to keep every message in `kept` (tests that read the reasons; the fuzzer
-    /// does not, to stay fast).
-    pub keep: Cell<bool>,
-    /// (status, message) of every message while `keep` is on.
-    pub kept: std::cell::RefCell<Vec<(c_int, String)>>,
-}
-
-extern "C" fn sink(
-    env: *mut c_void,
-    _instance: *const c_char,
-    status: c_int,
-    _category: *const c_char,
-    message: *const c_char,
-) {
-    // SAFETY: env is the LogEnv given as componentEnvironment; message is the C logger's buffer.
-    let env = unsafe { &*(env as *const LogEnv) };
-    env.messages.set(env.messages.get() + 1);
-    if env.keep.get() {
-        if let Ok(mut kept) = env.kept.try_borrow_mut() {
-            let text = unsafe { CStr::from_ptr(message) }
-                .to_string_lossy()
-                .into_owned();
-            kept.push((status, text));
-        }
-    }
-    if status >= fmi2Error as c_int {
-        env.errors.set(env.errors.get() + 1);
-        if let Ok(mut last) = env.last_error.try_borrow_mut() {
-            *last = unsafe { CStr::from_ptr(message) }
-                .to_string_lossy()
-                .into_owned();
-        }
-    }
-}
-
-impl LogEnv {
-    pub fn new() -> Box<LogEnv> {
-        Box::new(LogEnv {
-            sink,
-            errors: Cell::new(0),
-            messages: Cell::new(0),
-            last_error: Default::default(),
-            keep: Cell::new(false),
-            kept: Default::default(),
-        })
-    }
-    pub fn take_errors(&self) -> usize {
-        self.errors.replace(0)
-    }
-}
+/// What componentEnvironment points at: the test kit's message recorder.
+pub use crate::c_logger::Recorder as LogEnv;
 
 /// The C logger, compiled with `cc` into a shared library and loaded once.
 pub fn c_logger() -> fmi2CallbackLogger {
@@ -303,13 +244,13 @@ pub struct Stats {
 /// Interprets `data` as a sequence of FMI calls on model `M` and checks every answer; frees
 /// everything at the end. Panics on a finding.
 pub fn run<M: FmuModel>(target: &Target, data: &[u8]) -> Stats {
-    let log = LogEnv::new();
+    let log = LogEnv::new(false);
     let functions = Box::new(fmi2CallbackFunctions {
         logger: c_logger(),
         allocateMemory: Some(libc::calloc),
         freeMemory: Some(libc::free),
         stepFinished: None,
-        componentEnvironment: &*log as *const LogEnv as *mut c_void,
+        componentEnvironment: log.env(),
     });
     let table = M::variables();
     let mut run = Run::<M> {
@@ -1563,14 +1504,13 @@ impl<M: FmuModel> Master<M> {
     /// `fmi2Instantiate` with debug logging on and every category enabled; `Err` carries what
     /// the FMU logged when it returned NULL.
     pub fn new(resources: Option<&CStr>) -> Result<Self, String> {
-        let log = LogEnv::new();
-        log.keep.set(true);
+        let log = LogEnv::new(true);
         let functions = Box::new(fmi2CallbackFunctions {
             logger: c_logger(),
             allocateMemory: Some(libc::calloc),
             freeMemory: Some(libc::free),
             stepFinished: None,
-            componentEnvironment: &*log as *const LogEnv as *mut c_void,
+            componentEnvironment: log.env(),
         });
         let guid = cached_guid::<M>();
         // SAFETY: valid arguments, live for the call.
@@ -1587,10 +1527,10 @@ impl<M: FmuModel> Master<M> {
         };
         if c.is_null() {
             return Err(log
-                .kept
+                .records
                 .borrow()
                 .iter()
-                .map(|(_, m)| m.clone())
+                .map(|r| r.message.clone())
                 .collect::<Vec<_>>()
                 .join("\n"));
         }
@@ -1781,11 +1721,11 @@ impl<M: FmuModel> Master<M> {
     /// Messages with this status so far.
     pub fn messages(&self, status: fmi2Status) -> Vec<String> {
         self.log
-            .kept
+            .records
             .borrow()
             .iter()
-            .filter(|(s, _)| *s == status as c_int)
-            .map(|(_, m)| m.clone())
+            .filter(|r| r.status == status as c_int)
+            .map(|r| r.message.clone())
             .collect()
     }
 }
