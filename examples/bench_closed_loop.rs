@@ -1,5 +1,5 @@
 //! Benchmark of the closed loop: 20 s of flight at a 1 ms communication step with the Rust
-//! master (`support/master.rs`, ordered coupling), strip theory (the plant's default
+//! master (`crates/test-kit/src/master.rs`, ordered coupling), strip theory (the plant's default
 //! `aeroModel`), the FMUs loaded from `.fmu` files. Reports the real-time factor (simulated
 //! seconds per wall-clock second) of
 //!   1. the plant FMU alone (same step, its start inputs) — the baseline,

@@ -1,6 +1,6 @@
 //! The closed loop of the paper's Section 8 (Figs. 11-16) as a co-simulation of the two FMUs:
 //! `Animalopter` (plant) and `NidController`, loaded from their `.fmu` files with rust-fmi and
-//! coupled by the fixed-step master of `support/master.rs` (coupling documented there).
+//! coupled by the fixed-step master of `crates/test-kit/src/master.rs` (coupling documented there).
 //!
 //! Scenario: level flight from a perturbed start (airspeed and angle of attack off the plant's
 //! default trim), a step in the commanded airspeed, then a step in the commanded altitude.

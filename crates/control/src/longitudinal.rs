@@ -114,7 +114,7 @@ impl LongitudinalModel {
             iyy: 1.0e-4,
             s_ref: 2.0 * 0.2 * 0.08,
             chord: 0.08,
-            rho: 1.225,
+            rho: animalopter_physics::aero::SEA_LEVEL_DENSITY,
             gravity: 9.81,
             aero: AeroCoefficients {
                 cl0: k(0.05),

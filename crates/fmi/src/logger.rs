@@ -367,7 +367,7 @@ mod tests {
         let env = crate::c_logger::CapturingEnv::new();
         let log = Logger::to_c(crate::c_logger::logger(), env.env(), "inst%n", true);
         log.error("100% of %s and %n are literal\0here");
-        let records = env.records.borrow();
+        let records = env.borrow();
         assert_eq!(records.len(), 1);
         assert_eq!(records[0].2, "100% of %s and %n are literal\\0here");
         assert_eq!(records[0].1, "logStatusError");

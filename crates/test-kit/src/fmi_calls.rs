@@ -1,7 +1,7 @@
 //! Random FMI call sequences through the generic layer's C entry points
 //! (`animalopter_fmi::ffi::*::<M>`), with an independent shadow of the FMI 2.0 co-simulation
-//! state machine as the oracle. Shared by the libFuzzer targets (`fuzz/fuzz_targets/*.rs`, which
-//! include this file by `#[path]`) and by the stable-Rust smoke test `tests/fmi_fuzz_smoke.rs`
+//! state machine as the oracle. Shared by the libFuzzer targets (`fuzz/fuzz_targets/*.rs`) and
+//! by the stable-Rust smoke test `tests/fmi_fuzz_smoke.rs`
 //! (committed seeds plus fixed-seed random sequences): one function, [`run`], turns any byte
 //! string into a call sequence and panics on a finding.
 //!

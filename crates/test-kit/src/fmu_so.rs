@@ -5,7 +5,10 @@
 use std::path::PathBuf;
 
 /// The two FMUs the workspace ships, by modelIdentifier.
-pub const MODEL_IDENTIFIERS: [&str; 2] = ["Animalopter", "NidController"];
+pub const MODEL_IDENTIFIERS: [&str; 2] = [
+    <animalopter_fmu::Plant as animalopter_fmi::FmuModel>::MODEL_IDENTIFIER,
+    <nid_controller_fmu::Controller as animalopter_fmi::FmuModel>::MODEL_IDENTIFIER,
+];
 
 /// Where `fmu-build` put the FMUs: `$ANIMALOPTER_FMU_DIR`, else `<workspace>/target/fmu`.
 pub fn fmu_dir() -> PathBuf {

@@ -25,7 +25,7 @@ use animalopter_physics::flight::{
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
+use crate::vehicle::DEG;
 
 /// `aeroModel` items, values 1 and 2.
 pub const AERO_MODEL: EnumerationType = EnumerationType {
@@ -159,7 +159,7 @@ vehicle_param_list!(model_variables! {
         TailDeflection => r("tailDeflection", "delta_H, horizontal tail (elevator) deflection, positive trailing edge down (control)").input(TRIM_TAIL_DEFLECTION).angle().range(-30.0 * DEG, 30.0 * DEG),
 
         // Configuration and initial state.
-        AeroModel => Variable::enumeration("aeroModel", "AeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(self::AeroModel::of(default_config().aero_model) as i32),
+        AeroModel => Variable::enumeration("aeroModel", "AeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(self::AeroModel::of(default_config().aero_model)),
         WindTunnel => Variable::boolean("windTunnel", "true: the body is held fixed in a uniform stream (the paper's wind-tunnel experiment); false: free flight").parameter(start(PlantVar::WindTunnel)),
         V0 => r("V0", "Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)").parameter(start(PlantVar::V0)).unit("m/s").range(0.1, 60.0),
         Alpha0 => r("alpha0", "Initial angle of attack; in the wind tunnel, the body's incidence to the stream").parameter(start(PlantVar::Alpha0)).angle().range(-90.0 * DEG, 90.0 * DEG),
@@ -310,7 +310,6 @@ fn section_for(
     }
 }
 
-/// The flight configuration the parameters and inputs describe.
 /// The controls the master set (`featherAmplitude`, `tailDeflection`).
 fn controls_of(values: &Values) -> Controls<f64> {
     Controls::new(
@@ -319,6 +318,7 @@ fn controls_of(values: &Values) -> Controls<f64> {
     )
 }
 
+/// The flight configuration the parameters and inputs describe.
 fn config_of(values: &Values) -> (FlightConfig, WingSection) {
     use PlantVar::*;
     let vehicle = Vehicle::from_values(Plant::table(), values);

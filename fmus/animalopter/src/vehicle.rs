@@ -109,7 +109,8 @@ pub const fn resources(readme: &'static [u8]) -> [Resource; 2] {
     ]
 }
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
+/// One degree (rad): the variable tables state ranges in degrees.
+pub const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// Relative thickness of the shipped Clark Y polar; the section data are for this thickness
 /// only, so `wing.thickness` accepts no other value.

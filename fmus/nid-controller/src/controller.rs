@@ -39,7 +39,7 @@ use animalopter_physics::flight::{FlightConfig, FlightSim, StripSettings};
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
+use animalopter_fmu::vehicle::DEG;
 
 fn r(name: &'static str, description: &'static str) -> Variable {
     Variable::real(name, description)

@@ -238,7 +238,7 @@ impl<M: FmuModel> Fmu<M> {
             }
         }
         assert_eq!(f.state(), to);
-        f.log.borrow_mut().clear();
+        f.log.clear();
         f
     }
 
@@ -384,7 +384,7 @@ impl<M: FmuModel> Fmu<M> {
         let mut st = null_mut();
         assert_eq!(unsafe { get_fmu_state::<M>(self.c, &mut st) }, fmi2OK);
         self.force(real);
-        self.log.borrow_mut().clear();
+        self.log.clear();
         SAVED.with(|s| s.borrow_mut().push((self.c as usize, st)));
         st
     }
@@ -553,7 +553,7 @@ fn a_step_that_ends_the_simulation_discards_with_terminated() {
     assert_eq!(unsafe { get_fmu_state::<P0>(f.c, &mut saved) }, fmi2OK);
     let x_before = f.get_r(PV::X.vr()).1;
     assert_eq!(f.set_r(PV::U.vr(), 14.0), fmi2OK);
-    f.log.borrow_mut().clear();
+    f.log.clear();
     assert_eq!(f.step(t, 0.1), fmi2Discard);
     assert_eq!(f.state(), State::StepFailed);
     assert_eq!(terminated(), FMI2_TRUE);
@@ -584,7 +584,7 @@ fn a_step_that_ends_the_simulation_discards_with_terminated() {
     assert_eq!((f.state(), terminated()), (State::StepComplete, FMI2_FALSE));
     // A plain discard may be retried: fmi2Terminated stays false; logged with logging off too.
     assert_eq!(f.set_r(PV::U.vr(), 13.0), fmi2OK);
-    f.log.borrow_mut().clear();
+    f.log.clear();
     assert_eq!(f.step(t, 0.1), fmi2Discard);
     assert_eq!((f.state(), terminated()), (State::StepFailed, FMI2_FALSE));
     assert_eq!(last_successful(), t);
@@ -640,7 +640,7 @@ fn errors_and_discards_are_always_logged() {
         let t = f.handle().core.time;
         let mut saved = null_mut();
         assert_eq!(unsafe { get_fmu_state::<P0>(f.c, &mut saved) }, fmi2OK);
-        f.log.borrow_mut().clear();
+        f.log.clear();
         // A tunable parameter set in StepComplete is an event (debug only).
         assert_eq!(f.set_r(PV::Gain.vr(), 1.5 + on as f64), fmi2OK);
         assert_eq!(f.set_r(PV::U.vr(), 13.0), fmi2OK);
@@ -666,7 +666,7 @@ fn errors_and_discards_are_always_logged() {
         unsafe { set_debug_logging::<P0>(f.c, FMI2_TRUE, 0, null()) },
         fmi2OK
     );
-    f.log.borrow_mut().clear();
+    f.log.clear();
     assert_eq!(f.set_r(PV::Gain.vr(), -1.0), fmi2OK);
     assert!(
         f.messages().contains("tunable parameter `gain` set to"),
@@ -1123,7 +1123,7 @@ fn set_debug_logging_checks_categories() {
         unsafe { set_debug_logging::<P0>(f.c, 1, 1, calls.as_ptr()) },
         fmi2OK
     );
-    f.log.borrow_mut().clear();
+    f.log.clear();
     assert_eq!(f.step(0.0, 0.1), fmi2OK);
     assert!(
         f.messages().contains("fmi2DoStep (state StepComplete"),

@@ -7,6 +7,10 @@
 //! Both report [`Loads`] per wing about O in body axes, so the flight dynamics, the wind-tunnel
 //! mode and the comparisons treat them alike.
 
+/// Air density of the ISA standard atmosphere at sea level (kg/m³): the default of every
+/// aerodynamic model and vehicle.
+pub const SEA_LEVEL_DENSITY: f64 = 1.225;
+
 pub mod panel;
 pub mod polar;
 pub mod serde_vec3;

@@ -557,7 +557,7 @@ mod tests {
     }
 
     /// The repository's reference data (`tests/reference/`, see its README).
-    pub(crate) fn reference_dir() -> std::path::PathBuf {
+    fn reference_dir() -> std::path::PathBuf {
         Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../tests/reference"

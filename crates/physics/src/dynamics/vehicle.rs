@@ -100,7 +100,7 @@ impl Default for VehicleParams {
                 efficiency: 0.9,
             },
             body_drag_area: 3.0e-4,
-            air_density: 1.225,
+            air_density: crate::aero::SEA_LEVEL_DENSITY,
             gravity: STANDARD_GRAVITY,
         }
     }

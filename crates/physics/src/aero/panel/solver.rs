@@ -131,7 +131,7 @@ impl PanelConfig {
             steps_per_cycle: 80,
             free_wake: true,
             wake_cycles: 0,
-            rho: 1.225,
+            rho: crate::aero::SEA_LEVEL_DENSITY,
             core: CoreModel {
                 initial_radius: 2.4e-3,
                 viscosity: 1.5e-5,

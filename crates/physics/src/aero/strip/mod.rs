@@ -83,7 +83,7 @@ impl StripParams {
     pub fn new(wing: &Wing, section: SectionModel) -> Self {
         Self {
             count: DEFAULT_STRIP_COUNT,
-            density: 1.225,
+            density: crate::aero::SEA_LEVEL_DENSITY,
             viscosity: 1.789e-5,
             section,
             viscous: true,
