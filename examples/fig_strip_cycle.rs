@@ -23,11 +23,8 @@ fn main() -> Result<(), String> {
     let kin = case::kinematics();
     // (name, style, last cycle [t/T, CL, CD])
     let mut curves: Vec<(String, Style, Vec<[f64; 3]>)> = Vec::new();
-    for (name, viscous) in [
-        ("strip theory, inviscid", false),
-        ("strip theory, viscous (Clark Y polar)", true),
-    ] {
-        let r = case::strip(&kin, V0, viscous)?;
+    for (name, viscous, model) in case::STRIP_SERIES {
+        let r = case::strip(&kin, V0, viscous, model)?;
         println!(
             "{name:40} CL mean {:.4}  CD mean {:.4}  CL amplitude {:.4}",
             r.cl_mean, r.cd_mean, r.cl_amplitude

@@ -30,13 +30,10 @@ type Means = Vec<(f64, f64, f64)>;
 fn main() -> Result<(), String> {
     let kin = case::kinematics();
     let mut models: Vec<(String, Style, Means)> = Vec::new();
-    for (name, viscous) in [
-        ("strip theory, inviscid", false),
-        ("strip theory, viscous (Clark Y polar)", true),
-    ] {
+    for (name, viscous, model) in case::STRIP_SERIES {
         let mut m = Means::new();
         for v in SPEEDS {
-            let r = case::strip(&kin, v, viscous)?;
+            let r = case::strip(&kin, v, viscous, model)?;
             m.push((v, r.cl_mean, r.cd_mean));
         }
         models.push((name.into(), Style::LineMarkers, m));

@@ -1,12 +1,14 @@
 //! Strip theory in the wind tunnel: the paper's case (Section 6: V = 8, 12, 14, 16 m/s) and
 //! the PteraSoftware reference case (`tests/reference/ptera/`), inviscid and viscous, with
 //! PteraSoftware's last-cycle numbers beside them when the reference data are at hand.
-//! "Scherer" rows use DeLaurier's own finite-span lag instead of the default Theodorsen fit.
+//! Rows: the classical model (elliptic wing, Theodorsen-fit lag; the plant's default), the
+//! same with DeLaurier's finite-span lag ("Scherer"), and the rectangular model
+//! (`StripModel::Rectangular`: Weissinger's planform, DeLaurier's lag, the polar past stall).
 //!
 //! Run: `cargo run --release --example strip_wind_tunnel`
 
 use animalopter::aero::polar::SectionModel;
-use animalopter::aero::strip::{StripParams, StripTheory, WindTunnel};
+use animalopter::aero::strip::{StripModel, StripParams, StripTheory, WindTunnel};
 use animalopter::aero::wagner::IndicialLag;
 use animalopter::kinematics::WingKinematics;
 
@@ -56,14 +58,22 @@ fn main() -> Result<(), String> {
             let scherer = Some(IndicialLag::scherer(
                 p.aspect_ratio.unwrap_or(f64::INFINITY),
             ));
-            for (m, viscous, lag) in [
-                ("inviscid            ", false, None),
-                ("inviscid, Scherer   ", false, scherer),
-                ("viscous             ", true, None),
-                ("viscous, Scherer    ", true, scherer),
+            for (m, viscous, lag, model) in [
+                ("inviscid            ", false, None, StripModel::Classical),
+                (
+                    "inviscid, Scherer   ",
+                    false,
+                    scherer,
+                    StripModel::Classical,
+                ),
+                ("inviscid, rectang.  ", false, None, StripModel::Rectangular),
+                ("viscous             ", true, None, StripModel::Classical),
+                ("viscous, Scherer    ", true, scherer, StripModel::Classical),
+                ("viscous, rectang.   ", true, None, StripModel::Rectangular),
             ] {
                 p.viscous = viscous;
                 p.lag = lag;
+                p.model = model;
                 let [cl, cd, amp, pw] = run(kin, v0, p.clone())?;
                 println!("{v0:5.1}  {m}  {cl:7.4}  {cd:7.4}  {amp:7.4}  {pw:7.4}");
             }

@@ -8,23 +8,12 @@ use animalopter::kinematics::{Side, WingKinematics};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
-use animalopter_test_kit::reference_dir;
+use animalopter_test_kit::reference::Table;
 
-/// A CSV file as a header and rows of strings.
+/// A CSV file of `tests/reference/` as a header and rows of strings.
 fn read_csv(rel: &str) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = std::fs::read_to_string(reference_dir().join(rel)).expect(rel);
-    let mut lines = text.lines();
-    let head = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| l.split(',').map(str::to_string).collect())
-        .collect();
-    (head, rows)
+    let t = Table::read(rel);
+    (t.head, t.rows)
 }
 
 fn column(head: &[String], rows: &[Vec<String>], name: &str) -> Vec<f64> {

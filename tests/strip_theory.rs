@@ -2,9 +2,11 @@
 //! Garrick thrust (reference data read at test time), lifting-line theory, Wagner's function,
 //! and the model's own symmetry and convergence.
 
+use animalopter::aero::lifting_line::rectangular_lift_slope;
 use animalopter::aero::polar::SectionModel;
 use animalopter::aero::strip::{
-    first_harmonic, simulate, simulate_from, BodyAcceleration, StripParams, StripTheory, WindTunnel,
+    first_harmonic, simulate, simulate_from, BodyAcceleration, StripModel, StripParams,
+    StripTheory, WindTunnel,
 };
 use animalopter::aero::wagner::IndicialLag;
 use animalopter::aero::{BodyMotion, Loads};
@@ -170,10 +172,14 @@ fn two_d_limit_reproduces_theodorsen_lift_and_garrick_thrust() {
 
 #[test]
 fn steady_wing_matches_lifting_line() {
-    // No flapping, fixed incidence: CL = 2π AR/(2+AR) (α − α_L0) of lifting-line theory
-    // (elliptic loading), AR = b²/S = 5, within 1 %: the strip theory's κ is that factor,
-    // and the resolution of the forces (cos α, induced tilt) differs from the linear formula
-    // by < 0.3 % up to 10 deg.
+    // No flapping, fixed incidence: CL = a_w (α − α_L0), AR = b²/S = 5, within 1 %: for the
+    // classical model a_w = 2π AR/(2+AR) of lifting-line theory (elliptic loading), the
+    // strip theory's κ; for the rectangular model Weissinger's lift slope of the rectangular
+    // wing (`rectangular_lift_slope`, itself checked against steady vortex lattices in
+    // `tests/strip_vs_panel.rs`), which its ηa, κ and loading shares make up. The resolution
+    // of the forces (cos α, induced tilt) differs from the linear formula by < 0.3 % up to
+    // 10 deg. Both keep Prandtl's induced drag CL²/(πAR), which the steady lattices of this
+    // wing give to 1 % (span efficiency 1.00-1.01).
     let kin0 = WingKinematics {
         flap_amplitude: 0.0,
         feather_amplitude: 0.0,
@@ -183,10 +189,20 @@ fn steady_wing_matches_lifting_line() {
     // Lifting-line theory is linear: compare up to 10 deg above zero lift (flat plate to
     // 10 deg, Clark Y, α_L0 = −3.4 deg, to 5 deg); beyond, the model's sin α (exact
     // flat-plate circulation) departs from the linear formula by α²/6.
-    for (section, angles) in [
-        (SectionModel::flat_plate(), [2.0f64, 5.0, 10.0]),
-        (SectionModel::clark_y().unwrap(), [0.0, 2.0, 5.0]),
-    ] {
+    for (model, (section, angles)) in [StripModel::Classical, StripModel::Rectangular]
+        .into_iter()
+        .flat_map(|m| {
+            [
+                (SectionModel::flat_plate(), [2.0f64, 5.0, 10.0]),
+                (SectionModel::clark_y().unwrap(), [0.0, 2.0, 5.0]),
+            ]
+            .map(|c| (m, c))
+        })
+    {
+        let slope = match model {
+            StripModel::Classical => 2.0 * PI * ar / (2.0 + ar),
+            StripModel::Rectangular => rectangular_lift_slope(ar),
+        };
         let (alpha_l0, cm_ac) = (section.inviscid().zero_lift_angle, section.inviscid().cm_ac);
         for deg in angles {
             let kin = WingKinematics {
@@ -195,6 +211,7 @@ fn steady_wing_matches_lifting_line() {
             };
             let mut p = StripParams::new(&kin.wing(), section.clone());
             p.viscous = false;
+            p.model = model;
             let wt = WindTunnel {
                 theory: StripTheory::new(p).unwrap(),
                 kin,
@@ -202,10 +219,10 @@ fn steady_wing_matches_lifting_line() {
                 alpha0: 0.0,
             };
             let r = wt.run(1, 20);
-            let ll = 2.0 * PI * ar / (2.0 + ar) * (deg.to_radians() - alpha_l0);
+            let ll = slope * (deg.to_radians() - alpha_l0);
             let cdi = ll * ll / (PI * ar);
             println!(
-                "alpha {deg}: CL {:.5}, lifting line {ll:.5} ({:+.3} %); CD {:.5}, CL²/πAR {cdi:.5}",
+                "{model:?}, alpha {deg}: CL {:.5}, lifting line {ll:.5} ({:+.3} %); CD {:.5}, CL²/πAR {cdi:.5}",
                 r.cl_mean,
                 100.0 * (r.cl_mean / ll - 1.0),
                 r.cd_mean
@@ -470,8 +487,9 @@ fn steady_two_d_section_reproduces_its_polar_and_separates_past_stall() {
     };
     let mut p = StripParams::new(&kin0.wing(), SectionModel::clark_y().unwrap());
     p.aspect_ratio = None;
-    let u = 6e4 * p.viscosity / (p.density * kin0.chord);
-    for deg in [0.0f64, 2.0, 4.0, 6.0, 20.0] {
+    // The section held at `deg` in a stream of Reynolds number `re`: the run's means and the
+    // table's coefficients there.
+    let held = |p: &StripParams, re: f64, deg: f64| {
         let kin = WingKinematics {
             feather_mean: deg.to_radians(),
             ..kin0
@@ -479,16 +497,20 @@ fn steady_two_d_section_reproduces_its_polar_and_separates_past_stall() {
         let wt = WindTunnel {
             theory: StripTheory::new(p.clone()).unwrap(),
             kin,
-            v0: u,
+            v0: re * p.viscosity / (p.density * kin0.chord),
             alpha0: 0.0,
         };
         let r = wt.run(1, 10);
-        let a = deg.to_radians();
-        let polar = table.coefficients(a, 6e4);
+        let polar = table.coefficients(deg.to_radians(), re);
         println!(
-            "alpha {deg}: CL {:.4} (table {:.4}), CD {:.4} (table {:.4})",
-            r.cl_mean, polar.cl, r.cd_mean, polar.cd
+            "{:?}, Re {re:.0} alpha {deg}: CL {:.4} (table {:.4}), CD {:.4} (table {:.4})",
+            p.model, r.cl_mean, polar.cl, r.cd_mean, polar.cd
         );
+        (r, polar)
+    };
+    for deg in [0.0f64, 2.0, 4.0, 6.0, 20.0] {
+        let (r, polar) = held(&p, 6e4, deg);
+        let a = deg.to_radians();
         if deg < 10.0 {
             assert!((r.cl_mean - polar.cl).abs() < 0.04);
             assert!(r.cd_mean <= polar.cd && r.cd_mean > 0.8 * polar.cd);
@@ -498,6 +520,16 @@ fn steady_two_d_section_reproduces_its_polar_and_separates_past_stall() {
             // Independent: the cross-flow drag of a plate is close to the table's CD there.
             assert!((r.cd_mean / polar.cd - 1.0).abs() < 0.05);
         }
+    }
+    // The rectangular model's separated strips take the polar's own forces, so past stall
+    // (12° at Re 6e4, 8° at 4e4) the steady section reproduces the table (the effective angle
+    // enters as the sine of the angle, as the attached flow's exact flat-plate circulation
+    // does, and asin recovers it): CL and CD within 0.01.
+    p.model = StripModel::Rectangular;
+    for (re, deg) in [(6e4, 14.0f64), (6e4, 20.0), (4e4, 10.0), (4e4, 14.0)] {
+        let (r, polar) = held(&p, re, deg);
+        assert!((r.cl_mean - polar.cl).abs() < 0.01);
+        assert!((r.cd_mean - polar.cd).abs() < 0.01);
     }
 }
 

@@ -3,7 +3,9 @@
 #![allow(dead_code)] // each example uses part of the API
 
 use animalopter::aero::polar::SectionModel;
-use animalopter::aero::strip::{StripParams, StripTheory, WindTunnel, WindTunnelResult};
+use animalopter::aero::strip::{
+    StripModel, StripParams, StripTheory, WindTunnel, WindTunnelResult,
+};
 use animalopter::kinematics::WingKinematics;
 
 /// Flapping cycles run before the last one is taken (the lag states forget their start).
@@ -50,15 +52,17 @@ pub fn is_ptera_case(kin: &WingKinematics<f64>, alpha0: f64) -> bool {
         )
 }
 
-/// Strip theory (Clark Y, 20 strips, default lag) in the wind tunnel at `v0` (m/s),
-/// inviscid or viscous.
+/// Strip theory `model` (Clark Y, 20 strips, the model's default lag) in the wind tunnel at
+/// `v0` (m/s), inviscid or viscous.
 pub fn strip(
     kin: &WingKinematics<f64>,
     v0: f64,
     viscous: bool,
+    model: StripModel,
 ) -> Result<WindTunnelResult, String> {
     let mut p = StripParams::new(&kin.wing(), SectionModel::clark_y()?);
     p.viscous = viscous;
+    p.model = model;
     let wt = WindTunnel {
         theory: StripTheory::new(p)?,
         kin: *kin,
@@ -114,6 +118,25 @@ pub fn panel_method(kin: &WingKinematics<f64>, v0: f64) -> Option<Vec<[f64; 3]>>
             .collect(),
     )
 }
+
+/// The strip-theory series the figures draw: (legend name, viscous, model).
+pub const STRIP_SERIES: [(&str, bool, StripModel); 3] = [
+    (
+        "strip theory, classical, inviscid",
+        false,
+        StripModel::Classical,
+    ),
+    (
+        "strip theory, classical, viscous (Clark Y polar)",
+        true,
+        StripModel::Classical,
+    ),
+    (
+        "strip theory, rectangular, inviscid",
+        false,
+        StripModel::Rectangular,
+    ),
+];
 
 /// Name of the panel-method series in the legends.
 pub const PANEL_NAME: &str = "panel method (UVLM)";

@@ -6,6 +6,7 @@
 //! * [`fmu_so`]: where `fmu-build` put the FMUs, and the facts of their `modelDescription.xml`
 //!   the C-level tests read;
 //! * [`states`]: the FMI 2.0 co-simulation state table the masters' oracles check against;
+//! * [`reference`]: the reference data of `tests/reference/`, read at test time;
 //! * [`resources`]: an FMU model's declared resources as a folder, as a master unpacks them;
 //! * [`master`] (feature `master`): the fixed-step closed-loop master on rust-fmi.
 
@@ -14,20 +15,17 @@ pub mod fmi_calls;
 pub mod fmu_so;
 #[cfg(feature = "master")]
 pub mod master;
+pub mod reference;
 pub mod resources;
 pub mod states;
+
+pub use reference::reference_dir;
 
 use std::path::{Path, PathBuf};
 
 /// The workspace's root folder (this crate is `crates/test-kit` below it).
 pub fn workspace_root() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-}
-
-/// The folder `tests/reference` (see its README): results of PteraSoftware, Theodorsen/Garrick,
-/// NeuralFoil/XFOIL and SHARPy that the physics tests compare against.
-pub fn reference_dir() -> PathBuf {
-    workspace_root().join("tests/reference")
 }
 
 /// The workspace's target folder (`$CARGO_TARGET_DIR`, else `<workspace>/target`).

@@ -17,10 +17,11 @@ use animalopter_fmi::{
 };
 use animalopter_physics::aero::panel::Camber;
 use animalopter_physics::aero::polar::{PolarTable, SectionModel};
+use animalopter_physics::aero::strip::StripModel as FlightStripModel;
 use animalopter_physics::dynamics::Controls;
 use animalopter_physics::flight::{
     AeroModel as FlightAero, FlightConfig, FlightError, FlightSim, FlightState, Outputs,
-    PanelSettings,
+    PanelSettings, StripSettings,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
@@ -42,6 +43,44 @@ pub const AERO_MODEL: EnumerationType = EnumerationType {
         ),
     ],
 };
+
+/// `strip.model` items, values 1 and 2.
+pub const STRIP_MODEL: EnumerationType = EnumerationType {
+    name: "StripModel",
+    description: "Finite-wing strip theory",
+    items: &[
+        (
+            "classical",
+            "Elliptic wing: lift slope 2 pi AR/(AR + 2), Theodorsen lag, flat-plate cross flow past stall",
+        ),
+        (
+            "rectangular",
+            "Rectangular wing pair: Weissinger's lift slope and spanwise loading, DeLaurier's finite-span lag, the section polar past stall",
+        ),
+    ],
+};
+
+/// The strip theory, as `strip.model` encodes it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StripModel {
+    Classical = 1,
+    Rectangular = 2,
+}
+
+impl FmiEnum for StripModel {
+    const TYPE: EnumerationType = STRIP_MODEL;
+    const ALL: &'static [Self] = &[StripModel::Classical, StripModel::Rectangular];
+}
+
+impl StripModel {
+    /// The encoding of the strip theory's `model`.
+    fn of(model: FlightStripModel) -> Self {
+        match model {
+            FlightStripModel::Classical => Self::Classical,
+            FlightStripModel::Rectangular => Self::Rectangular,
+        }
+    }
+}
 
 /// The aerodynamic model, as `aeroModel` encodes it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -171,6 +210,7 @@ vehicle_param_list!(model_variables! {
         // Aerodynamic model options.
         AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(start(PlantVar::AeroViscous)),
         StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(start(PlantVar::StripCount)).range(1.0, 500.0),
+        StripModel => Variable::enumeration("strip.model", "StripModel", "Finite-wing strip theory: classical (elliptic wing, 13 % above the panel method's mean lift at the paper's case) or rectangular (the wing pair's own planform, within 1 % of it); the controller's internal model is classical").parameter(self::StripModel::of(default_config().strip.model)),
         StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within this angle of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow. 0 gives his sharp switch").parameter(start(PlantVar::StripStallBlend)).angle().range(0.0, 10.0 * DEG),
         PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(start(PlantVar::PanelChordwise)).range(1.0, 50.0),
         PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(start(PlantVar::PanelSpanwise)).range(1.0, 200.0),
@@ -328,6 +368,13 @@ fn config_of(values: &Values) -> (FlightConfig, WingSection) {
             Some(self::AeroModel::Panel) => FlightAero::Panel,
             Some(self::AeroModel::Strip) | None => FlightAero::Strip,
         },
+        strip: StripSettings {
+            model: match values.item(StripModel) {
+                Some(self::StripModel::Rectangular) => FlightStripModel::Rectangular,
+                Some(self::StripModel::Classical) | None => FlightStripModel::Classical,
+            },
+            ..default_config().strip
+        },
         controls: controls_of(values),
         // A step above the lag states' stability limit is shortened to it (and logged).
         limit_step_to_stability: true,
@@ -356,7 +403,9 @@ impl Plant {
     /// The variable table.
     pub fn table() -> &'static VariableTable {
         static TABLE: OnceLock<VariableTable> = OnceLock::new();
-        TABLE.get_or_init(|| VariableTable::new::<PlantVar>(vec![AERO_MODEL, WING_SECTION]))
+        TABLE.get_or_init(|| {
+            VariableTable::new::<PlantVar>(vec![AERO_MODEL, STRIP_MODEL, WING_SECTION])
+        })
     }
 
     /// The simulation, if built.
@@ -718,7 +767,7 @@ mod tests {
              Fx Fy Fz Mx My Mz power", Causality::Output);
         has("aeroModel windTunnel V0 alpha0 theta0 altitude0 wing.span wing.chord wing.thickness wing.mass \
              flap.frequency flap.amplitude feather.mean feather.phase air.density feather.axis wing.rootOffset \
-             wing.section aero.viscous strip.count strip.stallBlend panel.chordwise panel.spanwise panel.stepsPerCycle \
+             wing.section aero.viscous strip.model strip.count strip.stallBlend panel.chordwise panel.spanwise panel.stepsPerCycle \
              panel.wakeCycles panel.freeWake", Causality::Parameter);
         let outputs = t
             .variables

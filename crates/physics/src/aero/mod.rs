@@ -5,12 +5,15 @@
 //! * `panel`: the unsteady vortex-lattice method, a time-stepping solver with a free wake.
 //!
 //! Both report [`Loads`] per wing about O in body axes, so the flight dynamics, the wind-tunnel
-//! mode and the comparisons treat them alike.
+//! mode and the comparisons treat them alike. Beside them: `polar` (section data), `wagner`
+//! (the circulatory lags) and `lifting_line` (Weissinger's steady solution of the rectangular
+//! wing, for the strip theory's rectangular model).
 
 /// Air density of the ISA standard atmosphere at sea level (kg/m³): the default of every
 /// aerodynamic model and vehicle.
 pub const SEA_LEVEL_DENSITY: f64 = 1.225;
 
+pub mod lifting_line;
 pub mod panel;
 pub mod polar;
 pub mod serde_vec3;

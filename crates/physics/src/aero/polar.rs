@@ -340,12 +340,75 @@ pub struct SectionConstants {
     pub stall_min: f64,
 }
 
-/// Section model of the strips: constants per Reynolds number.
+/// Cross-flow normal-force coefficient of a flat plate, CN = 1.98 sin α (Hoerner; DeLaurier's
+/// separated branch): the separated section beyond the angles a table has, and the flat
+/// plate's.
+pub const CROSS_FLOW_DRAG: f64 = 1.98;
+
+/// Section model of the strips: constants per Reynolds number, and the separated section's
+/// forces.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SectionModel {
     kind: SectionKind,
     /// Thin-airfoil zero-lift angle (rad) and Cm_c/4 of the mean line: the inviscid section.
     inviscid: (f64, f64),
+    /// The table's forces normal and along the chord per Reynolds number, increasing Re
+    /// (empty for the flat plate): the separated branch of the strip theory.
+    chord_forces: Vec<ChordForces>,
+}
+
+/// One polar's force coefficients in chord axes, on ½ρV²c: CN = CL cos α + CD sin α (normal,
+/// towards the upper side) and CT = CL sin α − CD cos α (along the chord, forward).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct ChordForces {
+    re: f64,
+    /// Angles of attack (rad), strictly increasing.
+    alpha: Vec<f64>,
+    cn: Vec<f64>,
+    ct: Vec<f64>,
+}
+
+impl ChordForces {
+    fn of(p: &Polar) -> Self {
+        let (cn, ct) = p
+            .alpha
+            .iter()
+            .zip(&p.coef)
+            .map(|(a, c)| {
+                let (s, co) = a.sin_cos();
+                (c.cl * co + c.cd * s, c.cl * s - c.cd * co)
+            })
+            .unzip();
+        Self {
+            re: p.re,
+            alpha: p.alpha.clone(),
+            cn,
+            ct,
+        }
+    }
+
+    /// (CN, CT) at `alpha`: linear between the rows; beyond the table's angles continued
+    /// from its end row as the flat plate in cross flow grows, CN_end + 1.98 (sin α −
+    /// sin α_end), CT_end (continuous, and the cross flow's rise to deep stall).
+    fn at(&self, alpha: f64) -> (f64, f64) {
+        let n = self.alpha.len();
+        let end = if alpha < self.alpha[0] {
+            Some(0)
+        } else if alpha > self.alpha[n - 1] {
+            Some(n - 1)
+        } else {
+            None
+        };
+        if let Some(e) = end {
+            let cn = self.cn[e] + CROSS_FLOW_DRAG * (alpha.sin() - self.alpha[e].sin());
+            return (cn, self.ct[e]);
+        }
+        let (i, j, w) = bracket(n, |k| self.alpha[k], alpha);
+        (
+            self.cn[i] + w * (self.cn[j] - self.cn[i]),
+            self.ct[i] + w * (self.ct[j] - self.ct[i]),
+        )
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -362,6 +425,7 @@ impl SectionModel {
         Self {
             kind: SectionKind::FlatPlate,
             inviscid: (0.0, 0.0),
+            chord_forces: Vec::new(),
         }
     }
 
@@ -389,6 +453,7 @@ impl SectionModel {
         Ok(Self {
             kind: SectionKind::Table(cs),
             inviscid,
+            chord_forces: table.polars.iter().map(ChordForces::of).collect(),
         })
     }
 
@@ -441,6 +506,22 @@ impl SectionModel {
             stall_max: f64::INFINITY,
             stall_min: f64::NEG_INFINITY,
         }
+    }
+
+    /// Force coefficients of the separated section at Reynolds number `re` and angle `alpha`
+    /// (rad) from the chord, on ½ρV²c: (CN normal to the chord, towards the upper side; CT
+    /// along it, forward). From the polar where it has the angle (linear in α and in Re
+    /// between the tabulated ones, Re clamped outside), continued beyond its angles as the flat
+    /// plate in cross flow grows. `None` for the flat plate, whose separated section is that
+    /// cross flow alone, CN = 1.98 sin α, CT = 0 (DeLaurier's separated branch).
+    pub fn separated(&self, re: f64, alpha: f64) -> Option<(f64, f64)> {
+        let f = &self.chord_forces;
+        if f.is_empty() {
+            return None;
+        }
+        let (i, j, w) = bracket(f.len(), |k| f[k].re, re);
+        let (a, b) = (f[i].at(alpha), f[j].at(alpha));
+        Some((a.0 + w * (b.0 - a.0), a.1 + w * (b.1 - a.1)))
     }
 
     /// Tabulated Reynolds numbers (empty for the flat plate, whose friction is a formula).

@@ -90,6 +90,11 @@ pub struct StripSettings {
     ///
     /// [`StripParams::stall_blend`]: crate::aero::strip::StripParams::stall_blend
     pub stall_blend: f64,
+    /// Which finite-wing strip theory (`strip.model`; [`StripModel`]).
+    ///
+    /// [`StripModel`]: crate::aero::strip::StripModel
+    #[serde(default)]
+    pub model: crate::aero::strip::StripModel,
 }
 
 impl Default for StripSettings {
@@ -98,6 +103,7 @@ impl Default for StripSettings {
             count: crate::aero::strip::DEFAULT_STRIP_COUNT,
             viscous: true,
             stall_blend: crate::aero::strip::DEFAULT_STALL_BLEND,
+            model: crate::aero::strip::StripModel::Classical,
         }
     }
 }

@@ -35,6 +35,7 @@ impl FlightSim {
         params.count = config.strip.count;
         params.viscous = config.strip.viscous;
         params.stall_blend = config.strip.stall_blend;
+        params.model = config.strip.model;
         params.density = v.air_density;
         let theory = StripTheory::new(params.clone())?;
         let predictor = StripTheory::new(StripParams {

@@ -26,15 +26,14 @@ pub mod wind_tunnel;
 
 pub use wind_tunnel::{first_harmonic, simulate, simulate_from, WindTunnel, WindTunnelResult};
 
+use super::lifting_line;
+use super::polar::CROSS_FLOW_DRAG;
 use super::polar::{SectionConstants, SectionLookup, SectionModel};
 use super::wagner::IndicialLag;
 use super::{BodyMotion, Loads};
 use crate::kinematics::{Wing, WingKinematics, WingPose};
 use nalgebra::{Matrix6, Vector3, Vector6};
 use std::f64::consts::PI;
-
-/// Cross-flow drag coefficient of the separated strip (flat plate, Hoerner; DeLaurier).
-const CROSS_FLOW_DRAG: f64 = 1.98;
 
 /// Parameters of the strip theory.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,14 +54,36 @@ pub struct StripParams {
     /// Aspect ratio AR = b²/S of the whole wing for the finite-span correction; `None` is the
     /// 2-D limit ("2-D strip theory": κ = 1, no downwash).
     pub aspect_ratio: Option<f64>,
-    /// Circulatory lag (S2); `None` is the four-term fit to Theodorsen's C(k)
-    /// (`docs/strip-theory.md`, "Circulatory lag"; DeLaurier's own finite-span lag is
-    /// `Some(IndicialLag::scherer(ar))`).
+    /// Which finite-wing theory: (S3), the default lag and (S11) (the finite span is ignored
+    /// in 2-D, where both are Theodorsen's theory).
+    pub model: StripModel,
+    /// Circulatory lag (S2); `None` is the default: the four-term fit to Theodorsen's C(k),
+    /// and for [`StripModel::Rectangular`] with a finite aspect ratio DeLaurier's finite-span
+    /// lag (R.T. Jones's finite-wing function in Scherer's fit, [`IndicialLag::scherer`])
+    /// (`docs/strip-theory.md`, "Circulatory lag").
     pub lag: Option<IndicialLag>,
     /// Half-width w of the stall band (rad, `strip.stallBlend`): within w of either static
     /// stall angle the strip's loads are a smooth blend of the attached and the separated
     /// branch (S12). 0 is DeLaurier's sharp switch.
     pub stall_blend: f64,
+}
+
+/// Which finite-wing strip theory (`strip.model`; `docs/strip-theory.md`, (S3) and (S11)).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum StripModel {
+    /// The elliptic wing: κ = πAR/(πAR + a) on every strip (Prandtl's lifting line;
+    /// DeLaurier's AR/(2 + AR)), the Theodorsen-fit lag, and past stall DeLaurier's flat plate
+    /// in cross flow. The plant's default, on which the controller's tuning and the
+    /// closed-loop results rest; 13 % above the panel method's mean lift at the paper's case.
+    #[default]
+    Classical,
+    /// The rectangular wing pair by Weissinger's ¾-chord lifting line
+    /// ([`crate::aero::lifting_line`]): κ = πAR/(πAR + ηa) with the lifting-surface factor
+    /// η, on strip j the section slope ηλ_j·a with λ_j the strip's share of the rectangular
+    /// wing's loading; DeLaurier's finite-span lag ([`IndicialLag::scherer`]); and past stall
+    /// the section polar's own forces. Within 1 % of the panel method's mean lift at the
+    /// paper's case (`tests/strip_vs_panel.rs`).
+    Rectangular,
 }
 
 /// Default half-width of the stall band (rad): 1.5°, in the middle of the physically
@@ -79,8 +100,9 @@ pub const DEFAULT_STRIP_COUNT: usize = 20;
 
 impl StripParams {
     /// Defaults for a wing: 20 strips, sea-level air, viscous, ηs = 0.98, AR of the wing pair
-    /// 2·span/chord (DeLaurier's b²/S; the 1 mm root gap is ignored).
+    /// 2·span/chord (DeLaurier's b²/S; the root gap is ignored), the classical model.
     pub fn new(wing: &Wing, section: SectionModel) -> Self {
+        let aspect_ratio = 2.0 * wing.span / wing.chord;
         Self {
             count: DEFAULT_STRIP_COUNT,
             density: crate::aero::SEA_LEVEL_DENSITY,
@@ -88,7 +110,8 @@ impl StripParams {
             section,
             viscous: true,
             suction_efficiency: 0.98,
-            aspect_ratio: Some(2.0 * wing.span / wing.chord),
+            aspect_ratio: Some(aspect_ratio),
+            model: StripModel::Classical,
             lag: None,
             stall_blend: DEFAULT_STALL_BLEND,
         }
@@ -152,6 +175,9 @@ struct Strip {
     eta: f64,
     /// Width, fraction of the span.
     width: f64,
+    /// Share λ_j of the planform's loading at uniform incidence (mean 1 over the strips; 1
+    /// for the elliptic wing and in 2-D), a factor on the section's lift slope.
+    loading: f64,
 }
 
 /// The modified strip theory: an ODE right-hand side with lag states per strip.
@@ -162,6 +188,10 @@ pub struct StripTheory {
     lag: IndicialLag,
     /// Finite-span factor numerator πAR (∞ in 2-D).
     pi_ar: f64,
+    /// Lifting-surface factor η on the section lift slope (1 in 2-D and the classical model).
+    eta: f64,
+    /// Whether separated strips take the polar's forces (else DeLaurier's cross flow).
+    polar_stall: bool,
     /// Section constants of the inviscid section (used when not viscous).
     inviscid: SectionConstants,
     /// The viscous section, prepared for one lookup per strip and evaluation.
@@ -261,13 +291,30 @@ impl StripTheory {
             ));
         }
         let width = 1.0 / params.count as f64;
-        let strips = (0..params.count)
-            .map(|j| Strip {
+        // (S3): the planform's lift-slope factor and spanwise shares.
+        let (eta, shares) = match (params.aspect_ratio, params.model) {
+            (Some(ar), StripModel::Rectangular) => (
+                lifting_line::lifting_surface_factor(ar),
+                lifting_line::rectangular_strip_loading(ar, params.count),
+            ),
+            _ => (1.0, vec![1.0; params.count]),
+        };
+        let strips = shares
+            .into_iter()
+            .enumerate()
+            .map(|(j, loading)| Strip {
                 eta: (j as f64 + 0.5) * width,
                 width,
+                loading,
             })
             .collect();
-        let lag = params.lag.unwrap_or_else(IndicialLag::theodorsen_fit);
+        let lag = params
+            .lag
+            .unwrap_or_else(|| match (params.model, params.aspect_ratio) {
+                (StripModel::Rectangular, Some(ar)) => IndicialLag::scherer(ar),
+                _ => IndicialLag::theodorsen_fit(),
+            });
+        let polar_stall = params.model == StripModel::Rectangular;
         let pi_ar = params.aspect_ratio.map_or(f64::INFINITY, |ar| PI * ar);
         let inviscid = params.section.inviscid();
         let lookup = params.section.lookup();
@@ -276,6 +323,8 @@ impl StripTheory {
             strips,
             lag,
             pi_ar,
+            eta,
+            polar_stall,
             inviscid,
             lookup,
             mirror: true,
@@ -294,11 +343,13 @@ impl StripTheory {
     }
 
     /// Number of ODE states: lag states per strip, both wings (right wing first; strip j of
-    /// wing w holds states `(w·count + j)·n_lag ..` with n_lag = 4 for the default lag).
+    /// wing w holds states `(w·count + j)·n_lag ..` with n_lag = 4 for the default lag, 1 for
+    /// the rectangular model's).
     ///
     /// Stiffness: the fastest state decays at (2U/c)·b_max (b_max = 0.679 for the default
-    /// lag): 270 s⁻¹ at 16 m/s for the 0.08 m chord, so explicit RK4 needs h < 2.78/270 s ≈
-    /// 10 ms there (h ∝ c/U); the wind-tunnel runner's 1/400 of a period is far inside.
+    /// lag, 0.181 + 0.772/AR = 0.335 at AR 5 for the rectangular model's): 272 s⁻¹ at 16 m/s
+    /// for the 0.08 m chord, so explicit RK4 needs h < 2.78/272 s ≈ 10 ms there (h ∝ c/U); the
+    /// wind-tunnel runner's 1/400 of a period is far inside.
     pub fn n_states(&self) -> usize {
         2 * self.strips.len() * self.lag.n
     }
@@ -616,20 +667,25 @@ impl StripTheory {
                     .zip(dxs.chunks_exact_mut(nl));
                 for (head, ((strip, x), dx)) in ahead.iter_mut().zip(lagged) {
                     let flow = flow_of(strip);
-                    let speed = self.speed_terms(&factors, &flow);
+                    let speed = self.speed_terms(&factors, &flow, strip.loading);
                     // (S1); the lag (S2) below, then κ (S3).
                     let y = flow.w_34 * speed.inv_u - speed.sec.zero_lift_angle;
                     let rate = factors.rate_per_speed * speed.big_u;
-                    // The default four-term lag unrolled; any other through the generic loops.
-                    let out = match (
+                    // The default lags unrolled (one term on a finite wing, four in 2-D);
+                    // any other through the generic loops.
+                    let out = if let (Ok(x1), Ok(dx1)) = (
+                        <&[f64; 1]>::try_from(x),
+                        <&mut [f64; 1]>::try_from(&mut *dx),
+                    ) {
+                        self.lag.output_and_derivatives(y, rate, x1, dx1)
+                    } else if let (Ok(x4), Ok(dx4)) = (
                         <&[f64; 4]>::try_from(x),
                         <&mut [f64; 4]>::try_from(&mut *dx),
                     ) {
-                        (Ok(x4), Ok(dx4)) => self.lag.output_and_derivatives(y, rate, x4, dx4),
-                        _ => {
-                            self.lag.derivatives(y, rate, x, dx);
-                            self.lag.output(y, x)
-                        }
+                        self.lag.output_and_derivatives(y, rate, x4, dx4)
+                    } else {
+                        self.lag.derivatives(y, rate, x, dx);
+                        self.lag.output(y, x)
                     };
                     *head = StripHead {
                         flow,
@@ -753,14 +809,30 @@ impl StripTheory {
                 couple_share: 1.0,
             }
         };
-        // (S11): cross-flow drag and half the apparent mass at mid-chord.
-        let separated = || StripForce {
-            n_quarter: 0.0,
-            n_mid: CROSS_FLOW_DRAG * k.half_rho_c * v_hat * f.w_mid + 0.5 * apparent,
-            fx: 0.0,
-            m: 0.0,
-            apparent_share: 0.5,
-            couple_share: 0.0,
+        // (S11): the section's own separated forces (the rectangular model with a polar: the
+        // polar at the effective angle, times the strip's loading share; else DeLaurier's
+        // cross-flow drag) and half the apparent mass at mid-chord.
+        let separated = || {
+            let polar = if self.polar_stall {
+                p.section.separated(sec.re, g.clamp(-1.0, 1.0).asin())
+            } else {
+                None
+            };
+            let (n_sep, fx) = match polar {
+                Some((cn, ct)) => {
+                    let q = k.half_rho_c * v_hat * v_hat * speed.loading;
+                    (q * cn, q * ct)
+                }
+                None => (CROSS_FLOW_DRAG * k.half_rho_c * v_hat * f.w_mid, 0.0),
+            };
+            StripForce {
+                n_quarter: 0.0,
+                n_mid: n_sep + 0.5 * apparent,
+                fx,
+                m: 0.0,
+                apparent_share: 0.5,
+                couple_share: 0.0,
+            }
         };
         // (S12). Outside the band one branch alone, exactly as the sharp switch computes it.
         if s_att == 1.0 {
@@ -786,10 +858,12 @@ struct SpeedTerms {
     big_u: f64,
     /// 1 / big_u (s/m).
     inv_u: f64,
-    /// Section constants at the strip's Reynolds number.
+    /// Section constants at the strip's Reynolds number, the lift slope times ηλ_j.
     sec: SectionConstants,
-    /// Finite-span factor κ = πAR / (πAR + a) (1 in 2-D).
+    /// Finite-span factor κ = πAR / (πAR + ηa) (1 in 2-D).
     kappa: f64,
+    /// The strip's share λ_j of the planform's loading (1 in 2-D).
+    loading: f64,
 }
 
 /// A strip's head as the strip loop computes it ahead of the rest of its section: its flow,
@@ -807,21 +881,26 @@ struct StripHead {
 impl StripTheory {
     /// A strip's [`SpeedTerms`] for its flow `f`.
     #[inline(always)]
-    fn speed_terms(&self, k: &SectionFactors, f: &SectionFlow) -> SpeedTerms {
+    fn speed_terms(&self, k: &SectionFactors, f: &SectionFlow, loading: f64) -> SpeedTerms {
         let v_hat = (f.u * f.u + f.w_mid * f.w_mid).sqrt();
         let big_u = v_hat.max(1e-9);
-        let sec = if self.params.viscous {
+        let mut sec = if self.params.viscous {
             self.lookup.at(k.re_per_speed * big_u)
         } else {
             self.inviscid
         };
+        // (S3): the wing's mean section slope ηa and Prandtl's induced angle for it, then
+        // this strip's share λ_j of the planform's loading on the slope.
+        sec.lift_slope *= self.eta;
         let kappa = self.pi_ar / (self.pi_ar + sec.lift_slope);
+        sec.lift_slope *= loading;
         SpeedTerms {
             v_hat,
             big_u,
             inv_u: 1.0 / big_u,
             sec,
             kappa: if kappa.is_finite() { kappa } else { 1.0 },
+            loading,
         }
     }
 }
@@ -953,7 +1032,7 @@ mod tests {
 
     /// Still wings (no flapping, no feathering) in a uniform stream: every strip's chordwise
     /// and normal air speed make up the stream speed V, so the fastest lag rate is
-    /// (2V/c)·b_max of the Theodorsen fit, to round-off; flapping only adds speed.
+    /// (2V/c)·b_max of the theory's lag, to round-off; flapping only adds speed.
     #[test]
     fn fastest_lag_rate_of_still_wings_is_the_streams() {
         let mut kin = WingKinematics::paper();
@@ -963,7 +1042,7 @@ mod tests {
             StripTheory::new(StripParams::new(&kin.wing(), SectionModel::flat_plate())).unwrap();
         let v = 10.0;
         let body = BodyMotion::wind_tunnel(v, 0.05);
-        let lag = IndicialLag::theodorsen_fit();
+        let lag = theory.lag;
         let b_max = lag.b[..lag.n].iter().fold(0.0_f64, |m, &b| m.max(b));
         let still = theory.fastest_lag_rate(0.03, &kin, &body);
         assert!(
@@ -1108,7 +1187,8 @@ mod tests {
         // Second method: the loads' changes at the six unit accelerations (the definition).
         // Both are exact for affine loads, so they differ by the round-off of the differences:
         // loads of O(1 N) lose ~1e-16 N each against entries of A of O(1e-3 kg), hence the
-        // 1e-12 relative to the norm of A (and of the power gradient).
+        // 1e-12 relative to the norm of A. The power gradient is smaller against the power of
+        // loads that include the separated strips' (the polar's forces at 45°): 1e-11.
         // The plant's wing at its trim feathering.
         let (kin, theory) = plant_wing_at_trim();
         let cases = [
@@ -1143,7 +1223,7 @@ mod tests {
                 "t = {t}: |A| = {:.4e}, rel. err A {err:.2e}, power {perr:.2e}",
                 reference.matrix.norm()
             );
-            assert!(err < 1e-12 && perr < 1e-12, "{err} {perr}");
+            assert!(err < 1e-12 && perr < 1e-11, "{err} {perr}");
             let asym = (one.matrix - one.matrix.transpose()).norm() / one.matrix.norm();
             assert!(asym < 1e-15, "A symmetric to round-off: {asym}");
             matrices.push(one.matrix);
