@@ -175,8 +175,9 @@ struct Strip {
     eta: f64,
     /// Width, fraction of the span.
     width: f64,
-    /// Share λ_j of the planform's loading at uniform incidence (mean 1 over the strips; 1
-    /// for the elliptic wing and in 2-D), a factor on the section's lift slope.
+    /// ηλ_j: the lifting-surface factor η times the strip's share λ_j of the planform's
+    /// loading at uniform incidence (shares of mean 1 over the strips); the factor on the
+    /// section's lift slope (1 for the classical model and in 2-D).
     loading: f64,
 }
 
@@ -186,9 +187,10 @@ pub struct StripTheory {
     params: StripParams,
     strips: Vec<Strip>,
     lag: IndicialLag,
-    /// Finite-span factor numerator πAR (∞ in 2-D).
+    /// Finite-span factor numerator over the lifting-surface factor, πAR/η (∞ in 2-D; η = 1
+    /// for the classical model).
     pi_ar: f64,
-    /// Lifting-surface factor η on the section lift slope (1 in 2-D and the classical model).
+    /// The lifting-surface factor η (1 for the classical model and in 2-D).
     eta: f64,
     /// Whether separated strips take the polar's forces (else DeLaurier's cross flow).
     polar_stall: bool,
@@ -302,10 +304,10 @@ impl StripTheory {
         let strips = shares
             .into_iter()
             .enumerate()
-            .map(|(j, loading)| Strip {
+            .map(|(j, share)| Strip {
                 eta: (j as f64 + 0.5) * width,
                 width,
-                loading,
+                loading: eta * share,
             })
             .collect();
         let lag = params
@@ -315,7 +317,10 @@ impl StripTheory {
                 _ => IndicialLag::theodorsen_fit(),
             });
         let polar_stall = params.model == StripModel::Rectangular;
-        let pi_ar = params.aspect_ratio.map_or(f64::INFINITY, |ar| PI * ar);
+        // πAR/η (∞ in 2-D).
+        let pi_ar = params
+            .aspect_ratio
+            .map_or(f64::INFINITY, |ar| PI * ar / eta);
         let inviscid = params.section.inviscid();
         let lookup = params.section.lookup();
         Ok(Self {
@@ -671,18 +676,18 @@ impl StripTheory {
                     // (S1); the lag (S2) below, then κ (S3).
                     let y = flow.w_34 * speed.inv_u - speed.sec.zero_lift_angle;
                     let rate = factors.rate_per_speed * speed.big_u;
-                    // The default lags unrolled (one term on a finite wing, four in 2-D);
-                    // any other through the generic loops.
-                    let out = if let (Ok(x1), Ok(dx1)) = (
-                        <&[f64; 1]>::try_from(x),
-                        <&mut [f64; 1]>::try_from(&mut *dx),
-                    ) {
-                        self.lag.output_and_derivatives(y, rate, x1, dx1)
-                    } else if let (Ok(x4), Ok(dx4)) = (
+                    // The default lags unrolled (the Theodorsen fit's four terms, DeLaurier's
+                    // one of the rectangular model); any other through the generic loops.
+                    let out = if let (Ok(x4), Ok(dx4)) = (
                         <&[f64; 4]>::try_from(x),
                         <&mut [f64; 4]>::try_from(&mut *dx),
                     ) {
                         self.lag.output_and_derivatives(y, rate, x4, dx4)
+                    } else if let (Ok(x1), Ok(dx1)) = (
+                        <&[f64; 1]>::try_from(x),
+                        <&mut [f64; 1]>::try_from(&mut *dx),
+                    ) {
+                        self.lag.output_and_derivatives(y, rate, x1, dx1)
                     } else {
                         self.lag.derivatives(y, rate, x, dx);
                         self.lag.output(y, x)
@@ -697,7 +702,13 @@ impl StripTheory {
                 }
                 for (i, (strip, head)) in group.iter().zip(&ahead).enumerate() {
                     let (y, dy) = (strip.eta * kin.span, strip.width * kin.span);
-                    let f = self.section(&factors, &head.flow, &head.speed, head.alpha_e);
+                    let f = self.section(
+                        &factors,
+                        &head.flow,
+                        &head.speed,
+                        head.alpha_e,
+                        strip.loading,
+                    );
                     seen(
                         w * self.strips.len() + g * AHEAD + i,
                         head.lag_in,
@@ -764,6 +775,7 @@ impl StripTheory {
         f: &SectionFlow,
         speed: &SpeedTerms,
         alpha_e: f64,
+        loading: f64,
     ) -> StripForce {
         let p = &self.params;
         let c = k.c;
@@ -814,13 +826,14 @@ impl StripTheory {
         // cross-flow drag) and half the apparent mass at mid-chord.
         let separated = || {
             let polar = if self.polar_stall {
-                p.section.separated(sec.re, g.clamp(-1.0, 1.0).asin())
+                polar_separated(&p.section, sec.re, g)
             } else {
                 None
             };
             let (n_sep, fx) = match polar {
                 Some((cn, ct)) => {
-                    let q = k.half_rho_c * v_hat * v_hat * speed.loading;
+                    // λ_j = (ηλ_j)/η: the share, without the attached flow's η.
+                    let q = k.half_rho_c * v_hat * v_hat * loading / self.eta;
                     (q * cn, q * ct)
                 }
                 None => (CROSS_FLOW_DRAG * k.half_rho_c * v_hat * f.w_mid, 0.0),
@@ -845,6 +858,14 @@ impl StripTheory {
     }
 }
 
+/// The section polar's separated forces at the effective angle `g` (S11′), out of the strip
+/// loop's line: only separated strips of the rectangular model reach it.
+#[cold]
+#[inline(never)]
+fn polar_separated(section: &SectionModel, re: f64, g: f64) -> Option<(f64, f64)> {
+    section.separated(re, g.clamp(-1.0, 1.0).asin())
+}
+
 /// Strips whose head ([`SpeedTerms`], lag) the strip loop computes ahead of the rest of
 /// their sections.
 const AHEAD: usize = 4;
@@ -862,8 +883,6 @@ struct SpeedTerms {
     sec: SectionConstants,
     /// Finite-span factor κ = πAR / (πAR + ηa) (1 in 2-D).
     kappa: f64,
-    /// The strip's share λ_j of the planform's loading (1 in 2-D).
-    loading: f64,
 }
 
 /// A strip's head as the strip loop computes it ahead of the rest of its section: its flow,
@@ -889,9 +908,8 @@ impl StripTheory {
         } else {
             self.inviscid
         };
-        // (S3): the wing's mean section slope ηa and Prandtl's induced angle for it, then
-        // this strip's share λ_j of the planform's loading on the slope.
-        sec.lift_slope *= self.eta;
+        // (S3): Prandtl's induced angle for the wing's mean section slope ηa, κ = πAR/(πAR + ηa)
+        // = (πAR/η)/(πAR/η + a), then the strip's slope ηλ_j·a.
         let kappa = self.pi_ar / (self.pi_ar + sec.lift_slope);
         sec.lift_slope *= loading;
         SpeedTerms {
@@ -900,7 +918,6 @@ impl StripTheory {
             inv_u: 1.0 / big_u,
             sec,
             kappa: if kappa.is_finite() { kappa } else { 1.0 },
-            loading,
         }
     }
 }
