@@ -191,7 +191,7 @@ pub struct StripTheory {
     /// for the classical model).
     pi_ar: f64,
     /// The lifting-surface factor η (1 for the classical model and in 2-D).
-    eta: f64,
+    lifting_surface: f64,
     /// Whether separated strips take the polar's forces (else DeLaurier's cross flow).
     polar_stall: bool,
     /// Section constants of the inviscid section (used when not viscous).
@@ -328,7 +328,7 @@ impl StripTheory {
             strips,
             lag,
             pi_ar,
-            eta,
+            lifting_surface: eta,
             polar_stall,
             inviscid,
             lookup,
@@ -833,7 +833,7 @@ impl StripTheory {
             let (n_sep, fx) = match polar {
                 Some((cn, ct)) => {
                     // λ_j = (ηλ_j)/η: the share, without the attached flow's η.
-                    let q = k.half_rho_c * v_hat * v_hat * loading / self.eta;
+                    let q = k.half_rho_c * v_hat * v_hat * loading / self.lifting_surface;
                     (q * cn, q * ct)
                 }
                 None => (CROSS_FLOW_DRAG * k.half_rho_c * v_hat * f.w_mid, 0.0),
