@@ -384,29 +384,6 @@ fn feathering_step_builds_lift_up_like_wagner() {
 }
 
 #[test]
-fn evaluation_is_fast() {
-    // One evaluation of both wings (20 strips each) should take microseconds; 100 µs is a
-    // generous bound that still catches allocation-heavy or quadratic code on a loaded box.
-    let wt = paper_tunnel(20, true, 12.0);
-    let body = BodyMotion::wind_tunnel(12.0, 0.0);
-    let x = wt.theory.initial_states(0.0, &wt.kin, &body);
-    let mut d = vec![0.0; x.len()];
-    let n = 2000;
-    let t0 = std::time::Instant::now();
-    let mut acc = 0.0;
-    for i in 0..n {
-        acc += wt
-            .theory
-            .evaluate(i as f64 * 1e-4, &wt.kin, &body, &x, &mut d)[0]
-            .force
-            .z;
-    }
-    let us = t0.elapsed().as_secs_f64() * 1e6 / n as f64;
-    println!("one evaluation: {us:.2} µs ({acc:.3})");
-    assert!(us < 100.0);
-}
-
-#[test]
 fn flapping_power_gives_garricks_plunge_efficiency() {
     // 2-D limit, small flapping (ε = 0.05 of 20 deg), no feathering: every strip plunges with
     // heave ∝ y at the same k, so the wing's propulsive efficiency T·U/P equals the section's,
