@@ -15,20 +15,14 @@ use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
-use animalopter_test_kit::reference_dir;
+use animalopter_test_kit::reference::Table;
 
-/// Rows of a CSV file as column → text maps.
+/// Rows of a CSV file of `tests/reference/` as column → text maps.
 fn read_csv(rel: &str) -> Vec<HashMap<String, String>> {
-    let text = std::fs::read_to_string(reference_dir().join(rel)).expect(rel);
-    let mut lines = text.lines();
-    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-    lines
-        .map(|l| {
-            head.iter()
-                .cloned()
-                .zip(l.split(',').map(String::from))
-                .collect()
-        })
+    let t = Table::read(rel);
+    t.rows
+        .iter()
+        .map(|r| t.head.iter().cloned().zip(r.iter().cloned()).collect())
         .collect()
 }
 

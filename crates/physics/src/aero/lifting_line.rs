@@ -45,38 +45,64 @@ pub fn rectangular_lift_slope(aspect_ratio: f64) -> f64 {
 /// `tests/reference/sharpy/`): the rectangular wing's lower lift slope comes mostly from its
 /// chordwise loading (a lifting-surface effect), not from more downwash. 1 for A → ∞.
 pub fn lifting_surface_factor(aspect_ratio: f64) -> f64 {
-    let a_w = rectangular_lift_slope(aspect_ratio);
-    1.0 / (2.0 * PI * (1.0 / a_w - 1.0 / (PI * aspect_ratio)))
+    RectangularWing::new(aspect_ratio).lifting_surface_factor()
 }
 
 /// Spanwise loading of the rectangular wing at uniform incidence, as the share of each of
-/// `strips` equal strips from root to tip of a half wing: the mean circulation over the
-/// strip's width divided by the mean over the half span (so the shares average to 1, and a
-/// strip theory weighted by them keeps the wing's lift at uniform incidence). The shares fall
-/// towards the tip, where the rectangular wing's loading drops to zero.
+/// `strips` equal strips from root to tip of a half wing ([`RectangularWing::shares`]).
 pub fn rectangular_strip_loading(aspect_ratio: f64, strips: usize) -> Vec<f64> {
-    let sol = Solution::new(aspect_ratio, VORTICES);
-    let half_span = 0.5 * aspect_ratio;
-    // ∫ Γ dy from the root to y: Γ is constant over each horseshoe.
-    let integral = |y: f64| -> f64 {
-        (0..VORTICES)
-            .map(|k| {
-                let (a, b) = (sol.edges[k], sol.edges[k + 1].min(y));
-                if b > a {
-                    sol.gamma[k] * (b - a)
-                } else {
-                    0.0
-                }
+    RectangularWing::new(aspect_ratio).shares(strips)
+}
+
+/// Weissinger's solution of one rectangular wing, solved once: its lift slope, lifting-surface
+/// factor and strip shares all read it.
+pub struct RectangularWing(Solution);
+
+impl RectangularWing {
+    /// The solution for aspect ratio `aspect_ratio`.
+    pub fn new(aspect_ratio: f64) -> Self {
+        Self(Solution::new(aspect_ratio, VORTICES))
+    }
+
+    /// The lifting-surface factor η ([`lifting_surface_factor`]).
+    pub fn lifting_surface_factor(&self) -> f64 {
+        let (a, a_w) = (self.0.aspect_ratio, self.0.lift_slope());
+        1.0 / (2.0 * PI * (1.0 / a_w - 1.0 / (PI * a)))
+    }
+
+    /// The share of each of `strips` equal strips from root to tip of a half wing: the mean
+    /// circulation over the strip's width divided by the mean over the half span (so the
+    /// shares average to 1, and a strip theory weighted by them keeps the wing's lift at
+    /// uniform incidence). They fall towards the tip, where the loading drops to zero.
+    pub fn shares(&self, strips: usize) -> Vec<f64> {
+        let sol = &self.0;
+        let half_span = 0.5 * sol.aspect_ratio;
+        // ∫ Γ dy from the root to y: Γ is constant over each horseshoe.
+        let integral = |y: f64| -> f64 {
+            (0..sol.gamma.len())
+                .map(|k| {
+                    let (a, b) = (sol.edges[k], sol.edges[k + 1].min(y));
+                    if b > a {
+                        sol.gamma[k] * (b - a)
+                    } else {
+                        0.0
+                    }
+                })
+                .sum()
+        };
+        let total = integral(half_span);
+        (0..strips)
+            .map(|j| {
+                let (a, b) = (j as f64 / strips as f64, (j + 1) as f64 / strips as f64);
+                (integral(b * half_span) - integral(a * half_span)) / total * strips as f64
             })
-            .sum()
-    };
-    let total = integral(half_span);
-    (0..strips)
-        .map(|j| {
-            let (a, b) = (j as f64 / strips as f64, (j + 1) as f64 / strips as f64);
-            (integral(b * half_span) - integral(a * half_span)) / total * strips as f64
-        })
-        .collect()
+            .collect()
+    }
+
+    /// η and the shares of `strips` strips, from the one solution.
+    pub fn factor_and_shares(&self, strips: usize) -> (f64, Vec<f64>) {
+        (self.lifting_surface_factor(), self.shares(strips))
+    }
 }
 
 /// Weissinger's solution for the flat rectangular wing at unit incidence and unit speed, in

@@ -192,8 +192,6 @@ pub struct StripTheory {
     pi_ar: f64,
     /// The lifting-surface factor η (1 for the classical model and in 2-D).
     lifting_surface: f64,
-    /// Whether separated strips take the polar's forces (else DeLaurier's cross flow).
-    polar_stall: bool,
     /// Section constants of the inviscid section (used when not viscous).
     inviscid: SectionConstants,
     /// The viscous section, prepared for one lookup per strip and evaluation.
@@ -295,10 +293,9 @@ impl StripTheory {
         let width = 1.0 / params.count as f64;
         // (S3): the planform's lift-slope factor and spanwise shares.
         let (eta, shares) = match (params.aspect_ratio, params.model) {
-            (Some(ar), StripModel::Rectangular) => (
-                lifting_line::lifting_surface_factor(ar),
-                lifting_line::rectangular_strip_loading(ar, params.count),
-            ),
+            (Some(ar), StripModel::Rectangular) => {
+                lifting_line::RectangularWing::new(ar).factor_and_shares(params.count)
+            }
             _ => (1.0, vec![1.0; params.count]),
         };
         let strips = shares
@@ -316,7 +313,6 @@ impl StripTheory {
                 (StripModel::Rectangular, Some(ar)) => IndicialLag::scherer(ar),
                 _ => IndicialLag::theodorsen_fit(),
             });
-        let polar_stall = params.model == StripModel::Rectangular;
         // πAR/η (∞ in 2-D).
         let pi_ar = params
             .aspect_ratio
@@ -329,7 +325,6 @@ impl StripTheory {
             lag,
             pi_ar,
             lifting_surface: eta,
-            polar_stall,
             inviscid,
             lookup,
             mirror: true,
@@ -825,7 +820,7 @@ impl StripTheory {
         // polar at the effective angle, times the strip's loading share; else DeLaurier's
         // cross-flow drag) and half the apparent mass at mid-chord.
         let separated = || {
-            let polar = if self.polar_stall {
+            let polar = if p.model == StripModel::Rectangular {
                 polar_separated(&p.section, sec.re, g)
             } else {
                 None
@@ -1204,8 +1199,7 @@ mod tests {
         // Second method: the loads' changes at the six unit accelerations (the definition).
         // Both are exact for affine loads, so they differ by the round-off of the differences:
         // loads of O(1 N) lose ~1e-16 N each against entries of A of O(1e-3 kg), hence the
-        // 1e-12 relative to the norm of A. The power gradient is smaller against the power of
-        // loads that include the separated strips' (the polar's forces at 45°): 1e-11.
+        // 1e-12 relative to the norm of A (and of the power gradient).
         // The plant's wing at its trim feathering.
         let (kin, theory) = plant_wing_at_trim();
         let cases = [
@@ -1240,7 +1234,7 @@ mod tests {
                 "t = {t}: |A| = {:.4e}, rel. err A {err:.2e}, power {perr:.2e}",
                 reference.matrix.norm()
             );
-            assert!(err < 1e-12 && perr < 1e-11, "{err} {perr}");
+            assert!(err < 1e-12 && perr < 1e-12, "{err} {perr}");
             let asym = (one.matrix - one.matrix.transpose()).norm() / one.matrix.norm();
             assert!(asym < 1e-15, "A symmetric to round-off: {asym}");
             matrices.push(one.matrix);
