@@ -331,9 +331,10 @@ mod rules {
         check::<Controller>();
     }
 
-    /// Honest dependencies: the plant's state outputs and lateral loads have none, the
-    /// feathering angle depends on the feathering amplitude only, the longitudinal loads on
-    /// both controls (`tests/fmi_initialization.rs` checks every one against the models).
+    /// Honest dependencies: the plant's attitude, rates and position have none, the air data
+    /// depend on the wind only, the feathering angle on the feathering amplitude only, the
+    /// loads on the controls and the wind (`tests/fmi_initialization.rs` checks every one
+    /// against the models).
     #[test]
     fn plant_dependencies_are_honest() {
         let p = parse(&model_description_xml::<Plant>());
@@ -342,14 +343,18 @@ mod rules {
             let i = index_of(n).to_string();
             index_list(&p.outputs.iter().find(|u| u["index"] == i).unwrap()["dependencies"])
         };
-        for state in ["V", "alpha", "theta", "q", "altitude", "Fy"] {
+        let wind = ["wind.north", "wind.east", "wind.down"].map(index_of);
+        for state in ["theta", "q", "altitude", "x", "psi"] {
             assert!(deps_of(state).is_empty(), "{state}");
         }
+        for air in ["V", "alpha", "beta"] {
+            assert_eq!(deps_of(air), wind, "{air}");
+        }
         assert_eq!(deps_of("featherAngle"), [index_of("featherAmplitude")]);
-        assert_eq!(
-            deps_of("My"),
-            [index_of("featherAmplitude"), index_of("tailDeflection")]
-        );
+        let controls = [index_of("featherAmplitude"), index_of("tailDeflection")];
+        for load in ["My", "Fy", "accel.z"] {
+            assert_eq!(deps_of(load), [&controls[..], &wind[..]].concat(), "{load}");
+        }
     }
 
     #[test]

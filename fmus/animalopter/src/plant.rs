@@ -110,26 +110,62 @@ fn r(name: &'static str, description: &'static str) -> Variable {
 
 /// The feathering angle: direct feedthrough from γ0 alone (kinematics).
 const FROM_FEATHER: &[PlantVar] = &[PlantVar::FeatherAmplitude];
-/// The longitudinal loads, coefficients and power: γ0 and δ_H both act instantly (the wings'
-/// loads include their apparent mass at the body's accelerations, which the tail's load
-/// changes), and before the first step the cycle means too (the warm-up follows the controls,
-/// `docs/flight.md`).
-const FROM_CONTROLS: &[PlantVar] = &[PlantVar::FeatherAmplitude, PlantVar::TailDeflection];
-/// The state, and the lateral loads (zero: the start, the vehicle and the controls are
-/// symmetric): no direct feedthrough, they change only by integration.
+/// The wind inputs.
+const WIND: [PlantVar; 3] = [PlantVar::WindNorth, PlantVar::WindEast, PlantVar::WindDown];
+/// The air data: the wind acts instantly (a gust changes the velocity relative to the air,
+/// not the body's over the earth). The velocity over the earth too, but only before the
+/// first step, while the initial flight state follows the inputs (it is relative to the air).
+const FROM_WIND: &[PlantVar] = &WIND;
+/// The longitudinal loads, coefficients, power and specific force: γ0 and δ_H both act
+/// instantly (the wings' loads include their apparent mass at the body's accelerations, which
+/// the tail's load changes), the wind too, and before the first step the cycle means too (the
+/// warm-up follows the inputs, `docs/flight.md`).
+const FROM_INPUTS: &[PlantVar] = &[
+    PlantVar::FeatherAmplitude,
+    PlantVar::TailDeflection,
+    PlantVar::WindNorth,
+    PlantVar::WindEast,
+    PlantVar::WindDown,
+];
+/// The state: no direct feedthrough, it changes only by integration.
 const NONE: &[PlantVar] = &[];
-/// The knowns the initial loads and coefficients do not depend on: those of lateral motion
-/// (which never begins, as above), the altitude (flat earth, uniform air), the wake length
-/// (the warm-up grows one cycle of wake) and the thickness (one polar). Every other known
-/// enters through the warm-up.
+/// What the initial velocity over the earth and relative to the air depend on: the initial
+/// condition (relative to the air), the initial wind and whether the body is held in the wind
+/// tunnel (where the wind blows across the stream, not into the initial condition).
+const INITIAL_VELOCITY: &[PlantVar] = &[
+    PlantVar::V0,
+    PlantVar::Alpha0,
+    PlantVar::Theta0,
+    PlantVar::WindTunnel,
+    PlantVar::WindNorth,
+    PlantVar::WindEast,
+    PlantVar::WindDown,
+];
+/// The initial side velocity over the earth and sideslip: the body starts wings level,
+/// heading north, with no sideslip relative to the air, so only the east wind and the wind
+/// tunnel reach them (and the airspeed the sideslip's).
+const INITIAL_SIDE_VELOCITY: &[PlantVar] = &[
+    PlantVar::WindTunnel,
+    PlantVar::WindNorth,
+    PlantVar::WindEast,
+    PlantVar::WindDown,
+];
+const INITIAL_SIDESLIP: &[PlantVar] = &[
+    PlantVar::V0,
+    PlantVar::Alpha0,
+    PlantVar::WindTunnel,
+    PlantVar::WindNorth,
+    PlantVar::WindEast,
+    PlantVar::WindDown,
+];
+/// The knowns the initial loads, coefficients and specific force do not depend on: the
+/// altitude (flat earth, uniform air), the wake length (the warm-up grows one cycle of wake)
+/// and the thickness (one polar). Every other known enters through the warm-up (a wind
+/// across the wind tunnel's stream loads the fin; in free flight the roll and yaw inertias
+/// take part once a gust has made the flow asymmetric).
 const LOADS_INDEPENDENT_OF: &[PlantVar] = &[
     PlantVar::Altitude0,
     PlantVar::FollowControls,
-    PlantVar::BodyIxx,
-    PlantVar::BodyIxz,
-    PlantVar::BodyIzz,
-    PlantVar::FinClMax,
-    PlantVar::FinLiftSlope,
     PlantVar::PanelWakeCycles,
     PlantVar::WingThickness,
 ];
@@ -196,6 +232,10 @@ vehicle_param_list!(model_variables! {
         // Inputs: the controls. Start values are the (provisional) trim.
         FeatherAmplitude => r("featherAmplitude", "gamma0, feathering amplitude (control)").input(TRIM_FEATHER_AMPLITUDE).angle().range(0.0, 45.0 * DEG),
         TailDeflection => r("tailDeflection", "delta_H, horizontal tail (elevator) deflection, positive trailing edge down (control)").input(TRIM_TAIL_DEFLECTION).angle().range(-30.0 * DEG, 30.0 * DEG),
+        // Inputs: the wind, uniform over the vehicle (connect the Atmosphere FMU's outputs).
+        WindNorth => r("wind.north", "Wind: velocity of the air mass over the earth, north component. The initial condition (V0, alpha0) is relative to the air at the start").input(0.0).unit("m/s").range(-60.0, 60.0),
+        WindEast => r("wind.east", "Wind: velocity of the air mass over the earth, east component").input(0.0).unit("m/s").range(-60.0, 60.0),
+        WindDown => r("wind.down", "Wind: velocity of the air mass over the earth, down component (an updraft is negative)").input(0.0).unit("m/s").range(-60.0, 60.0),
 
         // Configuration and initial state.
         AeroModel => Variable::enumeration("aeroModel", "AeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(self::AeroModel::of(default_config().aero_model)),
@@ -220,12 +260,12 @@ vehicle_param_list!(model_variables! {
         IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period. A step above the RK4 stability limit of the aerodynamic lag states is shortened to that limit, with a warning in the log").parameter(start(PlantVar::IntegratorMaxStepFraction)).dimensionless().range(1e-4, 0.25),
 
         // Outputs: flight state (no direct feedthrough).
-        V => r("V", "Airspeed").output(NONE).unit("m/s").initially(&[PlantVar::V0, PlantVar::Alpha0]),
-        Alpha => r("alpha", "Angle of attack atan2(w, u)").output(NONE).angle().initially(&[PlantVar::Alpha0]),
-        Beta => r("beta", "Sideslip angle asin(v / V)").output(NONE).angle().initially(NONE),
-        U => r("u", "Body-axis velocity of O, x component (forward)").output(NONE).unit("m/s").initially(&[PlantVar::V0, PlantVar::Alpha0]),
-        Vb => r("v", "Body-axis velocity of O, y component (right)").output(NONE).unit("m/s").initially(NONE),
-        W => r("w", "Body-axis velocity of O, z component (down)").output(NONE).unit("m/s").initially(&[PlantVar::V0, PlantVar::Alpha0]),
+        V => r("V", "Airspeed: speed of O relative to the air").output(FROM_WIND).unit("m/s").initially(INITIAL_VELOCITY),
+        Alpha => r("alpha", "Angle of attack atan2(w_a, u_a) of the velocity relative to the air").output(FROM_WIND).angle().initially(INITIAL_VELOCITY),
+        Beta => r("beta", "Sideslip angle asin(v_a / V) of the velocity relative to the air").output(FROM_WIND).angle().initially(INITIAL_SIDESLIP),
+        U => r("u", "Velocity of O over the earth, body x component (forward)").output(FROM_WIND).unit("m/s").initially(INITIAL_VELOCITY),
+        Vb => r("v", "Velocity of O over the earth, body y component (right)").output(FROM_WIND).unit("m/s").initially(INITIAL_SIDE_VELOCITY),
+        W => r("w", "Velocity of O over the earth, body z component (down)").output(FROM_WIND).unit("m/s").initially(INITIAL_VELOCITY),
         P => r("p", "Roll rate P (body x)").output(NONE).rate().initially(NONE),
         Q => r("q", "Pitch rate Q (body y)").output(NONE).rate().initially(&[PlantVar::Q0, PlantVar::WindTunnel]),
         R => r("r", "Yaw rate R (body z)").output(NONE).rate().initially(NONE),
@@ -235,24 +275,32 @@ vehicle_param_list!(model_variables! {
         X => r("x", "Position north over the flat earth").output(NONE).unit("m").initially(NONE),
         Y => r("y", "Position east over the flat earth").output(NONE).unit("m").initially(NONE),
         Altitude => r("altitude", "Altitude (-z of the north-east-down earth frame)").output(NONE).unit("m").initially(&[PlantVar::Altitude0]),
+        GroundSpeed => r("groundSpeed", "Horizontal speed of O over the earth (0 in the wind tunnel)").output(FROM_WIND).unit("m/s").initially(INITIAL_VELOCITY),
+        FlightPathAngle => r("flightPathAngle", "Flight-path angle over the earth, atan2(climbRate, groundSpeed)").output(FROM_WIND).angle().initially(INITIAL_VELOCITY),
+        ClimbRate => r("climbRate", "Rate of climb over the earth (0 in the wind tunnel)").output(FROM_WIND).unit("m/s").initially(INITIAL_VELOCITY),
         FlapAngle => r("flapAngle", "delta(t), flapping angle of the right wing, positive tip up").output(NONE).angle()
             .initially(NONE),
         FeatherAngle => r("featherAngle", "gamma(t), feathering angle of the right wing, positive leading edge up").output(FROM_FEATHER).angle()
             .initially(&[PlantVar::FeatherAmplitude, PlantVar::FeatherMean, PlantVar::FeatherPhase]),
 
         // Outputs: loads.
-        CL => r("CL", "Instantaneous lift coefficient of both wings (S = 2 wing.span wing.chord, dynamic pressure rho V^2 / 2)").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
-        CD => r("CD", "Instantaneous drag coefficient of both wings, positive drag (thrust is negative)").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
-        Cm => r("Cm", "Instantaneous pitching-moment coefficient of both wings about O, reference length wing.chord").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
-        CLMean => r("CL_mean", "CL averaged over the last complete flapping cycle").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
-        CDMean => r("CD_mean", "CD averaged over the last complete flapping cycle").output(FROM_CONTROLS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
-        Fx => r("Fx", "Total aerodynamic force, body x").output(FROM_CONTROLS).unit("N").initially_all_but(LOADS_INDEPENDENT_OF),
-        Fy => r("Fy", "Total aerodynamic force, body y").output(NONE).unit("N").initially(NONE),
-        Fz => r("Fz", "Total aerodynamic force, body z").output(FROM_CONTROLS).unit("N").initially_all_but(LOADS_INDEPENDENT_OF),
-        Mx => r("Mx", "Total aerodynamic moment about O, body x").output(NONE).unit("N.m").initially(NONE),
-        My => r("My", "Total aerodynamic moment about O, body y").output(FROM_CONTROLS).unit("N.m").initially_all_but(LOADS_INDEPENDENT_OF),
-        Mz => r("Mz", "Total aerodynamic moment about O, body z").output(NONE).unit("N.m").initially(NONE),
-        Power => r("power", "Mechanical power the wings' actuators deliver (aerodynamic + inertial)").output(FROM_CONTROLS).unit("W").initially_all_but(LOADS_INDEPENDENT_OF),
+        CL => r("CL", "Instantaneous lift coefficient of both wings (S = 2 wing.span wing.chord, dynamic pressure rho V^2 / 2)").output(FROM_INPUTS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        CD => r("CD", "Instantaneous drag coefficient of both wings, positive drag (thrust is negative)").output(FROM_INPUTS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        Cm => r("Cm", "Instantaneous pitching-moment coefficient of both wings about O, reference length wing.chord").output(FROM_INPUTS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        CLMean => r("CL_mean", "CL averaged over the last complete flapping cycle").output(FROM_INPUTS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        CDMean => r("CD_mean", "CD averaged over the last complete flapping cycle").output(FROM_INPUTS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
+        Fx => r("Fx", "Total aerodynamic force, body x").output(FROM_INPUTS).unit("N").initially_all_but(LOADS_INDEPENDENT_OF),
+        Fy => r("Fy", "Total aerodynamic force, body y").output(FROM_INPUTS).unit("N").initially_all_but(LOADS_INDEPENDENT_OF),
+        Fz => r("Fz", "Total aerodynamic force, body z").output(FROM_INPUTS).unit("N").initially_all_but(LOADS_INDEPENDENT_OF),
+        Mx => r("Mx", "Total aerodynamic moment about O, body x").output(FROM_INPUTS).unit("N.m").initially_all_but(LOADS_INDEPENDENT_OF),
+        My => r("My", "Total aerodynamic moment about O, body y").output(FROM_INPUTS).unit("N.m").initially_all_but(LOADS_INDEPENDENT_OF),
+        Mz => r("Mz", "Total aerodynamic moment about O, body z").output(FROM_INPUTS).unit("N.m").initially_all_but(LOADS_INDEPENDENT_OF),
+        Power => r("power", "Mechanical power the wings' actuators deliver (aerodynamic + inertial)").output(FROM_INPUTS).unit("W").initially_all_but(LOADS_INDEPENDENT_OF),
+
+        // Outputs: sensors.
+        AccelX => r("accel.x", "Specific force at O, body x: what an accelerometer fixed at O reads (acceleration over the earth minus gravity; -g in the wind tunnel)").output(FROM_INPUTS).unit("m/s2").initially_all_but(LOADS_INDEPENDENT_OF),
+        AccelY => r("accel.y", "Specific force at O, body y").output(FROM_INPUTS).unit("m/s2").initially_all_but(LOADS_INDEPENDENT_OF),
+        AccelZ => r("accel.z", "Specific force at O, body z (about -9.81 m/s2 in level flight)").output(FROM_INPUTS).unit("m/s2").initially_all_but(LOADS_INDEPENDENT_OF),
         // ...followed by the shared vehicle parameters (wing.*, flap.*, feather.*, air.density,
         // gravity, body.*, tail.*), appended by `model_variables!`.
     }
@@ -358,6 +406,11 @@ fn controls_of(values: &Values) -> Controls<f64> {
     )
 }
 
+/// The wind the master set (`wind.north`, `wind.east`, `wind.down`; m/s).
+fn wind_of(values: &Values) -> [f64; 3] {
+    WIND.map(|v| values.real(v))
+}
+
 /// The flight configuration the parameters and inputs describe.
 fn config_of(values: &Values) -> (FlightConfig, WingSection) {
     use PlantVar::*;
@@ -376,6 +429,7 @@ fn config_of(values: &Values) -> (FlightConfig, WingSection) {
             ..default_config().strip
         },
         controls: controls_of(values),
+        wind: wind_of(values),
         // A step above the lag states' stability limit is shortened to it (and logged).
         limit_step_to_stability: true,
         panel: PanelSettings {
@@ -431,9 +485,10 @@ impl Plant {
     }
 
     /// Until the first step the flight's initial state (the warm-up of the lag states and the
-    /// cycle means, `docs/flight.md`) is that of the controls the plant holds: if they differ
+    /// cycle means, `docs/flight.md`, and the initial velocity over the earth, which carries
+    /// the wind) is that of the inputs the plant holds: if the controls or the wind differ
     /// from those it was built with, it is built again from them (same parameters), so a
-    /// master that sets the controls after ExitInitializationMode starts the flight the one
+    /// master that sets the inputs after ExitInitializationMode starts the flight the one
     /// that sets them before does, bit for bit. `init.followControls = false` turns this off,
     /// for a master that writes placeholder controls before its first step (fmpy's SSP player
     /// writes zeros). `Ok(true)` if it was built again; on `Err` the previous state stays.
@@ -442,9 +497,11 @@ impl Plant {
         if !values.boolean(FollowControls) {
             return Ok(false);
         }
-        let held = controls_of(values);
+        let (held, wind) = (controls_of(values), wind_of(values));
         match &self.sim {
-            Some(sim) if sim.time() == 0.0 && sim.config().controls != held => {}
+            Some(sim)
+                if sim.time() == 0.0
+                    && (sim.config().controls != held || sim.config().wind != wind) => {}
             _ => return Ok(false),
         }
         let (config, section) = config_of(values);
@@ -609,6 +666,7 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
             }
         };
         sim.set_controls(controls_of(values));
+        sim.set_wind(wind_of(values));
         write_outputs(&sim.outputs(), values, |_| true);
     }
 
@@ -631,7 +689,12 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
             // will refuse it).
             return false;
         }
-        let o = Outputs::of_body(0.0, &config.initial_body());
+        let o = Outputs::of_body(
+            0.0,
+            &config.initial_body(),
+            &config.wind,
+            config.wind_tunnel,
+        );
         write_outputs(&o, values, |s| s.from_body);
         true
     }
@@ -645,9 +708,11 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
                 if let Some(note) = sim.step_note() {
                     log.warning(note);
                 }
+                let [n, e, d] = wind_of(values).map(num);
                 log.event(&format!(
-                    "initial flight state built again for the controls set after \
-                     initialization: featherAmplitude = {}, tailDeflection = {}",
+                    "initial flight state built again for the inputs set after \
+                     initialization: featherAmplitude = {}, tailDeflection = {}, wind (north, \
+                     east, down) = ({n}, {e}, {d}) m/s",
                     num(values.real(FeatherAmplitude)),
                     num(values.real(TailDeflection))
                 ));
@@ -658,6 +723,7 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
             return StepResult::Error("the simulation was not initialized".into());
         };
         sim.set_controls(controls_of(values));
+        sim.set_wind(wind_of(values));
         if let Err(e) = sim.advance(h) {
             // The layer restores the state of the step's start and tells the master the flight
             // is over.
@@ -677,20 +743,25 @@ The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the
         StepResult::Ok
     }
 
-    /// A step changes the simulation's state, its controls and the cycle count only; the
-    /// configuration, the strip theory and the polar are fixed after initialization. A
-    /// failed [`FlightSim::advance`] already leaves the state as it found it, so the
-    /// checkpoint is the controls before the step and the cycle count: no copy of the state at
-    /// every communication point.
-    type Checkpoint = (Option<Controls<f64>>, u64);
+    /// A step changes the simulation's state, its inputs (controls and wind) and the cycle
+    /// count only; the configuration, the strip theory and the polar are fixed after
+    /// initialization. A failed [`FlightSim::advance`] already leaves the state as it found
+    /// it, so the checkpoint is the inputs before the step and the cycle count: no copy of the
+    /// state at every communication point.
+    type Checkpoint = (Option<(Controls<f64>, [f64; 3])>, u64);
 
     fn checkpoint(&self) -> Self::Checkpoint {
-        (self.sim.as_ref().map(|s| s.state().controls), self.cycles)
+        let inputs = self
+            .sim
+            .as_ref()
+            .map(|s| (s.state().controls, s.state().wind));
+        (inputs, self.cycles)
     }
 
-    fn restore(&mut self, (controls, cycles): Self::Checkpoint) {
-        if let (Some(sim), Some(controls)) = (self.sim.as_mut(), controls) {
+    fn restore(&mut self, (inputs, cycles): Self::Checkpoint) {
+        if let (Some(sim), Some((controls, wind))) = (self.sim.as_mut(), inputs) {
             sim.set_controls(controls);
+            sim.set_wind(wind);
         }
         self.cycles = cycles;
     }
@@ -762,9 +833,12 @@ mod tests {
                 assert_eq!(v.causality, c, "{n}");
             }
         };
-        has("featherAmplitude tailDeflection", Causality::Input);
-        has("V alpha beta u v w p q r phi theta psi x y altitude flapAngle featherAngle CL CD Cm CL_mean CD_mean \
-             Fx Fy Fz Mx My Mz power", Causality::Output);
+        has(
+            "featherAmplitude tailDeflection wind.north wind.east wind.down",
+            Causality::Input,
+        );
+        has("V alpha beta u v w p q r phi theta psi x y altitude groundSpeed flightPathAngle climbRate \
+             flapAngle featherAngle CL CD Cm CL_mean CD_mean Fx Fy Fz Mx My Mz power accel.x accel.y accel.z", Causality::Output);
         has("aeroModel windTunnel V0 alpha0 theta0 altitude0 wing.span wing.chord wing.thickness wing.mass \
              flap.frequency flap.amplitude feather.mean feather.phase air.density feather.axis wing.rootOffset \
              wing.section aero.viscous strip.model strip.count strip.stallBlend panel.chordwise panel.spanwise panel.stepsPerCycle \
@@ -774,7 +848,7 @@ mod tests {
             .iter()
             .filter(|v| v.causality == Causality::Output)
             .count();
-        assert_eq!(outputs, 29);
+        assert_eq!(outputs, 35);
         for v in &t.variables {
             if v.unit == Some("rad") {
                 assert_eq!(v.display_unit, Some("deg"), "{}", v.name);
@@ -859,7 +933,7 @@ mod tests {
             .filter(|s| s.from_body)
             .map(|s| s.vr)
             .collect();
-        assert_eq!(body.len(), 15);
+        assert_eq!(body.len(), 18);
         let mut alone = values.clone();
         assert!(plant.calculate_only(Phase::Initialization, 0.0, &mut alone, &body));
         assert!(plant.sim.is_none(), "no simulation built for them");

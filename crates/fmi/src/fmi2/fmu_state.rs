@@ -22,7 +22,7 @@ use crate::FmuModel;
 /// First bytes of every serialized state.
 pub const MAGIC: &[u8; 8] = b"ANMLFMU2";
 /// Bumped whenever the layout or the meaning of the payload changes.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 /// Encodes a state of a model with GUID `guid`.
 pub fn serialize<M: FmuModel>(core: &Core<M>, guid: &str) -> Result<Vec<u8>, String> {

@@ -12,7 +12,7 @@ use nalgebra::Matrix6;
 
 /// The last right-hand side evaluated at the start of an internal step, for the outputs or for
 /// the cycle means, with everything it was computed from (time, body, lag states, controls,
-/// wind tunnel or free, the tail's downwash mean, the panel step count; the configuration is
+/// wind, wind tunnel or free, the tail's downwash mean, the panel step count; the configuration is
 /// fixed). At a grid point the same evaluation is wanted up to three times — the cycle-mean
 /// sample closing a grid step, the outputs a master reads, the first RK4 stage of the next
 /// step — and a hit returns the identical computation's result: arguments are compared by
@@ -20,8 +20,8 @@ use nalgebra::Matrix6;
 /// bit-identical.
 #[derive(Clone, Debug, Default)]
 pub(super) struct EvaluationCache {
-    /// t, the downwash mean CL, the two controls, then the body state vector.
-    scalars: [u64; 17],
+    /// t, the downwash mean CL, the two controls, the wind, then the body state vector.
+    scalars: [u64; SCALARS],
     /// Wind tunnel; panel step count (u64::MAX with the strip theory).
     flags: (bool, u64),
     lag: Vec<u64>,
@@ -36,7 +36,7 @@ pub(super) struct EvaluationCache {
 
 impl EvaluationCache {
     /// Whether the stored evaluation was computed from these arguments, by bit patterns.
-    fn holds(&self, scalars: &[u64; 17], flags: (bool, u64), lag: &[f64]) -> bool {
+    fn holds(&self, scalars: &[u64; SCALARS], flags: (bool, u64), lag: &[f64]) -> bool {
         self.evaluation.is_some()
             && self.scalars == *scalars
             && self.flags == flags
@@ -50,7 +50,7 @@ impl EvaluationCache {
     }
 
     /// Records the key of the evaluation about to be written into `evaluation`, `dlag`.
-    fn key(&mut self, scalars: [u64; 17], flags: (bool, u64), lag: &[f64]) {
+    fn key(&mut self, scalars: [u64; SCALARS], flags: (bool, u64), lag: &[f64]) {
         self.scalars = scalars;
         self.flags = flags;
         self.lag.clear();
@@ -59,6 +59,9 @@ impl EvaluationCache {
         self.outputs = None;
     }
 }
+
+/// The scalars of an [`EvaluationCache`] key: 7 and the body state's.
+const SCALARS: usize = 7 + crate::dynamics::state::STATE_LEN;
 
 /// What depends on the time and the feathering amplitude γ0 only — the wings' poses (their
 /// sines and cosines) and the mass properties of the moving wings (paper, Eq. 1: `J_S`, `J_B`
@@ -106,12 +109,16 @@ impl FlightSim {
         dlag: Option<&mut [f64]>,
     ) -> Evaluation {
         let b = body.to_vector();
-        let mut scalars = [0u64; 17];
+        let mut scalars = [0u64; SCALARS];
+        let [wn, we, wd] = self.state.wind;
         let head = [
             t,
             self.state.means.last[0],
             controls.feather_amplitude,
             controls.tail_deflection,
+            wn,
+            we,
+            wd,
         ];
         for (k, x) in scalars.iter_mut().zip(head.iter().chain(b.iter())) {
             *k = x.to_bits();

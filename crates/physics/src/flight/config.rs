@@ -4,6 +4,7 @@
 
 use crate::aero::panel::{Camber, PanelConfig};
 use crate::dynamics::{Controls, RigidBodyState, VehicleParams};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Which wing aerodynamics drives the plant (`aeroModel`).
@@ -143,6 +144,12 @@ pub struct FlightConfig {
     pub initial: InitialCondition,
     /// Initial controls (γ0, δ_H) (rad).
     pub controls: Controls<f64>,
+    /// Wind at t = 0: the air mass's velocity over the earth, north-east-down (m/s)
+    /// (`wind.north`, `wind.east`, `wind.down` when the flight starts). The initial condition
+    /// is relative to this air: in free flight the body's velocity over the earth is the
+    /// initial airspeed plus the wind.
+    #[serde(default)]
+    pub wind: [f64; 3],
     /// Upper bound of the internal RK4 step as a fraction of the flapping period. Default
     /// 1/100 (1 ms at 10 Hz): with the strip theory's stall band the right-hand side is smooth
     /// and RK4 fourth order; `examples/step_fraction.rs` measures T/50 … T/400 against T/800
@@ -168,8 +175,11 @@ pub struct FlightConfig {
 }
 
 impl FlightConfig {
-    /// The body state at t = 0: level symmetric flight at the initial condition (in the wind
-    /// tunnel pitched by α, and not rotating). The warm-up puts the body back here.
+    /// The body state at t = 0: level symmetric flight at the initial condition relative to
+    /// the air (in the wind tunnel pitched by α, and not rotating). In free flight the body
+    /// moves over the earth at that velocity plus the initial [`Self::wind`]; in the wind
+    /// tunnel the body's velocity is the stream's, and a wind blows on top of it. The warm-up
+    /// puts the body back here.
     pub fn initial_body(&self) -> RigidBodyState<f64> {
         let ic = &self.initial;
         if self.wind_tunnel {
@@ -177,6 +187,10 @@ impl FlightConfig {
         } else {
             let mut b = RigidBodyState::symmetric_flight(ic.altitude, ic.speed, ic.alpha, ic.theta);
             b.rates[1] = ic.pitch_rate;
+            if self.wind != [0.0; 3] {
+                let wind = b.body_to_earth().transpose() * Vector3::from(self.wind);
+                b.velocity = (b.velocity() + wind).into();
+            }
             b
         }
     }
@@ -198,6 +212,7 @@ impl FlightConfig {
                 pitch_rate: t.pitch_rate,
             },
             controls: t.controls(),
+            wind: [0.0; 3],
             step_fraction: 1.0 / 100.0,
             limit_step_to_stability: false,
             warm_cycles: 20,

@@ -4,6 +4,7 @@
 //! configuration's accessors.
 
 use super::stability::check_lag_stability;
+use super::state::relative_to_air;
 use super::{motion_of, AeroModel, CycleMeans, FlightConfig, FlightSim, FlightState};
 use crate::aero::polar::SectionModel;
 use crate::aero::strip::{StripParams, StripTheory};
@@ -62,7 +63,7 @@ impl FlightSim {
         let h0 = 1.0 / v.wing.frequency / steps_per_cycle as f64;
         let body = config.initial_body();
         let kin = v.kinematics(config.controls.feather_amplitude);
-        let motion = motion_of(&body);
+        let motion = motion_of(&relative_to_air(&body, &config.wind));
         let mut h0 = h0;
         let mut step_note = None;
         let lag = if panel {
@@ -100,6 +101,7 @@ impl FlightSim {
                 step: 0,
                 offset: 0.0,
                 controls: config.controls,
+                wind: config.wind,
                 means: CycleMeans::default(),
             },
             config,
@@ -178,6 +180,7 @@ impl FlightSim {
             step: 0,
             offset: 0.0,
             controls,
+            wind: self.config.wind,
             means: CycleMeans {
                 last: last_means,
                 ..Default::default()

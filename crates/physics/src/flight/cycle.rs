@@ -79,7 +79,7 @@ impl FlightSim {
         let w = &self.config.vehicle.wing;
         Coefficients::of(
             wings,
-            &motion_of(&self.state.body),
+            &motion_of(&self.relative_to_air(&self.state.body)),
             self.config.vehicle.air_density,
             2.0 * w.span * w.chord,
             w.chord,
@@ -150,6 +150,8 @@ impl FlightSim {
             step: 0,
             offset: 0.0,
             controls,
+            // The cycle-averaged model flies in still air: `body` is relative to the air.
+            wind: [0.0; 3],
             means: CycleMeans::default(),
         };
         sim

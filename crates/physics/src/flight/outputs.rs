@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 /// aerodynamic evaluation, [`FlightSim::outputs`]). The FMU's variable of the same name shows
 /// it (`Outputs::NAMES`), so the list is written once for every layer.
 macro_rules! outputs {
-    ($( $(#[$doc:meta])* $name:ident: $source:ident ),* $(,)?) => {
+    ($( $(#[$doc:meta])* $name:ident $(= $fmi:literal)?: $source:ident ),* $(,)?) => {
         /// The plant outputs of `docs/interface.md` (SI units, rad; body axes; moments about
         /// O).
         #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -23,8 +23,9 @@ macro_rules! outputs {
         impl Outputs {
             /// How many quantities there are.
             pub const COUNT: usize = [$(stringify!($name)),*].len();
-            /// The quantities' names, in declaration order (= the field names).
-            pub const NAMES: [&'static str; Self::COUNT] = [$(stringify!($name)),*];
+            /// The quantities' names, in declaration order: the FMU variables' names (the
+            /// field names, or the name given where it is no Rust identifier).
+            pub const NAMES: [&'static str; Self::COUNT] = [$(outputs!(@name $name $($fmi)?)),*];
             /// Whether each quantity is a function of the body state alone.
             pub const FROM_BODY: [bool; Self::COUNT] = [$(outputs!(@body $source)),*];
 
@@ -34,6 +35,8 @@ macro_rules! outputs {
             }
         }
     };
+    (@name $name:ident) => { stringify!($name) };
+    (@name $name:ident $fmi:literal) => { $fmi };
     (@body body) => { true };
     (@body loads) => { false };
 }
@@ -41,17 +44,17 @@ macro_rules! outputs {
 outputs! {
     /// Time t (s).
     time: body,
-    /// Airspeed (m/s).
+    /// Airspeed: the speed of O relative to the air (m/s).
     V: body,
-    /// Angle of attack atan2(w, u) (rad).
+    /// Angle of attack atan2(w_a, u_a) of the velocity relative to the air (rad).
     alpha: body,
-    /// Sideslip angle asin(v / V) (rad).
+    /// Sideslip angle asin(v_a / V) of the velocity relative to the air (rad).
     beta: body,
-    /// Body-axis velocity of O, forward (m/s).
+    /// Velocity of O over the earth, body x, forward (m/s).
     u: body,
-    /// Body-axis velocity of O, right (m/s).
+    /// Velocity of O over the earth, body y, right (m/s).
     v: body,
-    /// Body-axis velocity of O, down (m/s).
+    /// Velocity of O over the earth, body z, down (m/s).
     w: body,
     /// Roll rate (rad/s).
     p: body,
@@ -71,6 +74,12 @@ outputs! {
     y: body,
     /// Altitude, −z of the north-east-down earth frame (m).
     altitude: body,
+    /// Horizontal speed of O over the earth (m/s).
+    groundSpeed: body,
+    /// Flight-path angle over the earth, atan2(climb rate, ground speed) (rad).
+    flightPathAngle: body,
+    /// Rate of climb over the earth, −ż (m/s).
+    climbRate: body,
     /// Flapping angle δ(t) of the right wing, positive tip up (rad).
     flapAngle: loads,
     /// Feathering angle γ(t) of the right wing, positive leading edge up (rad).
@@ -99,14 +108,29 @@ outputs! {
     Mz: loads,
     /// Mechanical power the wings' actuators deliver, aerodynamic plus inertial (W).
     power: loads,
+    /// Specific force at O, body x: what an accelerometer fixed at O reads, a_O − g (m/s²).
+    accel_x = "accel.x": loads,
+    /// Specific force at O, body y (m/s²).
+    accel_y = "accel.y": loads,
+    /// Specific force at O, body z (m/s²).
+    accel_z = "accel.z": loads,
 }
 
 impl Outputs {
-    /// The outputs that are functions of the body state alone (airspeed, angles, rates,
-    /// position) at time `t`: those marked `body` in the declaration; the others zero.
-    pub fn of_body(t: f64, body: &RigidBodyState<f64>) -> Outputs {
-        let (speed, alpha, beta) = body.air_data();
+    /// The outputs that are functions of the body state alone (air data, angles, rates,
+    /// position, motion over the earth) at time `t` in the wind `wind` (north-east-down, m/s;
+    /// [`FlightSim::set_wind`]), those marked `body` in the declaration; the others zero.
+    /// `held`: the body is held in the wind tunnel, so it does not move over the earth.
+    pub fn of_body(t: f64, body: &RigidBodyState<f64>, wind: &[f64; 3], held: bool) -> Outputs {
+        let (speed, alpha, beta) = super::state::relative_to_air(body, wind).air_data();
         let eu = body.euler();
+        let over_earth = if held {
+            nalgebra::Vector3::zeros()
+        } else {
+            body.body_to_earth() * body.velocity()
+        };
+        let ground_speed = over_earth.x.hypot(over_earth.y);
+        let climb_rate = -over_earth.z;
         Outputs {
             time: t,
             V: speed,
@@ -124,6 +148,9 @@ impl Outputs {
             x: body.position[0],
             y: body.position[1],
             altitude: body.altitude(),
+            groundSpeed: ground_speed,
+            flightPathAngle: climb_rate.atan2(ground_speed),
+            climbRate: climb_rate,
             ..Outputs::default()
         }
     }
@@ -161,6 +188,7 @@ impl FlightSim {
             .kinematics(s.controls.feather_amplitude)
             .angles(t);
         let total = Wrench::from(&e.wings) + e.airframe;
+        let specific_force = self.specific_force(&s.body, &e.acceleration);
         let o = Outputs {
             flapAngle: angles.flap,
             featherAngle: angles.feather,
@@ -176,10 +204,32 @@ impl FlightSim {
             My: total.moment.y,
             Mz: total.moment.z,
             power: e.wings.power + e.inertial_power,
-            ..Outputs::of_body(t, &s.body)
+            accel_x: specific_force.x,
+            accel_y: specific_force.y,
+            accel_z: specific_force.z,
+            ..Outputs::of_body(t, &s.body, &s.wind, self.config.wind_tunnel)
         };
         self.cache.borrow_mut().outputs = Some((cd_mean, o));
         o
+    }
+
+    /// The specific force at O in body axes (m/s²), what an accelerometer fixed there reads:
+    /// O's acceleration over the earth, `v̇ + ω × v` in body components, less gravity.
+    /// `acceleration` is the evaluation's (v̇, ω̇) (zero in the wind tunnel, where the body is
+    /// held and reads −g).
+    fn specific_force(
+        &self,
+        body: &RigidBodyState<f64>,
+        acceleration: &[f64; 6],
+    ) -> nalgebra::Vector3<f64> {
+        let v_dot = nalgebra::Vector3::new(acceleration[0], acceleration[1], acceleration[2]);
+        let transport = if self.config.wind_tunnel {
+            nalgebra::Vector3::zeros()
+        } else {
+            body.rates().cross(&body.velocity())
+        };
+        let g = crate::dynamics::eom::gravity_body(&body.quaternion(), self.config.vehicle.gravity);
+        v_dot + transport - g
     }
 }
 
@@ -204,7 +254,7 @@ mod tests {
             Vector3::new(9.0, 0.5, 1.2),
             Vector3::new(0.1, -0.2, 0.3),
         );
-        let o = Outputs::of_body(0.25, &body);
+        let o = Outputs::of_body(0.25, &body, &[0.0; 3], false);
         for ((name, x), from_body) in Outputs::NAMES
             .iter()
             .zip(o.values())

@@ -23,7 +23,7 @@ impl FlightSim {
         let period = 1.0 / v.wing.frequency;
         let warm = settings.warm_cycles;
         let mut solver = PanelSolver::new(settings.panel_config(v), kin, -(warm as f64) * period);
-        let motion = motion_of(&self.state.body);
+        let motion = motion_of(&self.relative_to_air(&self.state.body));
         let mut sum = [0.0; 3];
         let n = settings.steps_per_cycle;
         for k in 0..warm * n {
@@ -55,7 +55,7 @@ impl FlightSim {
     pub(super) fn panel_catch_up(&mut self) {
         let (m, dt_body) = (self.panel_substeps, self.h0 * self.panel_substeps as f64);
         let due = self.state.step / m + 1;
-        let motion = motion_of(&self.state.body);
+        let motion = motion_of(&self.relative_to_air(&self.state.body));
         let kin = self
             .config
             .vehicle

@@ -60,7 +60,9 @@ impl FlightSim {
         // Poses and mass properties, shared with the other evaluations at this time.
         let tp = self.time_point(t, controls.feather_amplitude, !held);
         let (kin, poses) = (&tp.kin, &tp.poses);
-        let motion = motion_of(body);
+        // The aerodynamics sees the body's motion relative to the air.
+        let air = self.relative_to_air(body);
+        let motion = motion_of(&air);
         let sum = |l: [Loads; 2]| l[0] + l[1];
         let panel = self
             .state
@@ -90,7 +92,7 @@ impl FlightSim {
                 (sum(l), Some(a))
             }
         };
-        let airframe = p.airframe_loads(body, controls.tail_deflection, self.state.means.last[0]);
+        let airframe = p.airframe_loads(&air, controls.tail_deflection, self.state.means.last[0]);
         if held {
             return Evaluation {
                 body: RigidBodyState::from_vector(&crate::dynamics::StateVector::zeros()),
@@ -100,11 +102,22 @@ impl FlightSim {
                 inertial_power: 0.0,
             };
         }
-        let (added, dpower, wings0) = match (panel, strip_added) {
+        let (added, dpower, mut wings0) = match (panel, strip_added) {
             (None, Some(AddedMass { matrix, power })) => (matrix, power, wings_held),
             (None, None) => unreachable!("the strip theory always gives its added mass"),
             (Some(ps), _) => self.panel_loads(t, kin, &motion, ps, wings_held),
         };
+        // The apparent mass acts on the acceleration relative to the air. In body axes the
+        // air's velocity −Cᵀw_E turns with the body: d/dt(v − Cᵀw_E) = v̇ + ω × Cᵀw_E, so
+        // the loads at zero body acceleration carry the added mass of ω × Cᵀw_E.
+        if self.state.wind != [0.0; 3] {
+            let turning = body.rates().cross(&(body.velocity() - air.velocity()));
+            let c = nalgebra::Vector6::new(turning.x, turning.y, turning.z, 0.0, 0.0, 0.0);
+            let ac = added * c;
+            wings0.force -= Vector3::new(ac[0], ac[1], ac[2]);
+            wings0.moment -= Vector3::new(ac[3], ac[4], ac[5]);
+            wings0.power += dpower.dot(&c);
+        }
         let mass = tp.mass.as_ref().expect("requested when not held");
         self.released(mass, body, wings0, &added, &dpower, airframe)
     }

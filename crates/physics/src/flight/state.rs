@@ -52,6 +52,9 @@ pub struct FlightState {
     pub offset: f64,
     /// Controls (γ0, δ_H) (rad).
     pub controls: Controls<f64>,
+    /// Wind: the air mass's velocity over the earth, north-east-down (m/s), held like the
+    /// controls (uniform over the vehicle).
+    pub wind: [f64; 3],
     /// Cycle-mean accumulators.
     pub means: CycleMeans,
 }
@@ -95,5 +98,30 @@ impl FlightSim {
     /// next call.
     pub fn set_controls(&mut self, controls: Controls<f64>) {
         self.state.controls = controls;
+    }
+
+    /// Sets the wind, the air mass's velocity over the earth in north-east-down axes (m/s),
+    /// held until the next call. The body's velocity over the earth does not change with it:
+    /// a change is a sharp-edged gust.
+    pub fn set_wind(&mut self, wind: [f64; 3]) {
+        self.state.wind = wind;
+    }
+
+    /// The body state relative to the air: the velocity of O over the air mass,
+    /// `v − Cᵀ w_E` in body axes, everything else as `body` (the same state in still air).
+    pub(super) fn relative_to_air(&self, body: &RigidBodyState<f64>) -> RigidBodyState<f64> {
+        relative_to_air(body, &self.state.wind)
+    }
+}
+
+/// [`FlightSim::relative_to_air`] for the wind `wind` (NED, m/s).
+pub(super) fn relative_to_air(body: &RigidBodyState<f64>, wind: &[f64; 3]) -> RigidBodyState<f64> {
+    if *wind == [0.0; 3] {
+        return *body;
+    }
+    let w = body.body_to_earth().transpose() * nalgebra::Vector3::from(*wind);
+    RigidBodyState {
+        velocity: (body.velocity() - w).into(),
+        ..*body
     }
 }

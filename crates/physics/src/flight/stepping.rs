@@ -153,7 +153,7 @@ impl FlightSim {
         if self.config.wind_tunnel {
             return Ok(());
         }
-        let (speed, _, _) = s.body.air_data();
+        let (speed, _, _) = self.relative_to_air(&s.body).air_data();
         if speed < self.config.min_speed {
             return Err(FlightError::Stall { time, speed });
         }
