@@ -181,3 +181,43 @@ fn an_accelerometer_in_level_trim_reads_minus_g() {
     println!("cycle mean of accel {read:.4?} m/s², image of -g {image:.4?}: off by {err:.4} m/s²");
     assert!(err < 0.01 * g, "{err}");
 }
+
+/// The panel method in the same headwind: its wake is convected with the air, so the flight
+/// relative to the air is again the still-air flight (a wake left behind over the ground would
+/// induce other loads) and the track moves by the wind. Cheap lattice (2 × 6 panels, 20 steps
+/// per cycle, `tests/flight_panel.rs`), 0.3 s; the same tolerances as the strip theory's.
+#[test]
+fn the_panel_wake_is_convected_with_the_air() {
+    let panel = |wind: [f64; 3]| {
+        let dir = animalopter_test_kit::resources::dir::<Plant>();
+        let mut m = Master::<Plant>::new(Some(&file_uri(&dir))).expect("instantiate");
+        assert_eq!(m.set_integer("aeroModel", 2), fmi2OK);
+        for (name, n) in [
+            ("panel.chordwise", 2),
+            ("panel.spanwise", 6),
+            ("panel.stepsPerCycle", 20),
+            ("panel.wakeCycles", 2),
+        ] {
+            assert_eq!(m.set_integer(name, n), fmi2OK, "{name}");
+        }
+        assert_eq!(m.set_real("wind.north", wind[0]), fmi2OK);
+        assert_eq!(m.init(), fmi2OK);
+        m
+    };
+    let (mut still, mut windy) = (panel([0.0; 3]), panel([-2.0, 0.0, 0.0]));
+    let mut worst: f64 = 0.0;
+    for _ in 0..300 {
+        assert_eq!(still.step(H), fmi2OK);
+        assert_eq!(windy.step(H), fmi2OK);
+        for name in ["V", "alpha", "theta", "q", "altitude", "CL"] {
+            worst = worst.max((still.real(name) - windy.real(name)).abs());
+        }
+    }
+    let shorter = still.real("x") - windy.real("x");
+    println!("panel method, 0.3 s: track shorter by {shorter:.9} m, air-relative flight within {worst:.2e}");
+    assert!((shorter - 0.6).abs() < 1e-9, "shorter by {shorter} m");
+    assert!(
+        worst < 1e-9,
+        "the flight relative to the air differs by {worst}"
+    );
+}
