@@ -155,7 +155,7 @@ fn perturb_each<M: FmuModel>(
 /// for Reals everything declared must have been seen (Booleans, which a small perturbation
 /// rarely flips, only the first), unless `masked` says the (unknown, known) dependency is
 /// structural but hidden at every base point. Panics with the whole list of differences.
-fn compare<M: FmuModel>(
+fn compare(
     what: &str,
     unknowns: &[&'static Variable],
     declared: impl Fn(&Variable) -> BTreeSet<&'static str>,
@@ -252,7 +252,7 @@ fn plant_initial_unknowns_depend_on_what_is_declared() {
         let fixed = perturb_each(&m, &setup, &knowns, &unknowns, &mut seen);
         assert_eq!(fixed, ["wing.thickness"]);
     }
-    compare::<Plant>(
+    compare(
         "initial unknown",
         &unknowns,
         declared_initially::<Plant>,
@@ -313,7 +313,7 @@ fn outputs_depend_on_the_declared_inputs<M: FmuModel>(
             perturb_each(&m, &setup, &inputs, &outs, &mut seen);
         }
     }
-    compare::<M>("output", &outs, declared_feedthrough::<M>, &seen, masked);
+    compare("output", &outs, declared_feedthrough::<M>, &seen, masked);
 }
 
 #[test]
@@ -372,7 +372,7 @@ fn controller_initial_unknowns_depend_on_what_is_declared() {
         ("featherAmplitude", "outer.thetaMin"),
         ("theta_ref", "limit.featherAmplitudeMax"),
     ];
-    compare::<Controller>(
+    compare(
         "initial unknown",
         &unknowns,
         declared_initially::<Controller>,

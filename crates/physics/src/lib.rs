@@ -10,7 +10,8 @@
 //! * [`dynamics`]: the 6-DOF equations of motion about O with the wings' static moments and
 //!   inertia in their relative motion (the paper's Eq. 1), gravity and the horizontal tail;
 //! * [`flight`]: the vehicle in flight: configuration, state, stepping, outputs;
-//! * [`trim`], [`trim_point`]: periodic level-flight trims and the default trim point.
+//! * [`trim`], [`trim_point`]: periodic level-flight trims and the default trim point;
+//! * [`atmosphere`]: Dryden turbulence, frozen in the air and sampled along the track.
 //!
 //! It knows nothing of FMI, C or file formats beyond its data tables. Conventions
 //! (`docs/conventions.md`): SI units everywhere, angles in radians; body axes x forward, y to the
@@ -18,6 +19,7 @@
 //! edge.
 
 pub mod aero;
+pub mod atmosphere;
 pub mod dynamics;
 pub mod flight;
 pub mod kinematics;

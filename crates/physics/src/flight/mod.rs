@@ -15,6 +15,13 @@
 //! *same* internal steps and give bit-identical states; other step sizes agree to the
 //! integrator's tolerance.
 //!
+//! # Wind
+//! The wind ([`FlightSim::set_wind`]) is the air mass's velocity over the earth, uniform and
+//! held over a step. The aerodynamics (wings, panel wake, tails, body drag) sees the body's
+//! velocity relative to the air, `v − Cᵀ w_E`; the state keeps the velocity over the earth.
+//! The apparent mass acts on the acceleration relative to the air, `v̇ + ω × Cᵀ w_E` in body
+//! axes. The initial condition is relative to the air ([`FlightConfig::wind`]).
+//!
 //! # Apparent mass (algebraic loop)
 //! The strip theory's apparent-mass loads depend on the body's accelerations, which the loads
 //! determine. The loads are exactly affine in the six accelerations (they enter only the
