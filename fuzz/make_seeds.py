@@ -28,7 +28,7 @@ seeds = {
         + [0, 23, 1, 0, 1, 2, 40, 0, 0, 0, 1] + deserialize(1, mode=3) + free(),
 }
 here = os.path.dirname(os.path.abspath(__file__))
-for target in ["plant", "controller"]:
+for target in ["plant", "controller", "atmosphere"]:
     d = os.path.join(here, "seeds", target)
     os.makedirs(d, exist_ok=True)
     for name, data in seeds.items():

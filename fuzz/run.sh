@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets of fuzz/ (docs/reliability.md) with AddressSanitizer on the stable
 # toolchain (RUSTC_BOOTSTRAP=1 unlocks the -Z flags cargo-fuzz passes).
-#   fuzz/run.sh [RUNS] [TARGET...]      default: 1000000 runs of each of plant, controller
+#   fuzz/run.sh [RUNS] [TARGET...]      default: 1000000 runs of each of plant, controller, atmosphere
 #   FUZZ_SECONDS=N fuzz/run.sh ...      also stop each target after N seconds
 #   FUZZ_CARGO_FLAGS="--no-trace-compares" fuzz/run.sh ...   extra cargo-fuzz flags (without
 #                                        comparison tracing an input runs faster, libFuzzer
@@ -19,7 +19,7 @@ cd "$(dirname "$0")/.."
 runs=${1:-1000000}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(plant controller)
+[ ${#targets[@]} -gt 0 ] || targets=(plant controller atmosphere)
 export RUSTC_BOOTSTRAP=1
 for t in "${targets[@]}"; do
     mkdir -p "fuzz/corpus/$t"

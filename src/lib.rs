@@ -20,10 +20,11 @@
 
 pub use animalopter_control as control;
 pub use animalopter_fmi as fmi;
-pub use animalopter_physics::{aero, dynamics, flight, kinematics, trim, trim_point};
+pub use animalopter_physics::{aero, atmosphere, dynamics, flight, kinematics, trim, trim_point};
 
 /// The two FMU models: the plant ([`Plant`]) and the controller ([`Controller`]).
 pub mod models {
     pub use animalopter_fmu::{plant, vehicle, Plant, PlantVar};
+    pub use atmosphere_fmu::{atmosphere, Atmosphere, AtmosphereVar};
     pub use nid_controller_fmu::{controller, Controller, ControllerVar};
 }

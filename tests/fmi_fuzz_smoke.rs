@@ -6,8 +6,8 @@
 
 use animalopter_test_kit::fmi_calls;
 
-use animalopter::models::{Controller, Plant};
-use fmi_calls::{controller_target, plant_target, run, Stats, Target};
+use animalopter::models::{Atmosphere, Controller, Plant};
+use fmi_calls::{atmosphere_target, controller_target, plant_target, run, Stats, Target};
 
 /// Random sequences per model. Each is up to `MAX_CALLS` calls. 1000 keep CI's smoke near
 /// 20 s (a controller initialization builds its cycle-averaged strip-theory model, a few ms at
@@ -112,4 +112,10 @@ fn plant_call_sequences() {
 fn controller_call_sequences() {
     let target = controller_target();
     smoke("controller", &target, run::<Controller>);
+}
+
+#[test]
+fn atmosphere_call_sequences() {
+    let target = atmosphere_target();
+    smoke("atmosphere", &target, run::<Atmosphere>);
 }

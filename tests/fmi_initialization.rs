@@ -17,7 +17,7 @@ use animalopter_test_kit::fmi_calls;
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::{Causality, FmuModel, Initial, Value, VarType, Variable};
 use animalopter::models::plant::AeroModel;
-use animalopter::models::{Controller, Plant};
+use animalopter::models::{Atmosphere, Controller, Plant};
 use fmi_calls::Master;
 use std::collections::{BTreeMap, BTreeSet};
 use std::ffi::CString;
@@ -617,4 +617,41 @@ fn the_closed_loop_has_no_algebraic_loop() {
         }
     };
     assert!(has_loop(everything));
+}
+
+/// The Atmosphere's base points: calm with a mean wind and given turbulence scales, and the
+/// low-altitude model at moderate severity (its scales from the altitude input).
+fn atmosphere_setups() -> Vec<Vec<(&'static str, Value)>> {
+    vec![
+        vec![
+            ("wind.speed", Value::Real(3.0)),
+            ("wind.fromDirection", Value::Real(0.5)),
+            ("turbulence.severity", Value::Integer(5)),
+        ],
+        vec![("turbulence.severity", Value::Integer(3))],
+    ]
+}
+
+#[test]
+fn atmosphere_initial_unknowns_depend_on_what_is_declared() {
+    let (knowns, unknowns) = (knowns::<Atmosphere>(), initial_unknowns::<Atmosphere>());
+    let mut seen = Deps::new();
+    for setup in atmosphere_setups() {
+        let mut m = master::<Atmosphere>(&setup);
+        assert_eq!(m.enter_initialization(), fmi2OK);
+        let fixed = perturb_each(&m, &setup, &knowns, &unknowns, &mut seen);
+        assert!(fixed.is_empty(), "{fixed:?}");
+    }
+    compare(
+        "initial unknown",
+        &unknowns,
+        declared_initially::<Atmosphere>,
+        &seen,
+        |_, _| false,
+    );
+}
+
+#[test]
+fn atmosphere_outputs_depend_on_the_declared_inputs() {
+    outputs_depend_on_the_declared_inputs::<Atmosphere>(atmosphere_setups(), |_, _| false);
 }

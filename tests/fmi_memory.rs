@@ -1,5 +1,6 @@
-//! Resident memory over many instance lifecycles through the C entry points: 5000 plant
-//! lifecycles and one controller lifecycle in every [`CONTROLLER_EVERY`] of them (instantiate /
+//! Resident memory over many instance lifecycles through the C entry points: 5000 plant and
+//! Atmosphere lifecycles and one controller lifecycle in every [`CONTROLLER_EVERY`] of them
+//! (instantiate /
 //! initialize / step / get / FMU state / free; the plant loads its polar from resources/ in
 //! every tenth cycle and runs the flat plate without resources in the others, for time), and
 //! the resident set (`/proc/self/statm`) must not grow. One test in its own binary, so that no
@@ -17,7 +18,7 @@ use animalopter::fmi::types::fmi2FMUstate;
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::{FmuModel, Value};
 use animalopter::models::vehicle::WingSection;
-use animalopter::models::{Controller, Plant};
+use animalopter::models::{Atmosphere, Controller, Plant};
 use fmi_calls::{file_uri, Master};
 use std::ffi::CString;
 use std::ptr::null_mut;
@@ -63,6 +64,9 @@ fn cycle<M: FmuModel>(resources: Option<&CString>, pins: &[(&str, Value)], h: f6
 fn lifecycles_do_not_grow_resident_memory() {
     let plant_res = file_uri(&animalopter_test_kit::resources::dir::<Plant>());
     let ctrl_res = file_uri(&animalopter_test_kit::resources::dir::<Controller>());
+    let air_res = file_uri(&animalopter_test_kit::resources::dir::<Atmosphere>());
+    // The Atmosphere with turbulence, so that its series and generator are in every state.
+    let turbulent = [("turbulence.severity", Value::Integer(3))];
     // The plant at its cheapest (1 strip, 8 internal steps per cycle; 4 are unstable on the lag
     // states and shortened to 7, tests/fmi_divergence.rs): the memory an instance
     // owns does not depend on the resolution except for the strip arrays, which are freed the
@@ -101,6 +105,7 @@ fn lifecycles_do_not_grow_resident_memory() {
                 };
                 cycle::<Controller>(Some(&ctrl_res), pins, 1e-3);
             }
+            cycle::<Atmosphere>(Some(&air_res), &turbulent, 1e-3);
         }
     };
     run(WARM_UP);

@@ -8,7 +8,7 @@ use animalopter_test_kit::fmi_calls;
 use animalopter::fmi::types::fmi2FMUstate;
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::FmuModel;
-use animalopter::models::{Controller, Plant};
+use animalopter::models::{Atmosphere, Controller, Plant};
 use fmi_calls::{file_uri, Master};
 use std::ptr::null_mut;
 
@@ -43,6 +43,19 @@ fn controller_run(k: usize) -> Trace {
             m.set_real("theta", 0.001 * i as f64 + 0.01 * k as f64),
             fmi2OK
         );
+    })
+}
+
+fn atmosphere_run(k: usize) -> Trace {
+    let dir = animalopter_test_kit::resources::dir::<Atmosphere>();
+    let mut m = Master::<Atmosphere>::new(Some(&file_uri(&dir))).unwrap();
+    assert_eq!(m.set_integer("turbulence.severity", 3), fmi2OK);
+    assert_eq!(m.set_integer("turbulence.seed", k as i32), fmi2OK);
+    assert_eq!(m.set_real("wind.speed", k as f64), fmi2OK);
+    assert_eq!(m.init(), fmi2OK);
+    run(&mut m, |m, i| {
+        assert_eq!(m.set_real("x", 0.01 * (i * (k + 1)) as f64), fmi2OK);
+        assert_eq!(m.set_real("altitude", 10.0 + k as f64), fmi2OK);
     })
 }
 
@@ -90,4 +103,9 @@ fn plants_on_eight_threads_match_serial_runs() {
 #[test]
 fn controllers_on_eight_threads_match_serial_runs() {
     compare("NidController", controller_run);
+}
+
+#[test]
+fn atmospheres_on_eight_threads_match_serial_runs() {
+    compare("Atmosphere", atmosphere_run);
 }

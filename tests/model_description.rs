@@ -1,11 +1,12 @@
 //! The committed model descriptions are what the code generates: each FMU crate's
-//! `modelDescription.xml` (`fmus/animalopter/`, `fmus/nid-controller/`), and the plant's again
+//! `modelDescription.xml` (`fmus/animalopter/`, `fmus/nid-controller/`, `fmus/atmosphere/`), and
+//! the plant's again
 //! at the repository root, a link to its crate's.
 //! After an intended interface change, regenerate them with
 //! `ANIMALOPTER_BLESS=1 cargo test --test model_description` and commit the result.
 
 use animalopter::fmi::{guid, model_description_xml};
-use animalopter::models::{Controller, Plant};
+use animalopter::models::{Atmosphere, Controller, Plant};
 use std::path::Path;
 
 fn compare(relative: &str, generated: String) {
@@ -49,14 +50,23 @@ fn controller_description_is_committed() {
 }
 
 #[test]
-fn the_two_fmus_have_different_guids() {
-    assert_ne!(guid::<Plant>(), guid::<Controller>());
+fn atmosphere_description_is_committed() {
+    compare(
+        "fmus/atmosphere/modelDescription.xml",
+        model_description_xml::<Atmosphere>(),
+    );
+}
+
+#[test]
+fn the_fmus_have_different_guids() {
+    let guids = [guid::<Plant>(), guid::<Controller>(), guid::<Atmosphere>()];
+    assert!(guids[0] != guids[1] && guids[1] != guids[2] && guids[0] != guids[2]);
 }
 
 /// The generated descriptions follow the FMI 2.0 rules (read back from the XML text).
 mod rules {
     use animalopter::fmi::*;
-    use animalopter::models::{Controller, Plant};
+    use animalopter::models::{Atmosphere, Controller, Plant};
     use quick_xml::events::attributes::Attributes;
     use quick_xml::events::Event;
     use quick_xml::Reader;
@@ -329,6 +339,11 @@ mod rules {
     #[test]
     fn controller_description_follows_the_rules() {
         check::<Controller>();
+    }
+
+    #[test]
+    fn atmosphere_description_follows_the_rules() {
+        check::<Atmosphere>();
     }
 
     /// Honest dependencies: the plant's attitude, rates and position have none, the air data

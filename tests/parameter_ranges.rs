@@ -1,4 +1,4 @@
-//! Every declared range holds: each Real parameter of both FMUs, set to its declared min and
+//! Every declared range holds: each Real parameter of the three FMUs, set to its declared min and
 //! then to its declared max with every other variable at its start value, initializes and
 //! steps with finite outputs, through the FMI entry points (`animalopter::fmi::ffi`, what the
 //! exported `fmi2*` symbols forward to; `crates/test-kit/src/fmi_calls.rs`). The plant runs in the wind
@@ -19,7 +19,7 @@ use animalopter_test_kit::fmi_calls;
 use animalopter::fmi::types::fmi2Status::*;
 use animalopter::fmi::VarId;
 use animalopter::fmi::{Causality, FmuModel, VarType};
-use animalopter::models::{Controller, ControllerVar, Plant};
+use animalopter::models::{Atmosphere, Controller, ControllerVar, Plant};
 use fmi_calls::Master;
 
 /// Communication step (s): the FMUs' default (1 ms).
@@ -229,4 +229,15 @@ fn every_plant_parameter_works_at_its_declared_min_and_max() {
 #[test]
 fn every_controller_parameter_works_at_its_declared_min_and_max() {
     walk::<Controller>("nid-controller", |_| {});
+}
+
+/// With given turbulence scales and a gust from the start, so that every parameter acts.
+#[test]
+fn every_atmosphere_parameter_works_at_its_declared_min_and_max() {
+    walk::<Atmosphere>("atmosphere", |m| {
+        assert_eq!(m.set_integer("turbulence.severity", 5), fmi2OK);
+        assert_eq!(m.set_real("gust.start", 0.0), fmi2OK);
+        assert_eq!(m.set_real("gust.length", 0.05), fmi2OK);
+        assert_eq!(m.set_real("gust.amplitude", 3.0), fmi2OK);
+    });
 }

@@ -24,6 +24,7 @@ use std::process::{Command, ExitCode};
 use animalopter_fmi::{documentation_html, model_description_xml, FmuModel, Resource};
 use animalopter_fmu::Plant;
 use archive::Entry;
+use atmosphere_fmu::Atmosphere;
 use nid_controller_fmu::Controller;
 
 /// One FMU of the workspace: its crate, and what the model declares.
@@ -53,9 +54,10 @@ impl FmuSpec {
     }
 }
 
-const FMUS: [FmuSpec; 2] = [
+const FMUS: [FmuSpec; 3] = [
     FmuSpec::of::<Plant>("animalopter-fmu", "fmus/animalopter"),
     FmuSpec::of::<Controller>("nid-controller-fmu", "fmus/nid-controller"),
+    FmuSpec::of::<Atmosphere>("atmosphere-fmu", "fmus/atmosphere"),
 ];
 
 const USAGE: &str = "\

@@ -12,7 +12,7 @@ use std::process::Command;
 
 use zip::{DateTime, ZipArchive};
 
-const IDS: [&str; 2] = ["Animalopter", "NidController"];
+const IDS: [&str; 3] = ["Animalopter", "NidController", "Atmosphere"];
 
 fn package_into(dir: &Path) {
     let _ = std::fs::remove_dir_all(dir);

@@ -10,7 +10,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "python"))
 FMU_DIR = Path(os.environ.get("ANIMALOPTER_FMU_DIR", REPO / "target" / "fmu"))
-MODEL_IDENTIFIERS = ["Animalopter", "NidController"]
+MODEL_IDENTIFIERS = ["Animalopter", "NidController", "Atmosphere"]
 
 
 @pytest.fixture(params=MODEL_IDENTIFIERS)

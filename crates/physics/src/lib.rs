@@ -11,7 +11,8 @@
 //!   inertia in their relative motion (the paper's Eq. 1), gravity and the horizontal tail;
 //! * [`flight`]: the vehicle in flight: configuration, state, stepping, outputs;
 //! * [`trim`], [`trim_point`]: periodic level-flight trims and the default trim point;
-//! * [`atmosphere`]: Dryden turbulence, frozen in the air and sampled along the track.
+//! * [`atmosphere`]: the wind: mean wind, Dryden turbulence frozen in the air and sampled along
+//!   the track, a discrete gust.
 //!
 //! It knows nothing of FMI, C or file formats beyond its data tables. Conventions
 //! (`docs/conventions.md`): SI units everywhere, angles in radians; body axes x forward, y to the

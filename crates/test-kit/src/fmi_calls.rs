@@ -121,6 +121,15 @@ pub fn controller_target() -> Target {
     }
 }
 
+/// The Atmosphere's target: no resources to read, nothing expensive to pin (a step is a few
+/// exponentials and random draws), so every parameter is the fuzzer's.
+pub fn atmosphere_target() -> Target {
+    Target {
+        resources: CString::new(crate::resources::uri::<atmosphere_fmu::Atmosphere>()).unwrap(),
+        pins: vec![],
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The byte string as a source of choices.
 

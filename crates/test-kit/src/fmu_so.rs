@@ -5,9 +5,10 @@
 use std::path::PathBuf;
 
 /// The two FMUs the workspace ships, by modelIdentifier.
-pub const MODEL_IDENTIFIERS: [&str; 2] = [
+pub const MODEL_IDENTIFIERS: [&str; 3] = [
     <animalopter_fmu::Plant as animalopter_fmi::FmuModel>::MODEL_IDENTIFIER,
     <nid_controller_fmu::Controller as animalopter_fmi::FmuModel>::MODEL_IDENTIFIER,
+    <atmosphere_fmu::Atmosphere as animalopter_fmi::FmuModel>::MODEL_IDENTIFIER,
 ];
 
 /// Where `fmu-build` put the FMUs: `$ANIMALOPTER_FMU_DIR`, else `<workspace>/target/fmu`.

@@ -65,28 +65,29 @@ impl DrydenScales {
     }
 }
 
-/// The three shaping filters' states (unit-intensity white noise in; `Serialize` so that a
-/// series can be saved and resumed bit for bit).
+/// The three shaping filters' states, free of the intensities, so that the scales may
+/// change with altitude along the way (`Serialize`: a series can be saved and resumed bit for
+/// bit).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Dryden {
-    /// Longitudinal: the first-order filter's state, already scaled (m/s).
+    /// Longitudinal: the first-order filter's state, of unit variance.
     u: f64,
     /// Transverse v, w: the two cascaded first-order stages `y1' = −y1/L + ξ`,
-    /// `y2' = −y2/L + y1` of `1/(1 + L p)²` (unit-intensity noise, unscaled).
+    /// `y2' = −y2/L + y1` of `1/(1 + L p)²` under unit-intensity noise, normalized by their
+    /// scale: `z = (y1/√L, y2/L^{3/2})`, whose stationary covariance is the same for every L.
     vw: [[f64; 2]; 2],
 }
 
 impl Dryden {
     /// A series started from its stationary distribution: the first sample is already a
     /// draw of the turbulence, not a calm that builds up.
-    pub fn new(scales: &DrydenScales, random: &mut Random) -> Self {
+    pub fn new(random: &mut Random) -> Self {
         let mut d = Dryden {
-            u: scales.sigma[0] * random.normal(),
+            u: random.normal(),
             vw: [[0.0; 2]; 2],
         };
-        for (k, state) in d.vw.iter_mut().enumerate() {
-            let p = stationary(scales.length[k + 1]);
-            let [l11, l21, l22] = cholesky(p);
+        let [l11, l21, l22] = cholesky(STATIONARY);
+        for state in d.vw.iter_mut() {
             let (n1, n2) = (random.normal(), random.normal());
             *state = [l11 * n1, l21 * n1 + l22 * n2];
         }
@@ -99,10 +100,10 @@ impl Dryden {
             if i == 0 {
                 0.0
             } else {
-                transverse_output(&self.vw[i - 1], scales.sigma[i], scales.length[i])
+                transverse_output(&self.vw[i - 1], scales.sigma[i])
             }
         });
-        [self.u, v, w]
+        [scales.sigma[0] * self.u, v, w]
     }
 
     /// Advances the series by `ds` metres of flight through the air (exact for any `ds` ≥ 0).
@@ -110,30 +111,28 @@ impl Dryden {
         if ds <= 0.0 {
             return;
         }
-        // Longitudinal: x ← a x + σ √(1 − a²) n.
+        // Longitudinal: x ← a x + √(1 − a²) n (unit variance; σ_u scales the output).
         let a = (-ds / scales.length[0]).exp();
-        self.u = a * self.u + scales.sigma[0] * (1.0 - a * a).max(0.0).sqrt() * random.normal();
-        for (k, y) in self.vw.iter_mut().enumerate() {
-            let l = scales.length[k + 1];
-            let e = (-ds / l).exp();
-            // e^{A Δs} for A = [[−1/L, 0], [1, −1/L]]: e^{−Δs/L} [[1, 0], [Δs, 1]].
-            let phi = [[e, 0.0], [e * ds, e]];
-            let p = stationary(l);
-            let q = noise_covariance(&phi, p);
+        self.u = a * self.u + (1.0 - a * a).max(0.0).sqrt() * random.normal();
+        for (k, z) in self.vw.iter_mut().enumerate() {
+            let r = ds / scales.length[k + 1];
+            let e = (-r).exp();
+            // e^{A Δs} for A = [[−1/L, 0], [1, −1/L]] is e^{−Δs/L} [[1, 0], [Δs, 1]]; on the
+            // normalized states, e^{−r} [[1, 0], [r, 1]] with r = Δs/L.
+            let phi = [[e, 0.0], [e * r, e]];
+            let q = noise_covariance(&phi, STATIONARY);
             let [l11, l21, l22] = cholesky(q);
             let (n1, n2) = (random.normal(), random.normal());
-            let moved = [phi[0][0] * y[0], phi[1][0] * y[0] + phi[1][1] * y[1]];
-            *y = [moved[0] + l11 * n1, moved[1] + l21 * n1 + l22 * n2];
+            let moved = [phi[0][0] * z[0], phi[1][0] * z[0] + phi[1][1] * z[1]];
+            *z = [moved[0] + l11 * n1, moved[1] + l21 * n1 + l22 * n2];
         }
     }
 }
 
-/// The stationary covariance [P11, P12, P22] of the cascade `y1' = −y1/L + ξ`,
-/// `y2' = −y2/L + y1` under unit-intensity white noise: the Lyapunov equation's solution
-/// L/2, L²/4, L³/4.
-fn stationary(l: f64) -> [f64; 3] {
-    [l / 2.0, l * l / 4.0, l * l * l / 4.0]
-}
+/// The stationary covariance [P11, P12, P22] of the normalized cascade states: the Lyapunov
+/// equation's solution L/2, L²/4, L³/4 for `y1' = −y1/L + ξ`, `y2' = −y2/L + y1` under
+/// unit-intensity white noise, divided by L, L², L³.
+const STATIONARY: [f64; 3] = [0.5, 0.25, 0.25];
 
 /// `P − Φ P Φᵀ` for a lower-triangular 2×2 `Φ` and symmetric `P` = [P11, P12, P22].
 fn noise_covariance(phi: &[[f64; 2]; 2], p: [f64; 3]) -> [f64; 3] {
@@ -155,12 +154,13 @@ fn cholesky([a11, a21, a22]: [f64; 3]) -> [f64; 3] {
     [l11, l21, l22]
 }
 
-/// The transverse filter's output `σ L^{−3/2} (√3 L y1 + (1 − √3) y2)`: the numerator
-/// `1 + √3 L p` of the Dryden form on the cascade `1/(p + 1/L)²`, scaled to variance σ²
-/// (with the stationary covariance above, `(√3 L y1 + (1 − √3) y2)` has variance L³).
-fn transverse_output(y: &[f64; 2], sigma: f64, l: f64) -> f64 {
+/// The transverse filter's output `σ L^{−3/2} (√3 L y1 + (1 − √3) y2) = σ (√3 z1 + (1 − √3) z2)`:
+/// the numerator `1 + √3 L p` of the Dryden form on the cascade `1/(p + 1/L)²`, scaled to
+/// variance σ² (with the stationary covariance above, `√3 z1 + (1 − √3) z2` has variance
+/// 3/2 + (√3 − 3)/2 + (4 − 2√3)/4 = 1).
+fn transverse_output(z: &[f64; 2], sigma: f64) -> f64 {
     let r3 = 3f64.sqrt();
-    sigma / (l * l.sqrt()) * (r3 * l * y[0] + (1.0 - r3) * y[1])
+    sigma * (r3 * z[0] + (1.0 - r3) * z[1])
 }
 
 #[cfg(test)]

@@ -1,13 +1,16 @@
-//! The air the vehicle flies through: turbulence after the Dryden model ([`dryden`]), frozen in
-//! the air mass and sampled along the track, from a seeded generator ([`random`]) so that a
-//! series is reproducible and its state serializable. SI units; the turbulence axes are u along
-//! the horizontal track through the air, v to its right, w down.
+//! The air the vehicle flies through ([`wind`]: mean wind, turbulence, discrete gust):
+//! turbulence after the Dryden model ([`dryden`]), frozen in the air mass and sampled along the
+//! track, from a seeded generator ([`random`]) so that a series is reproducible and its state
+//! serializable. SI units; the turbulence axes are u along the horizontal track through the
+//! air, v to its right, w down. The Atmosphere FMU wraps [`Atmosphere`].
 
 pub mod dryden;
 pub mod random;
+pub mod wind;
 
 pub use dryden::{Dryden, DrydenScales};
 pub use random::Random;
+pub use wind::{Atmosphere, AtmosphereConfig, Gust, Track, Turbulence};
 
 #[cfg(test)]
 mod tests {
@@ -32,7 +35,7 @@ mod tests {
         let s = scales();
         let (ds, m, segments) = (0.05, 8192usize, 256usize);
         let mut random = Random::new(2026);
-        let mut d = Dryden::new(&s, &mut random);
+        let mut d = Dryden::new(&mut random);
         // Up to L·Ω = 40 for the shortest scale (Ω_k = 2πk / (m·Δs)).
         let bins: Vec<usize> = (4..=528).collect();
         let hann: Vec<f64> = (0..m)
@@ -103,7 +106,7 @@ mod tests {
         };
         let (ds, n) = (2.0, 1_000_000);
         let mut random = Random::new(11);
-        let mut d = Dryden::new(&s, &mut random);
+        let mut d = Dryden::new(&mut random);
         let (mut prev, mut sq, mut lag) = (d.velocity(&s), [0.0; 3], [0.0; 3]);
         for _ in 0..n {
             d.advance(ds, &s, &mut random);
@@ -142,7 +145,7 @@ mod tests {
         let s = scales();
         let run = |seed| {
             let mut random = Random::new(seed);
-            let mut d = Dryden::new(&s, &mut random);
+            let mut d = Dryden::new(&mut random);
             (0..100)
                 .map(|_| {
                     d.advance(0.3, &s, &mut random);
@@ -153,7 +156,7 @@ mod tests {
         assert_eq!(run(5), run(5));
         assert_ne!(run(5), run(6));
         let mut random = Random::new(5);
-        let mut d = Dryden::new(&s, &mut random);
+        let mut d = Dryden::new(&mut random);
         d.advance(0.3, &s, &mut random);
         let bytes = postcard::to_allocvec(&(d, random)).unwrap();
         let (mut d2, mut r2): (Dryden, Random) = postcard::from_bytes(&bytes).unwrap();
