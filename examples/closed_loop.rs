@@ -6,7 +6,10 @@
 //! default trim), a step in the commanded airspeed, then a step in the commanded altitude.
 //! Writes `closed_loop.csv` (time, every plant output, controls, references) and SVG figures
 //! of α, θ, V, q, δ_H, γ0 and the trajectory to the output directory; each signal that ripples
-//! at the flapping frequency is drawn raw (thin, light) under its cycle mean (bold).
+//! at the flapping frequency is drawn raw (thin, light) under its cycle mean (bold). With
+//! `--turbulence` the third FMU, `Atmosphere`, gives the plant its wind (Dryden turbulence of
+//! that severity along the track), the CSV gains the wind, and `fig_turbulence.svg` sets V, α
+//! and the altitude beside the same flight in still air.
 //!
 //! ```text
 //! cargo run --release -p fmu-build                      # builds target/fmu/*.fmu
@@ -28,6 +31,16 @@ struct Options {
     fmu_dir: PathBuf,
     scenario: Scenario,
     plots: bool,
+    /// The Atmosphere's parameters, if it is in the loop.
+    air: Option<Vec<(String, f64)>>,
+}
+
+/// `turbulence.severity` by item name, from the Atmosphere's variable table.
+fn severity(name: &str) -> Result<f64, String> {
+    animalopter::models::Atmosphere::table()
+        .item_value("turbulence.severity", name)
+        .map(f64::from)
+        .map_err(|e| format!("--turbulence {name}: {e}"))
 }
 
 fn pair(s: &str) -> Result<(f64, f64), String> {
@@ -106,6 +119,11 @@ Options (default in brackets):
   --plant-int NAME=VALUE   set an Integer or Enumeration plant parameter, repeatable, e.g.
                            aeroModel=2 (= panel), panel.stepsPerCycle=20 [none]
   --controller NAME=VALUE  set a controller parameter, repeatable [none]
+  --turbulence SEVERITY    fly in Dryden turbulence from the Atmosphere FMU (light,
+                           moderate, severe: MIL-F-8785C low-altitude model), and draw
+                           fig_turbulence.svg against the same flight in still air [still air]
+  --atmosphere NAME=VALUE  set an Atmosphere parameter, repeatable (puts it in the loop), e.g.
+                           turbulence.seed=7, wind.speed=3, gust.amplitude=1 [none]
   --no-plots               write the CSV only [figures on]
   -h, --help               print this text
 ",
@@ -133,6 +151,7 @@ fn parse() -> Result<Options, String> {
         fmu_dir: master::fmu_dir(),
         scenario: Scenario::default(),
         plots: true,
+        air: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -174,6 +193,15 @@ fn parse() -> Result<Options, String> {
                 sc.plant_integers.push((name, v as i32));
             }
             "--controller" => sc.controller_params.push(assignment(&value()?)?),
+            "--turbulence" => {
+                let level = severity(&value()?)?;
+                let air = o.air.get_or_insert_with(Vec::new);
+                air.push(("turbulence.severity".into(), level));
+            }
+            "--atmosphere" => {
+                let a = assignment(&value()?)?;
+                o.air.get_or_insert_with(Vec::new).push(a);
+            }
             "--no-plots" => o.plots = false,
             "--parallel" => sc.parallel = true,
             other => return Err(format!("unknown option {other}")),
@@ -418,7 +446,20 @@ fn run() -> Result<(), String> {
             let _ = std::io::stderr().flush();
         }
     };
-    let tr = master::fly(&plant, &ctrl, sc, &mut progress)?;
+    let air_fmu = match &o.air {
+        Some(_) => Some(Fmu::load(&o.fmu_dir, "Atmosphere")?),
+        None => None,
+    };
+    let tr = match (&air_fmu, &o.air) {
+        (Some(fmu), Some(params)) => {
+            let air = master::Air {
+                fmu,
+                params: params.clone(),
+            };
+            master::fly_in_air(&plant, &ctrl, &air, sc, &mut progress)?
+        }
+        _ => master::fly(&plant, &ctrl, sc, &mut progress)?,
+    };
     let secs = wall.elapsed().as_secs_f64();
     eprintln!(
         "\rclosed loop: {:.2} s simulated in {secs:.2} s wall ({:.2}x real time), step {} s, {:?} coupling",
@@ -437,7 +478,45 @@ fn run() -> Result<(), String> {
             period,
         };
         figures(&tr, &ripple, &o.out, "Closed loop, NID controller")?;
+        if o.air.is_some() {
+            eprintln!("closed loop in still air, for the comparison");
+            let still = master::fly(&plant, &ctrl, sc, &mut |_| {})?;
+            turbulence_figure(&tr, &still, &ripple, &o.out)?;
+        }
     }
+    Ok(())
+}
+
+/// `fig_turbulence.svg`: V, α and the altitude in the Atmosphere's wind against still air,
+/// and the wind itself; each as its cycle mean over the raw signal.
+fn turbulence_figure(
+    windy: &Trajectory,
+    still: &Trajectory,
+    ripple: &Ripple,
+    out: &Path,
+) -> Result<(), String> {
+    let deg = 180.0 / std::f64::consts::PI;
+    let both = |y_label: &str, col: &str, scale: f64| {
+        let mut series = ripple.series("in the wind", against_time(windy, col, scale));
+        series.extend(ripple.series("still air", against_time(still, col, scale)));
+        PanelSpec::new(y_label, "time t (s)", series)
+    };
+    let wind: Vec<Series> = [
+        ("wind.north", "north"),
+        ("wind.east", "east"),
+        ("wind.down", "down"),
+    ]
+    .iter()
+    .map(|(col, name)| Series::new(*name, against_time(windy, col, 1.0), Style::Line))
+    .collect();
+    let fig = Figure::new("Closed loop in turbulence (Atmosphere FMU) and in still air")
+        .panel(both("airspeed V (m/s)", "V", 1.0))
+        .panel(both("angle of attack α (deg)", "alpha", deg))
+        .panel(both("altitude (m)", "altitude", 1.0))
+        .panel(PanelSpec::new("wind (m/s)", "time t (s)", wind));
+    let path = out.join("fig_turbulence.svg");
+    fig.save_svg(&path)?;
+    eprintln!("wrote {}", path.display());
     Ok(())
 }
 

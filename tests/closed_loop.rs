@@ -333,3 +333,59 @@ fn panel_plant_closed_loop_is_stable_and_finite() {
         assert!(second <= first, "{name}: growing");
     }
 }
+
+/// The Atmosphere FMU in the loop: calm (its defaults), the closed loop is the two-FMU loop bit
+/// for bit in every column they share, in both couplings (a zero wind through a third FMU
+/// changes nothing), and its wind columns are zero; in light turbulence (seed 1) the loop
+/// flies 5 s with finite values, the wind moves, and the airspeed varies more than in still
+/// air.
+#[test]
+fn the_atmosphere_in_the_loop_changes_nothing_when_calm() {
+    let (plant, ctrl) = fmus();
+    let air = Fmu::load(&master::fmu_dir(), "Atmosphere").unwrap();
+    for coupling in [Coupling::Ordered, Coupling::Jacobi] {
+        let sc = Scenario {
+            t_end: 2.0,
+            v_step: (0.5, 0.5),
+            coupling,
+            ..Scenario::default()
+        };
+        let still = master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap();
+        let calm = master::Air {
+            fmu: &air,
+            params: vec![],
+        };
+        let through = master::fly_in_air(&plant, &ctrl, &calm, &sc, &mut |_| {}).unwrap();
+        for name in &still.columns {
+            let (a, b) = (still.col(name), through.col(name));
+            assert!(
+                a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "{coupling:?}: {name} differs with a calm Atmosphere"
+            );
+        }
+        for w in master::WIND {
+            assert!(through.col(w).iter().all(|&x| x == 0.0), "{w}");
+        }
+    }
+    let sc = Scenario {
+        t_end: 5.0,
+        ..Scenario::default()
+    };
+    let light = master::Air {
+        fmu: &air,
+        params: vec![("turbulence.severity".into(), 2.0)],
+    };
+    let windy = master::fly_in_air(&plant, &ctrl, &light, &sc, &mut |_| {}).unwrap();
+    let still = master::fly(&plant, &ctrl, &sc, &mut |_| {}).unwrap();
+    assert!(windy.rows().all(|r| r.iter().all(|x| x.is_finite())));
+    let sd = |x: &[f64]| {
+        let m = x.iter().sum::<f64>() / x.len() as f64;
+        (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
+    };
+    for w in master::WIND {
+        assert!(sd(&windy.col(w)) > 0.1, "{w}");
+    }
+    let (v_windy, v_still) = (sd(&windy.col("V")), sd(&still.col("V")));
+    println!("light turbulence, 5 s: std V {v_windy:.4} m/s, still air {v_still:.4}");
+    assert!(v_windy > 2.0 * v_still, "{v_windy} vs {v_still}");
+}

@@ -27,6 +27,7 @@ from animalopter_sweep.master import (CONTROLS, MEASURED, Scenario, fly_ordered,
 
 FMU_DIR = Path(os.environ.get("ANIMALOPTER_FMU_DIR", REPO / "target" / "fmu"))
 SSD = REPO / "examples" / "ssp" / "SystemStructure.ssd"
+TURBULENCE_SSD = REPO / "examples" / "ssp" / "Turbulence.ssd"
 
 
 def fmu_path(model_identifier):
@@ -119,6 +120,43 @@ def build_ssp(out=None, commands=False):
             z.write(SSD, "SystemStructure.ssd")
         z.writestr("resources/references.ssv", references_ssv())
         for mid in ["Animalopter", "NidController"]:
+            z.write(fmu_path(mid), f"resources/{mid}.fmu")
+    return out
+
+
+def turbulence_ssv(severity="light", seed=1):
+    """The Atmosphere's parameter set resources/turbulence.ssv of Turbulence.ssd: the Dryden severity (an
+    Enumeration, by item name as SSP writes it) and the seed. fmpy's simulate_ssp reads no parameter
+    bindings: give it the same values as `atmosphere.*` in its parameter_set (`turbulence_parameters`)."""
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+            'version="1.0" name="turbulence">\n  <ssv:Parameters>\n'
+            f'    <ssv:Parameter name="turbulence.severity"><ssv:Enumeration value="{severity}"/></ssv:Parameter>\n'
+            f'    <ssv:Parameter name="turbulence.seed"><ssv:Integer value="{seed}"/></ssv:Parameter>\n'
+            '  </ssv:Parameters>\n</ssv:ParameterSet>\n')
+
+
+def turbulence_parameters(severity="light", seed=1):
+    """`turbulence_ssv` as fmpy's simulate_ssp takes it: a parameter set of `atmosphere.*` values, the
+    severity as its number in the Atmosphere's modelDescription."""
+    from types import SimpleNamespace
+    from fmpy import read_model_description
+    md = read_model_description(str(fmu_path("Atmosphere")))
+    items = next(t for t in md.typeDefinitions if t.name == "TurbulenceSeverity").items
+    value = 1 + [i.name for i in items].index(severity)
+    return SimpleNamespace(parameters=[SimpleNamespace(name="atmosphere.turbulence.severity", value=value),
+                                       SimpleNamespace(name="atmosphere.turbulence.seed", value=seed)])
+
+
+def build_turbulence_ssp(out=None, severity="light", seed=1):
+    """ClosedLoopTurbulence.ssp: Turbulence.ssd, the three FMUs, the controller's commands at the trim
+    (`references_ssv`) and the Atmosphere's turbulence (`turbulence_ssv`) under resources/."""
+    out = Path(out or FMU_DIR / "ClosedLoopTurbulence.ssp")
+    with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
+        z.write(TURBULENCE_SSD, "SystemStructure.ssd")
+        z.writestr("resources/references.ssv", references_ssv())
+        z.writestr("resources/turbulence.ssv", turbulence_ssv(severity, seed))
+        for mid in ["Animalopter", "NidController", "Atmosphere"]:
             z.write(fmu_path(mid), f"resources/{mid}.fmu")
     return out
 
@@ -319,5 +357,7 @@ if __name__ == "__main__":
         print(build_ssp())
     elif what == "container":
         print(build_container(Scenario(), FMU_DIR / "container")[0])
+    elif what == "turbulence":
+        print(build_turbulence_ssp())
     else:
-        sys.exit(f"usage: {sys.argv[0]} ssp|container")
+        sys.exit(f"usage: {sys.argv[0]} ssp|container|turbulence")

@@ -172,6 +172,31 @@ def test_shipped_ssp_flies_level_with_no_inputs(tmp_path):
         assert ev <= bound_v and eh <= bound_h, (step, ev, eh)
 
 
+def test_turbulence_ssp_flies_the_three_fmus(tmp_path):
+    """Turbulence.ssd (`python tests/python/closed_loop.py turbulence`) in fmpy's simulate_ssp for 3 s at 1 ms,
+    light turbulence: the plant takes the Atmosphere's wind and the Atmosphere the plant's track. Everything
+    stays finite; the wind varies (its standard deviation above 0.1 m/s in each component), and the airspeed's
+    standard deviation is over 3 times the still-air loop's (the shipped SSP, same steps); the same seed gives
+    the same flight, another seed another."""
+    from fmpy.ssp.simulation import simulate_ssp
+    ssp = cl.build_turbulence_ssp(tmp_path / "ClosedLoopTurbulence.ssp")
+    run = lambda seed: simulate_ssp(str(ssp), stop_time=3.0, step_size=1e-3,
+                                    parameter_set=cl.turbulence_parameters("light", seed))
+    windy, again, other = run(1), run(1), run(2)
+    still = simulate_ssp(str(cl.build_ssp(tmp_path / "ClosedLoop.ssp")), stop_time=3.0, step_size=1e-3)
+    for name in windy.dtype.names:
+        assert np.all(np.isfinite(windy[name])), name
+    for c in ["north", "east", "down"]:
+        assert np.std(windy[f"atmosphere.wind.{c}"]) > 0.1, c
+        assert np.std(windy[f"plant.wind.{c}"]) > 0.1, c
+    ratio = np.std(windy["plant.V"]) / np.std(still["plant.V"])
+    print(f"turbulence SSP: std V {np.std(windy['plant.V']):.4f} m/s against {np.std(still['plant.V']):.4f} "
+          f"in still air ({ratio:.1f}x)")
+    assert ratio > 3.0
+    assert np.array_equal(windy["plant.V"], again["plant.V"])
+    assert not np.array_equal(windy["plant.V"], other["plant.V"])
+
+
 def container_run(sc, workdir):
     container, _ = cl.build_container(sc, workdir)
     result = cl.fly_container(sc, container)

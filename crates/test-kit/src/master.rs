@@ -345,8 +345,81 @@ pub fn fly(
     if sc.parallel {
         return fly_parallel(plant, ctrl, sc, progress);
     }
+    fly_in(plant, ctrl, None, sc, progress)
+}
+
+/// The plant's outputs the Atmosphere samples the wind along, and the wind it returns.
+pub const TRACK: [&str; 4] = ["x", "y", "altitude", "V"];
+/// The wind: the Atmosphere's outputs, the plant's inputs.
+pub const WIND: [&str; 3] = ["wind.north", "wind.east", "wind.down"];
+
+/// An Atmosphere FMU in the loop, with its parameters (by name; Integers and Enumerations as
+/// whole numbers).
+pub struct Air<'a> {
+    pub fmu: &'a Fmu,
+    pub params: Vec<(String, f64)>,
+}
+
+/// [`fly`] with the Atmosphere FMU `air` giving the plant its wind (serial coupling only).
+/// The Atmosphere's outputs have no direct feedthrough, so either coupling reads its wind at
+/// t_k from its state and gives it the plant's track at t_k (after the wind is set: the
+/// airspeed is relative to that air) before the step. The trajectory has the wind as three
+/// more columns.
+pub fn fly_in_air(
+    plant: &Fmu,
+    ctrl: &Fmu,
+    air: &Air,
+    sc: &Scenario,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trajectory, String> {
+    if sc.parallel {
+        return Err("the Atmosphere is coupled by the serial master only (no --parallel)".into());
+    }
+    fly_in(plant, ctrl, Some(air), sc, progress)
+}
+
+/// The serial master of [`fly`] and [`fly_in_air`].
+fn fly_in(
+    plant: &Fmu,
+    ctrl: &Fmu,
+    air: Option<&Air>,
+    sc: &Scenario,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trajectory, String> {
     let mut p = start_plant(plant, sc)?;
     let mut c = start_controller(ctrl, plant, sc)?;
+    let mut a = match air {
+        Some(air) => {
+            let mut a = ok(
+                air.fmu.import.instantiate_cs("atmosphere", false, true),
+                "atmosphere",
+            )?;
+            ok(
+                a.setup_experiment(None, 0.0, Some(sc.t_end)),
+                "atmosphere setup",
+            )?;
+            set_params(&mut a, air.fmu, &air.params)?;
+            Some((a, air.fmu.vrs(&WIND), air.fmu.vrs(&TRACK)))
+        }
+        None => None,
+    };
+    let (wind_in, track_out) = (plant.vrs(&WIND), plant.vrs(&TRACK));
+    let (mut wind, mut track) = ([0.0; 3], [0.0; 4]);
+    // The wind at the current point into the plant; the plant's track there into the
+    // Atmosphere (for its next step).
+    let couple_air = |p: &mut InstanceCS,
+                      a: &mut Option<(InstanceCS, Vec<u32>, Vec<u32>)>,
+                      wind: &mut [f64; 3],
+                      track: &mut [f64; 4]|
+     -> Result<(), String> {
+        if let Some((a, wind_out, track_in)) = a {
+            ok(a.get_real(wind_out, wind), "atmosphere wind")?;
+            ok(p.set_real(&wind_in, wind), "plant wind")?;
+            ok(p.get_real(&track_out, track), "plant track")?;
+            ok(a.set_real(track_in, track), "atmosphere track")?;
+        }
+        Ok(())
+    };
     let y_vrs = plant.vrs(&MEASURED);
     let u_in = plant.vrs(&CONTROLS);
     let cy_in = ctrl.vrs(&MEASURED);
@@ -356,8 +429,17 @@ pub fn fly(
 
     // Initialization: the controller's measurements are the plant's initial outputs, and the
     // plant starts with the controller's first control.
+    if let Some((a, _, _)) = &mut a {
+        ok(a.enter_initialization_mode(), "atmosphere init")?;
+    }
     ok(p.enter_initialization_mode(), "plant init")?;
     ok(c.enter_initialization_mode(), "controller init")?;
+    // The Atmosphere's initial wind from the plant's initial track, into the plant.
+    if let Some((a, _, track_in)) = &mut a {
+        ok(p.get_real(&track_out, &mut track), "plant track")?;
+        ok(a.set_real(track_in, &track), "atmosphere track")?;
+    }
+    couple_air(&mut p, &mut a, &mut wind, &mut track)?;
     let mut y = [0.0; 5];
     ok(p.get_real(&y_vrs, &mut y), "plant y0")?;
     ok(c.set_real(&cy_in, &y), "controller y0")?;
@@ -366,9 +448,16 @@ pub fn fly(
     ok(p.set_real(&u_in, &u[..2]), "plant u0")?;
     ok(p.exit_initialization_mode(), "plant exit init")?;
     ok(c.exit_initialization_mode(), "controller exit init")?;
+    if let Some((a, _, _)) = &mut a {
+        ok(a.exit_initialization_mode(), "atmosphere exit init")?;
+    }
 
     let n = (sc.t_end / sc.h).round() as usize;
-    let mut tr = Trajectory::with_capacity(trajectory_columns(plant), n + 1);
+    let mut columns = trajectory_columns(plant);
+    if a.is_some() {
+        columns.extend(WIND.map(String::from));
+    }
+    let mut tr = Trajectory::with_capacity(columns, n + 1);
     let commands = Commands::of(plant);
     let mut all = vec![0.0; all_y.len()];
     let t0 = 0.0;
@@ -379,6 +468,7 @@ pub fn fly(
     for k in 0..=n {
         let refs = commands.at(sc, t);
         ok(c.set_real(&ref_vrs, &refs), "refs")?;
+        couple_air(&mut p, &mut a, &mut wind, &mut track)?;
         match sc.coupling {
             Coupling::Ordered => {
                 ok(p.get_real(&y_vrs, &mut y), "plant y")?;
@@ -400,12 +490,20 @@ pub fn fly(
             ok(p.get_real(&u_in, &mut held), "plant u")?;
             held
         };
-        tr.push_row(trajectory_row(t, &all, held, u[2], refs));
+        let row = trajectory_row(t, &all, held, u[2], refs);
+        if a.is_some() {
+            tr.push_row(row.chain(wind));
+        } else {
+            tr.push_row(row);
+        }
         if k == n {
             break;
         }
         ok_at(p.do_step(t, sc.h, true), "plant step", t)?;
         ok_at(c.do_step(t, sc.h, true), "controller step", t)?;
+        if let Some((a, _, _)) = &mut a {
+            ok_at(a.do_step(t, sc.h, true), "atmosphere step", t)?;
+        }
         if sc.coupling == Coupling::Jacobi {
             ok(p.get_real(&y_vrs, &mut y), "plant y")?;
             ok(c.get_real(&cu_out, &mut u), "controller u")?;
@@ -418,6 +516,9 @@ pub fn fly(
     }
     ok(p.terminate(), "plant terminate")?;
     ok(c.terminate(), "controller terminate")?;
+    if let Some((a, _, _)) = &mut a {
+        ok(a.terminate(), "atmosphere terminate")?;
+    }
     Ok(tr)
 }
 
