@@ -16,7 +16,7 @@ out=target/valgrind
 mkdir -p "$out"
 cc -g -O1 -Wall -Wextra -o "$out/driver" scripts/valgrind_driver.c -ldl
 status=0
-for id in Animalopter NidController; do
+for id in Animalopter NidController Atmosphere; do
     log="$out/$id.log"
     valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect,possible \
         --errors-for-leak-kinds=definite,indirect --track-origins=yes --error-exitcode=99 \
