@@ -268,7 +268,8 @@ fn plant_initial_unknowns_depend_on_what_is_declared() {
 ///   tunnel with a wind across it, where the body is held: no inertia, mass or attitude of
 ///   free flight reaches them there;
 /// - the roll and yaw inertias and the fin's lift reach the other loads only in free flight
-///   with sideslip, which no start has (a gust after it does).
+///   with sideslip, which no start has (a gust after it does); the rudder's effectiveness
+///   only with the rudder deflected, which no base point is.
 fn plant_masked(unknown: &str, known: &str) -> bool {
     let longitudinal = ["alpha", "u", "w", "climbRate", "accel.x", "accel.z"];
     let lateral = ["Fy", "Mx", "Mz", "accel.y"];
@@ -278,6 +279,7 @@ fn plant_masked(unknown: &str, known: &str) -> bool {
         "body.Izz",
         "fin.CYmax",
         "fin.liftSlope",
+        "fin.rudderEffectiveness",
     ];
     (longitudinal.contains(&unknown) && known == "wind.east")
         || (["v", "accel.y"].contains(&unknown) && ["wind.north", "wind.down"].contains(&known))

@@ -347,8 +347,8 @@ mod rules {
     }
 
     /// Honest dependencies: the plant's attitude, rates and position have none, the air data
-    /// depend on the wind only, the feathering angle on the feathering amplitude only, the
-    /// loads on the controls and the wind (`tests/fmi_initialization.rs` checks every one
+    /// depend on the wind only, the feathering angle on the feathering amplitude and
+    /// differential only, the loads on the four controls and the wind (`tests/fmi_initialization.rs` checks every one
     /// against the models).
     #[test]
     fn plant_dependencies_are_honest() {
@@ -365,8 +365,20 @@ mod rules {
         for air in ["V", "alpha", "beta"] {
             assert_eq!(deps_of(air), wind, "{air}");
         }
-        assert_eq!(deps_of("featherAngle"), [index_of("featherAmplitude")]);
-        let controls = [index_of("featherAmplitude"), index_of("tailDeflection")];
+        assert_eq!(
+            deps_of("featherAngle"),
+            [
+                index_of("featherAmplitude"),
+                index_of("featherDifferential")
+            ]
+        );
+        let controls = [
+            "featherAmplitude",
+            "tailDeflection",
+            "rudderDeflection",
+            "featherDifferential",
+        ]
+        .map(index_of);
         for load in ["My", "Fy", "accel.z"] {
             assert_eq!(deps_of(load), [&controls[..], &wind[..]].concat(), "{load}");
         }

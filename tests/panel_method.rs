@@ -578,6 +578,7 @@ fn plunge_vs_theodorsen(semi_span_chords: f64) -> (f64, f64) {
         frequency: 1.0 / period,
         feather_mean: 0.0,
         feather_amplitude: 0.0,
+        feather_differential: 0.0,
         feather_phase: 0.0,
         feather_axis: 0.25,
         root_offset: 0.0,

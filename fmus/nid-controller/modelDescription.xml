@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{8f59fe38-3f6e-119f-151c-34016679b864}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{f56c343b-7a52-711f-7373-49e50c0ced02}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -399,6 +399,10 @@
     <!-- index 79 -->
     <ScalarVariable name="fin.efficiency" valueReference="78" description="Dynamic-pressure ratio at the fin" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0" max="2" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="fin.rudderEffectiveness" valueReference="79" description="Rudder effectiveness d(beta_fin)/d(rudderDeflection); 1 for an all-moving fin" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" max="1" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

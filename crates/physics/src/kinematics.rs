@@ -59,6 +59,10 @@ pub struct WingKinematics<T> {
     pub feather_mean: T,
     /// Feathering amplitude γ0 (rad): a control input.
     pub feather_amplitude: T,
+    /// Differential feathering Δ (rad), a control input (`featherDifferential`): the right wing
+    /// feathers with the amplitude γ0 + Δ/2, the left with γ0 − Δ/2 (positive Δ: more lift on
+    /// the right wing's downstroke, a roll to the left).
+    pub feather_differential: T,
     /// Phase λ of feathering ahead of flapping (rad).
     pub feather_phase: T,
     /// Chordwise position of the feathering axis, fraction of chord behind the leading edge.
@@ -139,6 +143,7 @@ impl Wing {
             frequency: cv(self.frequency),
             feather_mean: cv(self.feather_mean),
             feather_amplitude: gamma0,
+            feather_differential: T::zero(),
             feather_phase: cv(self.feather_phase),
             feather_axis: cv(self.feather_axis),
             root_offset: cv(self.root_offset),
@@ -191,13 +196,33 @@ impl<T: RealField + Copy> WingKinematics<T> {
         T::one() / self.frequency
     }
 
-    /// Analytic angles, rates and accelerations at time `t` (s).
+    /// Analytic angles, rates and accelerations of the right wing at time `t` (s)
+    /// ([`Self::angles_of`]).
     pub fn angles(&self, t: T) -> WingAngles<T> {
+        self.angles_of(Side::Right, t)
+    }
+
+    /// The feathering amplitude of one wing: γ0 ± Δ/2 (upper sign: right wing).
+    pub fn feather_amplitude_of(&self, side: Side) -> T {
+        let half = self.feather_differential * nalgebra::convert::<f64, T>(0.5);
+        match side {
+            Side::Right => self.feather_amplitude + half,
+            Side::Left => self.feather_amplitude - half,
+        }
+    }
+
+    /// Analytic angles, rates and accelerations of one wing at time `t` (s): the flapping is the
+    /// same on both, the feathering amplitude [`Self::feather_amplitude_of`] the wing's.
+    pub fn angles_of(&self, side: Side, t: T) -> WingAngles<T> {
         let w = self.omega();
         let (sf, cf) = (w * t).sin_cos();
         let (sg, cg) = (w * t + self.feather_phase).sin_cos();
         let d0 = self.flap_amplitude;
-        let g0 = self.feather_amplitude;
+        let g0 = if self.feather_differential == T::zero() {
+            self.feather_amplitude
+        } else {
+            self.feather_amplitude_of(side)
+        };
         WingAngles {
             flap: d0 * sf,
             flap_rate: d0 * w * cf,
@@ -256,7 +281,12 @@ impl<T: RealField + Copy> WingKinematics<T> {
     /// Poses of both wings (right, left) at time `t`.
     pub fn poses(&self, t: T) -> [WingPose<T>; 2] {
         let a = self.angles(t);
-        [self.pose(Side::Right, &a), self.pose(Side::Left, &a)]
+        let left = if self.feather_differential == T::zero() {
+            a
+        } else {
+            self.angles_of(Side::Left, t)
+        };
+        [self.pose(Side::Right, &a), self.pose(Side::Left, &left)]
     }
 }
 

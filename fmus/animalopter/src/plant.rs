@@ -108,8 +108,8 @@ fn r(name: &'static str, description: &'static str) -> Variable {
     Variable::real(name, description)
 }
 
-/// The feathering angle: direct feedthrough from γ0 alone (kinematics).
-const FROM_FEATHER: &[PlantVar] = &[PlantVar::FeatherAmplitude];
+/// The (right wing's) feathering angle: direct feedthrough from γ0 and Δ alone (kinematics).
+const FROM_FEATHER: &[PlantVar] = &[PlantVar::FeatherAmplitude, PlantVar::FeatherDifferential];
 /// The wind inputs.
 const WIND: [PlantVar; 3] = [PlantVar::WindNorth, PlantVar::WindEast, PlantVar::WindDown];
 /// The air data: the wind acts instantly (a gust changes the velocity relative to the air,
@@ -123,6 +123,8 @@ const FROM_WIND: &[PlantVar] = &WIND;
 const FROM_INPUTS: &[PlantVar] = &[
     PlantVar::FeatherAmplitude,
     PlantVar::TailDeflection,
+    PlantVar::RudderDeflection,
+    PlantVar::FeatherDifferential,
     PlantVar::WindNorth,
     PlantVar::WindEast,
     PlantVar::WindDown,
@@ -232,6 +234,9 @@ vehicle_param_list!(model_variables! {
         // Inputs: the controls. Start values are the (provisional) trim.
         FeatherAmplitude => r("featherAmplitude", "gamma0, feathering amplitude (control)").input(TRIM_FEATHER_AMPLITUDE).angle().range(0.0, 45.0 * DEG),
         TailDeflection => r("tailDeflection", "delta_H, horizontal tail (elevator) deflection, positive trailing edge down (control)").input(TRIM_TAIL_DEFLECTION).angle().range(-30.0 * DEG, 30.0 * DEG),
+        // Inputs: the lateral controls (zero: symmetric flight stays exactly symmetric).
+        RudderDeflection => r("rudderDeflection", "delta_r, rudder deflection on the fin, positive trailing edge left: a side force to the right on the fin, a yaw to the left (control)").input(0.0).angle().range(-30.0 * DEG, 30.0 * DEG),
+        FeatherDifferential => r("featherDifferential", "Delta, differential feathering: the right wing feathers with amplitude featherAmplitude + Delta/2, the left with featherAmplitude - Delta/2; positive rolls to the left (control)").input(0.0).angle().range(-30.0 * DEG, 30.0 * DEG),
         // Inputs: the wind, uniform over the vehicle (connect the Atmosphere FMU's outputs).
         WindNorth => r("wind.north", "Wind: velocity of the air mass over the earth, north component. The initial condition (V0, alpha0) is relative to the air at the start").input(0.0).unit("m/s").range(-60.0, 60.0),
         WindEast => r("wind.east", "Wind: velocity of the air mass over the earth, east component").input(0.0).unit("m/s").range(-60.0, 60.0),
@@ -281,7 +286,7 @@ vehicle_param_list!(model_variables! {
         FlapAngle => r("flapAngle", "delta(t), flapping angle of the right wing, positive tip up").output(NONE).angle()
             .initially(NONE),
         FeatherAngle => r("featherAngle", "gamma(t), feathering angle of the right wing, positive leading edge up").output(FROM_FEATHER).angle()
-            .initially(&[PlantVar::FeatherAmplitude, PlantVar::FeatherMean, PlantVar::FeatherPhase]),
+            .initially(&[PlantVar::FeatherAmplitude, PlantVar::FeatherDifferential, PlantVar::FeatherMean, PlantVar::FeatherPhase]),
 
         // Outputs: loads.
         CL => r("CL", "Instantaneous lift coefficient of both wings (S = 2 wing.span wing.chord, dynamic pressure rho V^2 / 2)").output(FROM_INPUTS).dimensionless().initially_all_but(LOADS_INDEPENDENT_OF),
@@ -398,11 +403,16 @@ fn section_for(
     }
 }
 
-/// The controls the master set (`featherAmplitude`, `tailDeflection`).
+/// The controls the master set (`featherAmplitude`, `tailDeflection`, `rudderDeflection`,
+/// `featherDifferential`).
 fn controls_of(values: &Values) -> Controls<f64> {
     Controls::new(
         values.real(PlantVar::FeatherAmplitude),
         values.real(PlantVar::TailDeflection),
+    )
+    .with_lateral(
+        values.real(PlantVar::RudderDeflection),
+        values.real(PlantVar::FeatherDifferential),
     )
 }
 

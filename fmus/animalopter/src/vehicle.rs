@@ -58,7 +58,7 @@ macro_rules! vehicle_param_list {
             BodyIyy, BodyIzz, BodyIxz, BodyXcg, BodyZcg, BodyDragArea, TailArea, TailAspectRatio, TailX,
             TailZ, TailLiftSlope, TailIncidence, TailElevatorEffectiveness, TailDownwash, TailClMax,
             TailCd0, TailOswald, TailEfficiency, FinArea, FinX, FinZ, FinLiftSlope, FinClMax, FinCd0,
-            FinEfficiency,
+            FinEfficiency, FinRudderEffectiveness,
         ] }
     };
 }
@@ -162,6 +162,7 @@ impl VehicleParam {
             FinClMax => &mut v.vtail.cl_max,
             FinCd0 => &mut v.vtail.cd0,
             FinEfficiency => &mut v.vtail.efficiency,
+            FinRudderEffectiveness => &mut v.vtail.rudder_effectiveness,
         })
     }
 
@@ -217,6 +218,7 @@ impl VehicleParam {
             FinClMax => r("fin.CYmax", "Largest fin side-force coefficient (smooth saturation)").dimensionless().range(0.01, 3.0),
             FinCd0 => r("fin.CD0", "Fin profile drag coefficient").dimensionless().range(0.0, 1.0),
             FinEfficiency => r("fin.efficiency", "Dynamic-pressure ratio at the fin").dimensionless().range(0.0, 2.0),
+            FinRudderEffectiveness => r("fin.rudderEffectiveness", "Rudder effectiveness d(beta_fin)/d(rudderDeflection); 1 for an all-moving fin").dimensionless().range(0.0, 1.0),
         }
     }
 }

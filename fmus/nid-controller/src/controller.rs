@@ -136,6 +136,7 @@ macro_rules! first_sample_independent_of {
             C::BodyIzz,
             C::FinClMax,
             C::FinLiftSlope,
+            C::FinRudderEffectiveness,
             C::WingThickness,
             $(C::$extra,)*
         ]

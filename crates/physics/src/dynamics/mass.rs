@@ -214,7 +214,7 @@ mod tests {
     /// Point-mass grid over one wing's plate, in body axes at time `t` (independent of the
     /// closed-form plate inertia): midpoint rule, n × n cells.
     fn grid_wing(k: &WingKinematics<f64>, side: Side, t: f64, m: f64, n: usize) -> SystemMass<f64> {
-        let pose = k.pose(side, &k.angles(t));
+        let pose = k.pose(side, &k.angles_of(side, t));
         let dm = m / (n * n) as f64;
         let mut pts = Vec::with_capacity(n * n);
         for i in 0..n {
@@ -246,7 +246,7 @@ mod tests {
         for side in Side::BOTH {
             let t = 0.0137;
             let grid = grid_wing(&k, side, t, mm.wing.mass, 200);
-            let part = mm.wing_part(&k.pose(side, &k.angles(t)));
+            let part = mm.wing_part(&k.pose(side, &k.angles_of(side, t)));
             let sys = SystemMass::of(&[part]);
             assert!((sys.cg - grid.cg).norm() < 1e-12, "{side:?} cg");
             let rel = (sys.inertia_o - grid.inertia_o).norm() / grid.inertia_o.norm();
@@ -263,7 +263,7 @@ mod tests {
         let (t, h) = (0.031, 1e-5);
         for (idx, side) in Side::BOTH.into_iter().enumerate() {
             let r = |t: f64| mm.parts(&k.poses(t))[1 + idx].r;
-            let p = mm.wing_part(&k.pose(side, &k.angles(t)));
+            let p = mm.wing_part(&k.pose(side, &k.angles_of(side, t)));
             let v_fd = (r(t + h) - r(t - h)) / (2.0 * h);
             let a_fd = (r(t + h) - r(t) * 2.0 + r(t - h)) / (h * h);
             assert!(

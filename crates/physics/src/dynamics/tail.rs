@@ -23,7 +23,7 @@
 //! * Lift acts perpendicular to `v_t` in the body x-z plane, upward for upright flight
 //!   (direction `(w_t, 0, −u_t)/|v_t,xz|`), drag along `−v_t`.
 //!
-//! Vertical tail (directional stability): sideslip at the fin `β_v = atan2(v_t, u_t)`,
+//! Vertical tail (directional stability, rudder): sideslip at the fin `β_v = atan2(v_t, u_t) − τ_r δ_r`,
 //! `C_Y = −C_Y,max tanh(a_v β_v / C_Y,max)` acting perpendicular to `v_t` in the x-y plane
 //! (direction `(−v_t, u_t, 0)/|v_t,xy|`, i.e. +y for positive C_Y): a positive sideslip pushes the
 //! fin to −y, and a fin behind the CG then yaws the nose into the wind (C_nβ > 0). Drag C_D0.
@@ -84,6 +84,14 @@ pub struct VerticalTail {
     pub cd0: f64,
     /// Dynamic-pressure ratio η at the fin.
     pub efficiency: f64,
+    /// Rudder effectiveness τ_r = dβ_v/dδ_r (1 for an all-moving fin).
+    #[serde(default = "all_moving")]
+    pub rudder_effectiveness: f64,
+}
+
+/// τ of an all-moving surface.
+fn all_moving() -> f64 {
+    1.0
 }
 
 /// Local air velocity at `r`, its dynamic pressure (with ratio `eta`) and the drag direction
@@ -158,16 +166,18 @@ impl HorizontalTail {
 }
 
 impl VerticalTail {
-    /// Loads about O (body axes) for the body motion `(v, ω)` and air density `rho`.
+    /// Loads about O (body axes) for the body motion `(v, ω)`, air density `rho` and rudder
+    /// `rudder` (rad, positive trailing edge left: it acts as a sideslip −τ_r δ_r at the fin).
     pub fn loads<T: RealField + Copy>(
         &self,
         v: &Vector3<T>,
         omega: &Vector3<T>,
         rho: T,
+        rudder: T,
     ) -> Wrench<T> {
         let r = vec3::<T>(&self.position);
         let (vt, q, drag_dir) = local_flow(v, omega, &r, rho, cv(self.efficiency));
-        let beta_v = vt.y.atan2(vt.x);
+        let beta_v = vt.y.atan2(vt.x) - cv::<T>(self.rudder_effectiveness) * rudder;
         let cmax = cv::<T>(self.cl_max);
         let cy = -cmax * (cv::<T>(self.lift_slope) * beta_v / cmax).tanh();
         let (ex, ey) = unit2(vt.x, vt.y);
@@ -256,18 +266,26 @@ mod tests {
             cl_max: 0.8,
             cd0: 0.02,
             efficiency: 0.9,
+            rudder_effectiveness: 1.0,
         };
         // Sideslip to the right (v > 0): side force to −y, nose-right yawing moment (+z).
         let z: Vector3<f64> = Vector3::zeros();
-        let l = f.loads(&Vector3::new(8.0, 0.5, 0.0), &z, 1.225);
+        let l = f.loads(&Vector3::new(8.0, 0.5, 0.0), &z, 1.225, 0.0);
         assert!(l.force.y < 0.0 && l.moment.z > 0.0);
         // Yaw rate r > 0 moves the fin to −y: its sideslip is negative, force +y, moment −z.
         let l = f.loads(
             &Vector3::new(8.0, 0.0, 0.0),
             &Vector3::new(0.0, 0.0, 1.0),
             1.225,
+            0.0,
         );
         assert!(l.force.y > 0.0 && l.moment.z < 0.0);
+        // Rudder trailing edge left: side force +y on the fin, behind O a yaw to the left (−z);
+        // the same as a sideslip of −τ_r δ_r.
+        let rudder = f.loads(&Vector3::new(8.0, 0.0, 0.0), &z, 1.225, 0.1);
+        assert!(rudder.force.y > 0.0 && rudder.moment.z < 0.0);
+        let slip = f.loads(&Vector3::new(8.0, -8.0 * 0.1f64.tan(), 0.0), &z, 1.225, 0.0);
+        assert!((rudder.force.y / slip.force.y - 1.0).abs() < 0.02);
         let v = Vector3::new(8.0, 1.0, -2.0);
         let z: Vector3<f64> = Vector3::zeros();
         let d = body_drag(&v, &z, &z, 1.225, 1e-3);

@@ -45,14 +45,33 @@ pub struct Controls<T> {
     pub feather_amplitude: T,
     /// δ_H, tail deflection (rad), positive trailing edge down (`tailDeflection`).
     pub tail_deflection: T,
+    /// δ_r, rudder deflection (rad), positive trailing edge left (`rudderDeflection`): a side
+    /// force to the right on the fin, behind the CG a yaw to the left.
+    pub rudder_deflection: T,
+    /// Δ, differential feathering (rad) (`featherDifferential`): the right wing feathers with
+    /// γ0 + Δ/2, the left with γ0 − Δ/2 ([`WingKinematics::feather_differential`]).
+    ///
+    /// [`WingKinematics::feather_differential`]: crate::kinematics::WingKinematics::feather_differential
+    pub feather_differential: T,
 }
 
-impl<T> Controls<T> {
-    /// The controls γ0 (rad) and δ_H (rad).
+impl<T: RealField + Copy> Controls<T> {
+    /// The longitudinal controls γ0 (rad) and δ_H (rad), the lateral ones zero.
     pub fn new(feather_amplitude: T, tail_deflection: T) -> Self {
         Self {
             feather_amplitude,
             tail_deflection,
+            rudder_deflection: T::zero(),
+            feather_differential: T::zero(),
+        }
+    }
+
+    /// The same longitudinal controls with the lateral ones δ_r (rad) and Δ (rad).
+    pub fn with_lateral(self, rudder_deflection: T, feather_differential: T) -> Self {
+        Self {
+            rudder_deflection,
+            feather_differential,
+            ..self
         }
     }
 }
@@ -98,6 +117,7 @@ impl Default for VehicleParams {
                 cl_max: 0.8,
                 cd0: 0.02,
                 efficiency: 0.9,
+                rudder_effectiveness: 1.0,
             },
             body_drag_area: 3.0e-4,
             air_density: crate::aero::SEA_LEVEL_DENSITY,
@@ -126,18 +146,41 @@ impl VehicleParams {
         self.wing.kinematics(gamma0)
     }
 
-    /// Loads of the tails and the body drag about O, body axes.
+    /// The wing pair's kinematics under the controls `c`: γ0 and the differential Δ.
+    pub fn kinematics_for<T: RealField + Copy>(&self, c: &Controls<T>) -> WingKinematics<T> {
+        WingKinematics {
+            feather_differential: c.feather_differential,
+            ..self.wing.kinematics(c.feather_amplitude)
+        }
+    }
+
+    /// Loads of the tails and the body drag about O, body axes, with the elevator at
+    /// `tail_deflection` and the rudder at zero.
     pub fn airframe_loads<T: RealField + Copy>(
         &self,
         state: &RigidBodyState<T>,
         tail_deflection: T,
         wing_cl_mean: T,
     ) -> Wrench<T> {
+        let controls = Controls::new(T::zero(), tail_deflection);
+        self.airframe_loads_for(state, &controls, wing_cl_mean)
+    }
+
+    /// Loads of the tails (elevator and rudder of `controls`) and the body drag about O, body
+    /// axes, for the body's motion relative to the air `state`.
+    pub fn airframe_loads_for<T: RealField + Copy>(
+        &self,
+        state: &RigidBodyState<T>,
+        controls: &Controls<T>,
+        wing_cl_mean: T,
+    ) -> Wrench<T> {
+        let (tail_deflection, rudder_deflection) =
+            (controls.tail_deflection, controls.rudder_deflection);
         let (v, w) = (state.velocity(), state.rates());
         let rho = cv::<T>(self.air_density);
         let r_b = Vector3::from(self.body.cg.map(cv::<T>));
         self.htail.loads(&v, &w, rho, tail_deflection, wing_cl_mean)
-            + self.vtail.loads(&v, &w, rho)
+            + self.vtail.loads(&v, &w, rho, rudder_deflection)
             + body_drag(&v, &w, &r_b, rho, self.body_drag_area)
     }
 
@@ -152,9 +195,9 @@ impl VehicleParams {
         wing_loads: &Wrench<T>,
         wing_cl_mean: T,
     ) -> StateDerivative<T> {
-        let poses = self.kinematics(controls.feather_amplitude).poses(t);
+        let poses = self.kinematics_for(controls).poses(t);
         let parts = self.mass_model().parts(&poses);
-        let ext = *wing_loads + self.airframe_loads(state, controls.tail_deflection, wing_cl_mean);
+        let ext = *wing_loads + self.airframe_loads_for(state, controls, wing_cl_mean);
         state_derivative(&parts, state, &ext, cv(self.gravity))
     }
 

@@ -20,7 +20,7 @@ use nalgebra::Matrix6;
 /// bit-identical.
 #[derive(Clone, Debug, Default)]
 pub(super) struct EvaluationCache {
-    /// t, the downwash mean CL, the two controls, the wind, then the body state vector.
+    /// t, the downwash mean CL, the four controls, the wind, then the body state vector.
     scalars: [u64; SCALARS],
     /// Wind tunnel; panel step count (u64::MAX with the strip theory).
     flags: (bool, u64),
@@ -60,8 +60,8 @@ impl EvaluationCache {
     }
 }
 
-/// The scalars of an [`EvaluationCache`] key: 7 and the body state's.
-const SCALARS: usize = 7 + crate::dynamics::state::STATE_LEN;
+/// The scalars of an [`EvaluationCache`] key: 9 and the body state's.
+const SCALARS: usize = 9 + crate::dynamics::state::STATE_LEN;
 
 /// What depends on the time and the feathering amplitude γ0 only — the wings' poses (their
 /// sines and cosines) and the mass properties of the moving wings (paper, Eq. 1: `J_S`, `J_B`
@@ -71,7 +71,7 @@ const SCALARS: usize = 7 + crate::dynamics::state::STATE_LEN;
 /// fixed), so results are bit-identical to computing them afresh.
 #[derive(Clone, Debug)]
 pub(super) struct TimePoint {
-    key: [u64; 2],
+    key: [u64; 3],
     pub(super) kin: WingKinematics<f64>,
     pub(super) poses: [WingPose<f64>; 2],
     /// The mass properties, computed when first needed (the held body needs none).
@@ -116,6 +116,8 @@ impl FlightSim {
             self.state.means.last[0],
             controls.feather_amplitude,
             controls.tail_deflection,
+            controls.rudder_deflection,
+            controls.feather_differential,
             wn,
             we,
             wd,
@@ -139,15 +141,20 @@ impl FlightSim {
         cache.evaluation.expect("stored above")
     }
 
-    /// The [`TimePoint`] at time `t` and feathering amplitude `gamma0`, from the last two or
-    /// computed (replacing the older); with its mass properties if `mass`.
+    /// The [`TimePoint`] at time `t` under the wing controls of `controls` (γ0 and the
+    /// differential Δ), from the last two or computed (replacing the older); with its mass
+    /// properties if `mass`.
     pub(super) fn time_point(
         &self,
         t: f64,
-        gamma0: f64,
+        controls: &Controls<f64>,
         mass: bool,
     ) -> std::cell::Ref<'_, TimePoint> {
-        let key = [t.to_bits(), gamma0.to_bits()];
+        let key = [
+            t.to_bits(),
+            controls.feather_amplitude.to_bits(),
+            controls.feather_differential.to_bits(),
+        ];
         let find = |c: &TimePoints| {
             c.slots
                 .iter()
@@ -158,7 +165,7 @@ impl FlightSim {
             let slot = match find(&c) {
                 Some(i) => i,
                 None => {
-                    let kin: WingKinematics<f64> = self.config.vehicle.kinematics(gamma0);
+                    let kin: WingKinematics<f64> = self.config.vehicle.kinematics_for(controls);
                     let poses = kin.poses(t);
                     let i = c.next;
                     c.slots[i] = Some(TimePoint {

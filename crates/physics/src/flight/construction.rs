@@ -62,7 +62,7 @@ impl FlightSim {
         }
         let h0 = 1.0 / v.wing.frequency / steps_per_cycle as f64;
         let body = config.initial_body();
-        let kin = v.kinematics(config.controls.feather_amplitude);
+        let kin = v.kinematics_for(&config.controls);
         let motion = motion_of(&relative_to_air(&body, &config.wind));
         let mut h0 = h0;
         let mut step_note = None;

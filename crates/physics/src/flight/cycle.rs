@@ -113,7 +113,7 @@ impl FlightSim {
             let t = sim.time();
             let e = sim.evaluate(t, &s.body, &s.lag, controls, false, &mut dlag);
             let cg = sim
-                .time_point(t, controls.feather_amplitude, true)
+                .time_point(t, &controls, true)
                 .mass
                 .expect("requested")
                 .sys
@@ -140,7 +140,7 @@ impl FlightSim {
         sim.cache = Default::default();
         sim.times = Default::default();
         let lag = lag.unwrap_or_else(|| {
-            let kin = sim.config.vehicle.kinematics(controls.feather_amplitude);
+            let kin = sim.config.vehicle.kinematics_for(&controls);
             sim.theory.initial_states(0.0, &kin, &motion_of(body))
         });
         sim.state = FlightState {
@@ -230,7 +230,7 @@ impl FlightSim {
         let mut means = [0.0; 3];
         for (k, lag) in lags.iter().enumerate() {
             let t = k as f64 * sim.h0;
-            let tp = sim.time_point(t, feather_amplitude, true);
+            let tp = sim.time_point(t, &Controls::new(feather_amplitude, 0.0), true);
             let (l, added) = sim
                 .theory
                 .evaluate_with_added_mass_at(&tp.kin, &tp.poses, &motion, lag, &mut dlag);

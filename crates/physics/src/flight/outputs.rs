@@ -182,11 +182,7 @@ impl FlightSim {
             }
         }
         let c = self.coefficients(&e.wings);
-        let angles = self
-            .config
-            .vehicle
-            .kinematics(s.controls.feather_amplitude)
-            .angles(t);
+        let angles = self.config.vehicle.kinematics_for(&s.controls).angles(t);
         let total = Wrench::from(&e.wings) + e.airframe;
         let specific_force = self.specific_force(&s.body, &e.acceleration);
         let o = Outputs {

@@ -19,7 +19,7 @@ impl FlightSim {
     pub(super) fn panel_warm_up(&mut self) {
         let v = &self.config.vehicle;
         let settings = self.config.panel;
-        let kin = v.kinematics(self.state.controls.feather_amplitude);
+        let kin = v.kinematics_for(&self.state.controls);
         let period = 1.0 / v.wing.frequency;
         let warm = settings.warm_cycles;
         let mut solver = PanelSolver::new(settings.panel_config(v), kin, -(warm as f64) * period);
@@ -56,10 +56,7 @@ impl FlightSim {
         let (m, dt_body) = (self.panel_substeps, self.h0 * self.panel_substeps as f64);
         let due = self.state.step / m + 1;
         let motion = motion_of(&self.relative_to_air(&self.state.body));
-        let kin = self
-            .config
-            .vehicle
-            .kinematics(self.state.controls.feather_amplitude);
+        let kin = self.config.vehicle.kinematics_for(&self.state.controls);
         if let Some(p) = &mut self.state.panel {
             while p.steps < due {
                 debug_assert!(self.state.offset == 0.0 && self.state.step % m == 0);

@@ -58,7 +58,7 @@ impl FlightSim {
     ) -> Evaluation {
         let p = &self.config.vehicle;
         // Poses and mass properties, shared with the other evaluations at this time.
-        let tp = self.time_point(t, controls.feather_amplitude, !held);
+        let tp = self.time_point(t, &controls, !held);
         let (kin, poses) = (&tp.kin, &tp.poses);
         // The aerodynamics sees the body's motion relative to the air.
         let air = self.relative_to_air(body);
@@ -92,7 +92,7 @@ impl FlightSim {
                 (sum(l), Some(a))
             }
         };
-        let airframe = p.airframe_loads(&air, controls.tail_deflection, self.state.means.last[0]);
+        let airframe = p.airframe_loads_for(&air, &controls, self.state.means.last[0]);
         if held {
             return Evaluation {
                 body: RigidBodyState::from_vector(&crate::dynamics::StateVector::zeros()),

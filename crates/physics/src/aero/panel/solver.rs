@@ -590,7 +590,10 @@ impl PanelSolver {
     /// ring strengths, the solved bound rings' velocity at the edges and wake vertices, the
     /// loads, the shedding of a new wake row and the wake's convection.
     pub fn step(&mut self, body: &BodyMotion) -> StepLoads {
-        let asymmetric = body.velocity.y != 0.0 || body.rates.x != 0.0 || body.rates.z != 0.0;
+        let asymmetric = body.velocity.y != 0.0
+            || body.rates.x != 0.0
+            || body.rates.z != 0.0
+            || self.kin.feather_differential != 0.0;
         if self.mirror && asymmetric {
             let left = self.wings[0].mirrored();
             self.wings.push(left);
@@ -629,7 +632,7 @@ impl PanelSolver {
         for w in 0..self.wings.len() {
             let side = self.wings[w].side;
             if self.step == 0 {
-                let pose0 = self.kin.pose(side, &self.kin.angles(t - dt));
+                let pose0 = self.kin.pose(side, &self.kin.angles_of(side, t - dt));
                 self.place(w, &pose0, body);
                 let wing = &mut self.wings[w];
                 wing.prev_colloc = wing.colloc.clone();
@@ -639,7 +642,7 @@ impl PanelSolver {
                 wing.prev_colloc = std::mem::take(&mut wing.colloc);
                 wing.prev_edge_mid = std::mem::take(&mut wing.edge_mid);
             }
-            let pose = self.kin.pose(side, &self.kin.angles(t));
+            let pose = self.kin.pose(side, &self.kin.angles_of(side, t));
             self.place(w, &pose, body);
         }
     }
@@ -810,7 +813,7 @@ impl PanelSolver {
         let kin = self.kin;
         for (wi, w) in self.wings.iter_mut().enumerate() {
             let (_, o_e, _) = offsets[wi];
-            let pose = kin.pose(w.side, &kin.angles(t));
+            let pose = kin.pose(w.side, &kin.angles_of(w.side, t));
             let mut loads = Loads::default();
             w.panel_force.iter_mut().for_each(|f| *f = V3::zeros());
             let (gam, sign) = (&w.gamma, w.sign);

@@ -580,6 +580,7 @@ impl StripTheory {
         let half = self.strips.len() * nl;
         let mirrored = mirror_ok
             && self.mirror
+            && kin.feather_differential == 0.0
             && body.velocity.y == 0.0
             && body.rates.x == 0.0
             && body.rates.z == 0.0
