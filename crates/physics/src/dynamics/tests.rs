@@ -358,10 +358,7 @@ fn symmetric_flight_stays_symmetric_and_lateral_disturbance_is_finite() {
     // Symmetric wings and loads, CG and inertia symmetric: lateral states (v, p, r, φ, ψ, y)
     // stay zero to round-off (1e-12) over 10 cycles with gravity, tails and body drag on.
     let p = VehicleParams::default();
-    let ctl = Controls {
-        feather_amplitude: 0.1,
-        tail_deflection: 0.05,
-    };
+    let ctl = Controls::new(0.1, 0.05);
     let s0 = RigidBodyState::new(
         Vector3::new(0.0, 0.0, -10.0),
         EulerAngles {
@@ -441,10 +438,7 @@ fn dual_numbers_differentiate_the_same_equations() {
         let mut s = s0;
         s.velocity[2] += dw;
         s.rates[1] += dq;
-        let c = Controls {
-            feather_amplitude: 0.2,
-            tail_deflection: 0.05 + dd,
-        };
+        let c = Controls::new(0.2, 0.05 + dd);
         p.derivative(0.0137, &s, &c, &wing, 0.5).to_vector()
     };
     for k in 0..3 {
@@ -463,10 +457,7 @@ fn dual_numbers_differentiate_the_same_equations() {
         };
         s.velocity[2] = seed(0, s0.velocity[2]);
         s.rates[1] = seed(1, s0.rates[1]);
-        let c = Controls {
-            feather_amplitude: Dual64::from(0.2),
-            tail_deflection: seed(2, 0.05),
-        };
+        let c = Controls::new(Dual64::from(0.2), seed(2, 0.05));
         let wd = Wrench {
             force: wing.force.map(Dual64::from),
             moment: wing.moment.map(Dual64::from),
