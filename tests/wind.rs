@@ -221,3 +221,55 @@ fn the_panel_wake_is_convected_with_the_air() {
         "the flight relative to the air differs by {worst}"
     );
 }
+
+/// The FMU states carry the new inputs and the turbulence: the plant flying in a side wind with
+/// both lateral controls deflected, and the Atmosphere in moderate turbulence, each serialized
+/// after 0.1 s, flown 0.1 s further, deserialized back and flown again: the same outputs to the
+/// bit.
+#[test]
+fn fmu_states_carry_the_wind_the_lateral_controls_and_the_turbulence() {
+    use animalopter::fmi::types::fmi2FMUstate;
+    use animalopter::fmi::FmuModel;
+    use animalopter::models::Atmosphere;
+    use std::ptr::null_mut;
+
+    fn round_trip<M: FmuModel>(m: &mut Master<M>) {
+        for _ in 0..100 {
+            assert_eq!(m.step(H), fmi2OK);
+        }
+        let mut s: fmi2FMUstate = null_mut();
+        assert_eq!(m.get_state(&mut s), fmi2OK);
+        let bytes = m.serialize(s);
+        let t0 = m.t;
+        let fly = |m: &mut Master<M>| {
+            (0..100)
+                .map(|_| {
+                    assert_eq!(m.step(H), fmi2OK);
+                    m.outputs()
+                        .into_iter()
+                        .map(|(_, x)| x.to_bits())
+                        .collect::<Vec<_>>()
+                })
+                .collect::<Vec<_>>()
+        };
+        let first = fly(m);
+        let mut d: fmi2FMUstate = null_mut();
+        assert_eq!(m.deserialize(&bytes, &mut d), fmi2OK);
+        assert_eq!(m.set_state(d), fmi2OK);
+        m.t = t0;
+        assert_eq!(fly(m), first, "{}", M::MODEL_IDENTIFIER);
+        assert_eq!(m.free_state(&mut s), fmi2OK);
+        assert_eq!(m.free_state(&mut d), fmi2OK);
+    }
+    let mut p = plant([1.0, -0.5, 0.2]);
+    assert_eq!(p.set_real("wind.east", 1.5), fmi2OK);
+    assert_eq!(p.set_real("rudderDeflection", 0.05), fmi2OK);
+    assert_eq!(p.set_real("featherDifferential", -0.03), fmi2OK);
+    round_trip(&mut p);
+    let dir = animalopter_test_kit::resources::dir::<Atmosphere>();
+    let mut a = Master::<Atmosphere>::new(Some(&file_uri(&dir))).expect("instantiate");
+    assert_eq!(a.set_integer("turbulence.severity", 3), fmi2OK);
+    assert_eq!(a.init(), fmi2OK);
+    assert_eq!(a.set_real("V", 10.0), fmi2OK);
+    round_trip(&mut a);
+}

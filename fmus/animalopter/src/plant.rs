@@ -580,7 +580,9 @@ the paper's wind-tunnel experiment).</p>\n<p>It implements M. Lasek, J. Pietruch
 dynamics and automatic control of an animalopter</em>. Body axes: x forward, y right, z down; SI units, angles in rad (shown in deg). \
 The inputs <code>featherAmplitude</code> and <code>tailDeflection</code> are the controls; connect them to the outputs of the \
 <code>NidController</code> FMU, and its inputs to <code>V</code>, <code>alpha</code>, <code>theta</code>, <code>q</code>, \
-<code>altitude</code>. The inputs <code>wind.north</code>, <code>wind.east</code>, <code>wind.down</code> are the air mass's \
+<code>altitude</code>. The inputs <code>rudderDeflection</code> (on the fin, positive trailing edge left: a yaw to the left) and \
+<code>featherDifferential</code> (the right wing feathers with <code>featherAmplitude</code> + &Delta;/2, the left with \
+<code>featherAmplitude</code> - &Delta;/2: positive rolls left) are the lateral controls, for a lateral loop of your own. The inputs <code>wind.north</code>, <code>wind.east</code>, <code>wind.down</code> are the air mass's \
 velocity over the earth (uniform, held over a step): the air data <code>V</code>, <code>alpha</code>, <code>beta</code> are relative to \
 the air, <code>groundSpeed</code>, <code>flightPathAngle</code>, <code>climbRate</code> and the position over the earth, and \
 <code>accel.x</code>, <code>accel.y</code>, <code>accel.z</code> read the specific force at O. The defaults are a 55.5 g vehicle flapping at 10 Hz through &plusmn;30 deg, trimmed in level flight at \
