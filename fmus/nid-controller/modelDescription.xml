@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{f56c343b-7a52-711f-7373-49e50c0ced02}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="NidController" guid="{fc8c6700-00ab-a17a-2277-178a41c2f304}" description="Nonlinear inverse dynamics (NID) controller of the animalopter: airspeed by feathering amplitude, pitch attitude by elevator, altitude by an outer loop" generationTool="animalopter 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="NidController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -59,17 +59,17 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
-    <SimpleType name="WingSection" description="Wing section: mean surface and section polar">
-      <Enumeration>
-        <Item name="clarkY" value="1" description="Clark Y, cambered, 12 % thick by default (the paper&apos;s section)"/>
-        <Item name="flatPlate" value="2" description="Flat plate: no camber, thin-airfoil polar"/>
-      </Enumeration>
-    </SimpleType>
     <SimpleType name="FilterKind" description="Measurement filter against the flapping ripple">
       <Enumeration>
         <Item name="none" value="1" description="Measurements used as they are"/>
         <Item name="firstOrder" value="2" description="First-order low pass with time constant filter.timeConstant"/>
         <Item name="cycleAverage" value="3" description="Moving average over one flapping period 1/flap.frequency (removes every harmonic)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="WingSection" description="Wing section: mean surface and section polar">
+      <Enumeration>
+        <Item name="clarkY" value="1" description="Clark Y, cambered, 12 % thick by default (the paper&apos;s section)"/>
+        <Item name="flatPlate" value="2" description="Flat plate: no camber, thin-airfoil polar"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>

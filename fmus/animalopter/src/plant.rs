@@ -6,14 +6,12 @@
 //! inputs and reads outputs from. The Clark Y section polar is loaded from the FMU's
 //! `resources/clarky_polar.csv` at instantiation.
 
-use crate::vehicle::{
-    Vehicle, WingSection, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION, WING_SECTION,
-};
+use crate::vehicle::{Vehicle, WingSection, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION};
 use crate::{model_variables, vehicle_param_list};
 use animalopter_fmi::logger::num;
 use animalopter_fmi::{
-    DefaultExperiment, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
-    Resource, StepResult, Value, Values, VarId, Variable, VariableTable,
+    DefaultExperiment, FmuModel, InstantiateContext, Logger, Phase, Resource, StepResult, Value,
+    Values, VarId, Variable, VariableTable,
 };
 use animalopter_physics::aero::panel::Camber;
 use animalopter_physics::aero::polar::{PolarTable, SectionModel};
@@ -28,48 +26,20 @@ use std::sync::OnceLock;
 
 use crate::vehicle::DEG;
 
-/// `aeroModel` items, values 1 and 2.
-pub const AERO_MODEL: EnumerationType = EnumerationType {
-    name: "AeroModel",
-    description: "Aerodynamic model of the wings",
-    items: &[
-        (
-            "strip",
-            "Modified strip theory (DeLaurier-type, unsteady, with a post-stall branch)",
-        ),
-        (
-            "panel",
-            "Unsteady vortex-lattice / panel method with a force-free wake",
-        ),
-    ],
-};
-
-/// `strip.model` items, values 1 and 2.
-pub const STRIP_MODEL: EnumerationType = EnumerationType {
-    name: "StripModel",
-    description: "Finite-wing strip theory",
-    items: &[
-        (
-            "classical",
-            "Elliptic wing: lift slope 2 pi AR/(AR + 2), Theodorsen lag, flat-plate cross flow past stall",
-        ),
-        (
-            "rectangular",
-            "Rectangular wing pair: Weissinger's lift slope and spanwise loading, DeLaurier's finite-span lag, the section polar past stall",
-        ),
-    ],
-};
-
-/// The strip theory, as `strip.model` encodes it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum StripModel {
-    Classical = 1,
-    Rectangular = 2,
+animalopter_fmi::fmi_enum! {
+    /// The aerodynamic model, as `aeroModel` encodes it.
+    pub enum AeroModel: "AeroModel", "Aerodynamic model of the wings" {
+        Strip = ("strip", "Modified strip theory (DeLaurier-type, unsteady, with a post-stall branch)"),
+        Panel = ("panel", "Unsteady vortex-lattice / panel method with a force-free wake"),
+    }
 }
 
-impl FmiEnum for StripModel {
-    const TYPE: EnumerationType = STRIP_MODEL;
-    const ALL: &'static [Self] = &[StripModel::Classical, StripModel::Rectangular];
+animalopter_fmi::fmi_enum! {
+    /// The strip theory, as `strip.model` encodes it.
+    pub enum StripModel: "StripModel", "Finite-wing strip theory" {
+        Classical = ("classical", "Elliptic wing: lift slope 2 pi AR/(AR + 2), Theodorsen lag, flat-plate cross flow past stall"),
+        Rectangular = ("rectangular", "Rectangular wing pair: Weissinger's lift slope and spanwise loading, DeLaurier's finite-span lag, the section polar past stall"),
+    }
 }
 
 impl StripModel {
@@ -80,18 +50,6 @@ impl StripModel {
             FlightStripModel::Rectangular => Self::Rectangular,
         }
     }
-}
-
-/// The aerodynamic model, as `aeroModel` encodes it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum AeroModel {
-    Strip = 1,
-    Panel = 2,
-}
-
-impl FmiEnum for AeroModel {
-    const TYPE: EnumerationType = AERO_MODEL;
-    const ALL: &'static [Self] = &[AeroModel::Strip, AeroModel::Panel];
 }
 
 impl AeroModel {
@@ -243,7 +201,7 @@ vehicle_param_list!(model_variables! {
         WindDown => r("wind.down", "Wind: velocity of the air mass over the earth, down component (an updraft is negative)").input(0.0).unit("m/s").range(-60.0, 60.0),
 
         // Configuration and initial state.
-        AeroModel => Variable::enumeration("aeroModel", "AeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(self::AeroModel::of(default_config().aero_model)),
+        AeroModel => Variable::enumeration::<self::AeroModel>("aeroModel", "Aerodynamic model: strip (modified strip theory) or panel (unsteady vortex lattice)").parameter(self::AeroModel::of(default_config().aero_model)),
         WindTunnel => Variable::boolean("windTunnel", "true: the body is held fixed in a uniform stream (the paper's wind-tunnel experiment); false: free flight").parameter(start(PlantVar::WindTunnel)),
         V0 => r("V0", "Initial airspeed in free flight; stream speed in the wind tunnel (default: the periodic trim at 10 m/s)").parameter(start(PlantVar::V0)).unit("m/s").range(0.1, 60.0),
         Alpha0 => r("alpha0", "Initial angle of attack; in the wind tunnel, the body's incidence to the stream").parameter(start(PlantVar::Alpha0)).angle().range(-90.0 * DEG, 90.0 * DEG),
@@ -255,7 +213,7 @@ vehicle_param_list!(model_variables! {
         // Aerodynamic model options.
         AeroViscous => Variable::boolean("aero.viscous", "false: inviscid (no friction drag, no stall branch, full leading-edge suction), for comparison with potential-flow references").parameter(start(PlantVar::AeroViscous)),
         StripCount => Variable::integer("strip.count", "Strips per wing (strip theory)").parameter(start(PlantVar::StripCount)).range(1.0, 500.0),
-        StripModel => Variable::enumeration("strip.model", "StripModel", "Finite-wing strip theory: classical (elliptic wing, 13 % above the panel method's mean lift at the paper's case) or rectangular (the wing pair's own planform, within 1 % of it); the controller's internal model is classical").parameter(self::StripModel::of(default_config().strip.model)),
+        StripModel => Variable::enumeration::<self::StripModel>("strip.model", "Finite-wing strip theory: classical (elliptic wing, 13 % above the panel method's mean lift at the paper's case) or rectangular (the wing pair's own planform, within 1 % of it); the controller's internal model is classical").parameter(self::StripModel::of(default_config().strip.model)),
         StripStallBlend => r("strip.stallBlend", "Half-width of the stall band: within this angle of either static stall angle a strip's loads blend smoothly from attached to DeLaurier's separated flow. 0 gives his sharp switch").parameter(start(PlantVar::StripStallBlend)).angle().range(0.0, 10.0 * DEG),
         PanelChordwise => Variable::integer("panel.chordwise", "Chordwise panels per wing (panel method, uniform spacing)").parameter(start(PlantVar::PanelChordwise)).range(1.0, 50.0),
         PanelSpanwise => Variable::integer("panel.spanwise", "Spanwise panels per wing (panel method, uniform spacing)").parameter(start(PlantVar::PanelSpanwise)).range(1.0, 200.0),
@@ -467,9 +425,7 @@ impl Plant {
     /// The variable table.
     pub fn table() -> &'static VariableTable {
         static TABLE: OnceLock<VariableTable> = OnceLock::new();
-        TABLE.get_or_init(|| {
-            VariableTable::new::<PlantVar>(vec![AERO_MODEL, STRIP_MODEL, WING_SECTION])
-        })
+        TABLE.get_or_init(|| VariableTable::new::<PlantVar>())
     }
 
     /// The simulation, if built.

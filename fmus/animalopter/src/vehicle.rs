@@ -9,7 +9,7 @@
 //! 5 Hz, ±20° no plausible vehicle of this wing flies level (`docs/vehicle.md`). Set
 //! `flap.frequency = 5` and `flap.amplitude = 20 deg` for the paper's wind-tunnel case.
 
-use animalopter_fmi::{EnumerationType, FmiEnum, Resource, Value, Values, Variable, VariableTable};
+use animalopter_fmi::{FmiEnum, Resource, Value, Values, Variable, VariableTable};
 use animalopter_physics::aero::polar::CLARK_Y_POLAR;
 use animalopter_physics::dynamics::VehicleParams;
 use animalopter_physics::kinematics::WingKinematics;
@@ -22,29 +22,12 @@ pub const TRIM_FEATHER_AMPLITUDE: f64 = DEFAULT_TRIM.feather_amplitude;
 /// Trim value of the elevator deflection δ_H (rad) of the default vehicle.
 pub const TRIM_TAIL_DEFLECTION: f64 = DEFAULT_TRIM.tail_deflection;
 
-/// `wing.section` items, values 1 and 2.
-pub const WING_SECTION: EnumerationType = EnumerationType {
-    name: "WingSection",
-    description: "Wing section: mean surface and section polar",
-    items: &[
-        (
-            "clarkY",
-            "Clark Y, cambered, 12 % thick by default (the paper's section)",
-        ),
-        ("flatPlate", "Flat plate: no camber, thin-airfoil polar"),
-    ],
-};
-
-/// The wing section, as the Enumeration `wing.section` encodes it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum WingSection {
-    ClarkY = 1,
-    FlatPlate = 2,
-}
-
-impl FmiEnum for WingSection {
-    const TYPE: EnumerationType = WING_SECTION;
-    const ALL: &'static [Self] = &[WingSection::ClarkY, WingSection::FlatPlate];
+animalopter_fmi::fmi_enum! {
+    /// The wing section, as the Enumeration `wing.section` encodes it.
+    pub enum WingSection: "WingSection", "Wing section: mean surface and section polar" {
+        ClarkY = ("clarkY", "Clark Y, cambered, 12 % thick by default (the paper's section)"),
+        FlatPlate = ("flatPlate", "Flat plate: no camber, thin-airfoil polar"),
+    }
 }
 
 /// Calls `$callback! { $($prefix)* [WingSpan, WingChord, ...] }` with the list of shared
@@ -183,7 +166,7 @@ impl VehicleParam {
             WingThickness => r("wing.thickness", "Relative thickness of the wing section; the shipped Clark Y polar is for 12 % only").dimensionless().range(POLAR_THICKNESS, POLAR_THICKNESS),
             WingMass => r("wing.mass", "Mass of one wing (a uniform thin plate over the planform)").unit("kg").range(0.0, 1.0),
             WingRootOffset => r("wing.rootOffset", "Distance from the plane of symmetry to each wing root; the flapping hinge is the body-x line through the root leading edge").unit("m").range(0.0, 0.5),
-            WingSection => Variable::enumeration("wing.section", "WingSection", "Wing section: sets the mean surface and the section polar").parameter(self::WingSection::ClarkY),
+            WingSection => Variable::enumeration::<crate::vehicle::WingSection>("wing.section", "Wing section: sets the mean surface and the section polar").parameter(self::WingSection::ClarkY),
             FlapFrequency => r("flap.frequency", "Flapping frequency f = omega/(2 pi); the paper's wind-tunnel value is 5 Hz, the free-flight default 10 Hz").unit("Hz").range(0.1, 100.0),
             FlapAmplitude => r("flap.amplitude", "Flapping amplitude delta0: the wing flaps through +-delta0 (paper: 20 deg; free-flight default 30 deg)").angle().range(0.0, 80.0 * DEG),
             FeatherMean => r("feather.mean", "Mean feathering angle gamma_m, positive leading edge up").angle().range(-45.0 * DEG, 45.0 * DEG),

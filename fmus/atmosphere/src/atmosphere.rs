@@ -8,8 +8,8 @@
 //! the track the position inputs trace.
 
 use animalopter_fmi::{
-    DefaultExperiment, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
-    Resource, StepResult, Values, Variable, VariableTable,
+    DefaultExperiment, FmuModel, InstantiateContext, Logger, Phase, Resource, StepResult, Values,
+    Variable, VariableTable,
 };
 use animalopter_physics::atmosphere::{
     Atmosphere as Air, AtmosphereConfig, DrydenScales, Gust, Track, Turbulence,
@@ -25,44 +25,15 @@ fn r(name: &'static str, description: &'static str) -> Variable {
     Variable::real(name, description)
 }
 
-/// `turbulence.severity` items, values 1 to 5.
-pub const SEVERITY: EnumerationType = EnumerationType {
-    name: "TurbulenceSeverity",
-    description: "Dryden turbulence: none, the low-altitude model at a severity, or given scales",
-    items: &[
-        ("none", "No turbulence"),
-        (
-            "light",
-            "Low-altitude model (MIL-F-8785C) at the vehicle's altitude, wind at 20 ft 15 kt",
-        ),
-        ("moderate", "Low-altitude model, wind at 20 ft 30 kt"),
-        ("severe", "Low-altitude model, wind at 20 ft 45 kt"),
-        (
-            "given",
-            "Intensities turbulence.sigma* and scale lengths turbulence.length* as set",
-        ),
-    ],
-};
-
-/// The turbulence's severity, as `turbulence.severity` encodes it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Severity {
-    None = 1,
-    Light = 2,
-    Moderate = 3,
-    Severe = 4,
-    Given = 5,
-}
-
-impl FmiEnum for Severity {
-    const TYPE: EnumerationType = SEVERITY;
-    const ALL: &'static [Self] = &[
-        Severity::None,
-        Severity::Light,
-        Severity::Moderate,
-        Severity::Severe,
-        Severity::Given,
-    ];
+animalopter_fmi::fmi_enum! {
+    /// The turbulence's severity, as `turbulence.severity` encodes it.
+    pub enum Severity: "TurbulenceSeverity", "Dryden turbulence: none, the low-altitude model at a severity, or given scales" {
+        None = ("none", "No turbulence"),
+        Light = ("light", "Low-altitude model (MIL-F-8785C) at the vehicle's altitude, wind at 20 ft 15 kt"),
+        Moderate = ("moderate", "Low-altitude model, wind at 20 ft 30 kt"),
+        Severe = ("severe", "Low-altitude model, wind at 20 ft 45 kt"),
+        Given = ("given", "Intensities turbulence.sigma* and scale lengths turbulence.length* as set"),
+    }
 }
 
 /// The defaults: calm, and a gust of the standard's shape ready to be given an amplitude.
@@ -115,7 +86,7 @@ animalopter_fmi::fmi_variables! {
         WindFrom => r("wind.fromDirection", "Direction the mean wind blows from, clockwise from north (meteorological: 0 = a north wind, moving the air south)").parameter(defaults().mean_from).angle().range(-360.0 * DEG, 360.0 * DEG),
 
         // Turbulence.
-        TurbulenceSeverity => Variable::enumeration("turbulence.severity", "TurbulenceSeverity", "Dryden turbulence: none, light / moderate / severe (MIL-F-8785C low-altitude model at the vehicle's altitude, clamped to 10 ... 1000 ft) or given (turbulence.sigma*, turbulence.length*)").parameter(Severity::None),
+        TurbulenceSeverity => Variable::enumeration::<Severity>("turbulence.severity", "Dryden turbulence: none, light / moderate / severe (MIL-F-8785C low-altitude model at the vehicle's altitude, clamped to 10 ... 1000 ft) or given (turbulence.sigma*, turbulence.length*)").parameter(Severity::None),
         TurbulenceSeed => Variable::integer("turbulence.seed", "Seed of the turbulence's random series: the same seed gives the same series").parameter(defaults().seed as i32).range(0.0, i32::MAX as f64),
         SigmaU => r("turbulence.sigmaU", "Given intensity of the longitudinal component (along the track through the air)").parameter(1.0).unit("m/s").range(0.0, 30.0),
         SigmaV => r("turbulence.sigmaV", "Given intensity of the lateral component").parameter(1.0).unit("m/s").range(0.0, 30.0),
@@ -189,7 +160,7 @@ impl Atmosphere {
     /// The variable table.
     pub fn table() -> &'static VariableTable {
         static TABLE: OnceLock<VariableTable> = OnceLock::new();
-        TABLE.get_or_init(|| VariableTable::new::<AtmosphereVar>(vec![SEVERITY]))
+        TABLE.get_or_init(VariableTable::new::<AtmosphereVar>)
     }
 
     /// The wind history, if built.

@@ -25,13 +25,11 @@ use animalopter_control::longitudinal::LongitudinalModel;
 use animalopter_control::nid::{ControlLimits, Inversion, SingularityGuard};
 use animalopter_control::ripple_filter::RippleFilterKind;
 use animalopter_fmi::{
-    DefaultExperiment, EnumerationType, FmiEnum, FmuModel, InstantiateContext, Logger, Phase,
-    Resource, StepResult, Value, Values, VarId, Variable, VariableTable,
+    DefaultExperiment, FmuModel, InstantiateContext, Logger, Phase, Resource, StepResult, Value,
+    Values, VarId, Variable, VariableTable,
 };
 use animalopter_fmu::vehicle::WingSection;
-use animalopter_fmu::vehicle::{
-    Vehicle, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION, WING_SECTION,
-};
+use animalopter_fmu::vehicle::{Vehicle, TRIM_FEATHER_AMPLITUDE, TRIM_TAIL_DEFLECTION};
 use animalopter_fmu::{model_variables, vehicle_param_list};
 use animalopter_physics::aero::polar::{PolarTable, SectionModel};
 use animalopter_physics::aero::strip::DEFAULT_STRIP_COUNT;
@@ -45,38 +43,13 @@ fn r(name: &'static str, description: &'static str) -> Variable {
     Variable::real(name, description)
 }
 
-/// `filter.kind` items, values 1 to 3.
-pub const FILTER_KIND: EnumerationType = EnumerationType {
-    name: "FilterKind",
-    description: "Measurement filter against the flapping ripple",
-    items: &[
-        ("none", "Measurements used as they are"),
-        (
-            "firstOrder",
-            "First-order low pass with time constant filter.timeConstant",
-        ),
-        (
-            "cycleAverage",
-            "Moving average over one flapping period 1/flap.frequency (removes every harmonic)",
-        ),
-    ],
-};
-
-/// The measurement filter, as the Enumeration `filter.kind` encodes it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FilterKind {
-    None = 1,
-    FirstOrder = 2,
-    CycleAverage = 3,
-}
-
-impl FmiEnum for FilterKind {
-    const TYPE: EnumerationType = FILTER_KIND;
-    const ALL: &'static [Self] = &[
-        FilterKind::None,
-        FilterKind::FirstOrder,
-        FilterKind::CycleAverage,
-    ];
+animalopter_fmi::fmi_enum! {
+    /// The measurement filter, as the Enumeration `filter.kind` encodes it.
+    pub enum FilterKind: "FilterKind", "Measurement filter against the flapping ripple" {
+        None = ("none", "Measurements used as they are"),
+        FirstOrder = ("firstOrder", "First-order low pass with time constant filter.timeConstant"),
+        CycleAverage = ("cycleAverage", "Moving average over one flapping period 1/flap.frequency (removes every harmonic)"),
+    }
 }
 
 /// The start value of a plant parameter: the controller's measurement inputs start at the
@@ -208,7 +181,7 @@ vehicle_param_list!(model_variables! {
         TailDeflectionMax => r("limit.tailDeflectionMax", "Upper limit of the commanded elevator deflection").parameter(15.0 * DEG).angle().range(-30.0 * DEG, 30.0 * DEG),
 
         // Measurement filter.
-        FilterKind => Variable::enumeration("filter.kind", "FilterKind", "Measurement filter against the flapping ripple").parameter(self::FilterKind::CycleAverage),
+        FilterKind => Variable::enumeration::<FilterKind>("filter.kind", "Measurement filter against the flapping ripple").parameter(self::FilterKind::CycleAverage),
         FilterTimeConstant => r("filter.timeConstant", "Time constant of the firstOrder filter").parameter(0.05).unit("s").range(1e-4, 10.0),
         FilterPredict => Variable::boolean("filter.predictDelay", "Predict the present state from the cycle average with the model and the recent controls (compensates the half-period delay)").parameter(true),
 
@@ -589,12 +562,7 @@ impl Controller {
     /// The variable table.
     pub fn table() -> &'static VariableTable {
         static TABLE: OnceLock<VariableTable> = OnceLock::new();
-        TABLE.get_or_init(|| {
-            VariableTable::with(
-                |v: ControllerVar| model_range(v, v.declare()),
-                vec![WING_SECTION, FILTER_KIND],
-            )
-        })
+        TABLE.get_or_init(|| VariableTable::with(|v: ControllerVar| model_range(v, v.declare())))
     }
 
     /// The design the autopilot was built from (after initialization).
@@ -865,10 +833,13 @@ mod tests {
         }
         let (plant, controller) = (animalopter_fmu::Plant::table(), Controller::table());
         check::<AeroModel>(
-            &[AeroModel::Strip as i32, AeroModel::Panel as i32],
+            &[AeroModel::Strip.as_fmi(), AeroModel::Panel.as_fmi()],
             &[plant],
         );
-        let sections = [WingSection::ClarkY as i32, WingSection::FlatPlate as i32];
+        let sections = [
+            WingSection::ClarkY.as_fmi(),
+            WingSection::FlatPlate.as_fmi(),
+        ];
         check::<WingSection>(&sections, &[plant, controller]);
         let kinds = [
             FilterKind::None,

@@ -198,7 +198,10 @@ fn render<M: FmuModel>(guid: &str, tool: &str) -> String {
             VarType::String => ("String", vec![]),
             VarType::Enumeration => (
                 "Enumeration",
-                vec![a("declaredType", v.declared_type.expect("validated"))],
+                vec![a(
+                    "declaredType",
+                    v.declared_type.as_ref().expect("validated").name,
+                )],
             ),
         };
         if let Some(u) = v.unit {
@@ -318,16 +321,16 @@ pub fn documentation_html<M: FmuModel>() -> String {
             "<h3>{title}</h3>\n<table>\n<tr><th>name</th><th>type</th><th>causality / variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n"
         ));
         for v in table.variables.iter().filter(|v| pick(v)) {
-            let ty = match v.declared_type {
-                Some(t) => {
-                    let items = table.enumeration(t).map_or(String::new(), |e| {
-                        e.items
-                            .iter()
-                            .enumerate()
-                            .map(|(i, (n, _))| format!("{}={n}", i + 1))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    });
+            let ty = match &v.declared_type {
+                Some(e) => {
+                    let t = e.name;
+                    let items = e
+                        .items
+                        .iter()
+                        .enumerate()
+                        .map(|(i, (n, _))| format!("{}={n}", i + 1))
+                        .collect::<Vec<_>>()
+                        .join(", ");
                     format!("{t} ({items})")
                 }
                 None => format!("{:?}", v.ty),

@@ -312,7 +312,7 @@ mod tests {
 
     #[test]
     fn settability_follows_the_state() {
-        let t = VariableTable::new::<T>(vec![]);
+        let t = VariableTable::new::<T>();
         let (p, i, o) = (&t.variables[0], &t.variables[1], &t.variables[2]);
         assert!(p.settable_in(State::Instantiated).is_ok());
         assert!(p.settable_in(State::InitializationMode).is_ok());

@@ -26,7 +26,7 @@ crate::fmi_variables! {
         K => r("k", "rate constant").parameter(2.0).dimensionless().range(0.0, 10.0),
         Gain => r("gain", "feedthrough gain").parameter(3.0).dimensionless().range(-5.0, 5.0).tunable(),
         U => r("u", "input").input(1.0).angle().range(-1000.0, 1000.0),
-        Mode => Variable::enumeration("mode", "Mode", "a mode").parameter(1),
+        Mode => Variable::enumeration::<ModeItem>("mode", "a mode").parameter(1),
         Flag => Variable::boolean("flag", "a flag").parameter(false),
         Label => Variable::string("label", "a label").parameter("start"),
         Count => Variable::integer("count", "a count").parameter(4).range(1.0, 9.0),
@@ -35,11 +35,12 @@ crate::fmi_variables! {
     }
 }
 
-const MODE: EnumerationType = EnumerationType {
-    name: "Mode",
-    description: "modes",
-    items: &[("a", "A"), ("b", "B")],
-};
+crate::fmi_enum! {
+    enum ModeItem: "Mode", "modes" {
+        A = ("a", "A"),
+        B = ("b", "B"),
+    }
+}
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Probe<const V: u8> {
@@ -61,21 +62,18 @@ impl<const V: u8> FmuModel for Probe<V> {
         static T0: OnceLock<VariableTable> = OnceLock::new();
         static T1: OnceLock<VariableTable> = OnceLock::new();
         match V {
-            0 => T0.get_or_init(|| VariableTable::new::<PV>(vec![MODE])),
+            0 => T0.get_or_init(VariableTable::new::<PV>),
             _ => T1.get_or_init(|| {
-                VariableTable::with(
-                    |v: PV| {
-                        if v == PV::K {
-                            Variable {
-                                max: Some(11.0),
-                                ..v.declare()
-                            }
-                        } else {
-                            v.declare()
+                VariableTable::with(|v: PV| {
+                    if v == PV::K {
+                        Variable {
+                            max: Some(11.0),
+                            ..v.declare()
                         }
-                    },
-                    vec![MODE],
-                )
+                    } else {
+                        v.declare()
+                    }
+                })
             }),
         }
     }

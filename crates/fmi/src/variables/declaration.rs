@@ -2,6 +2,7 @@
 //! ([`VarType`], [`Causality`], [`Variability`], [`Initial`]), and a model's variable enum
 //! ([`VarId`], declared with [`fmi_variables!`](crate::fmi_variables)).
 
+use super::table::{EnumerationType, FmiEnum};
 use super::values::Value;
 
 /// A model's variable enum: `Copy`, one variant per variable, value reference = discriminant.
@@ -147,8 +148,9 @@ pub struct Variable {
     pub unit: Option<&'static str>,
     pub display_unit: Option<&'static str>,
     pub description: &'static str,
-    /// The enumeration type of an Enumeration variable.
-    pub declared_type: Option<&'static str>,
+    /// The enumeration type of an Enumeration variable (its `declaredType`, and the items the
+    /// table declares in `TypeDefinitions`).
+    pub declared_type: Option<EnumerationType>,
     /// For outputs: the inputs it depends on directly at a communication point (direct
     /// feedthrough), by value reference. Required for every output (an honest empty list if
     /// none), `None` for everything else.
@@ -208,15 +210,11 @@ impl Variable {
     pub fn string(name: &'static str, description: &'static str) -> Self {
         Self::new(VarType::String, name, description)
     }
-    /// An Enumeration of the declared type `declared_type` (an
-    /// [`EnumerationType`](crate::EnumerationType) of the table).
-    pub fn enumeration(
-        name: &'static str,
-        declared_type: &'static str,
-        description: &'static str,
-    ) -> Self {
+    /// An Enumeration over the Rust enum `E`: its declared type is `E::TYPE`, which the table
+    /// then declares (so a type is written once, with its enum).
+    pub fn enumeration<E: FmiEnum>(name: &'static str, description: &'static str) -> Self {
         Variable {
-            declared_type: Some(declared_type),
+            declared_type: Some(E::TYPE),
             ..Self::new(VarType::Enumeration, name, description)
         }
     }

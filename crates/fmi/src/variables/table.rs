@@ -66,6 +66,42 @@ pub trait FmiEnum: Copy + PartialEq + std::fmt::Debug + 'static {
     }
 }
 
+/// Declares a Rust enum over the items of an FMI Enumeration type and its [`FmiEnum`] impl in
+/// one list, so the items, their values and the variants cannot drift apart: item values 1, 2,
+/// 3, ... in order.
+///
+/// ```ignore
+/// animalopter_fmi::fmi_enum! {
+///     /// How the thing runs.
+///     pub enum Mode: "Mode", "How the thing runs" {
+///         Fast = ("fast", "Quickly"),
+///         Slow = ("slow", "Carefully"),
+///     }
+/// }
+/// ```
+#[macro_export]
+macro_rules! fmi_enum {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident: $type_name:literal, $type_description:literal {
+            $( $(#[$vmeta:meta])* $var:ident = ($item:literal, $item_description:literal) ),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+        $vis enum $name { $( $(#[$vmeta])* $var ),+ }
+
+        impl $crate::FmiEnum for $name {
+            const TYPE: $crate::EnumerationType = $crate::EnumerationType {
+                name: $type_name,
+                description: $type_description,
+                items: &[ $( ($item, $item_description) ),+ ],
+            };
+            const ALL: &'static [Self] = &[ $( $name::$var ),+ ];
+        }
+    };
+}
+
 impl<E: FmiEnum> From<E> for Value {
     fn from(e: E) -> Self {
         Value::Integer(e.as_fmi())
@@ -81,16 +117,13 @@ pub struct VariableTable {
 
 impl VariableTable {
     /// Builds the table from the declarations of the enum `V`.
-    pub fn new<V: VarId>(enumerations: Vec<EnumerationType>) -> Self {
-        Self::with(V::declare, enumerations)
+    pub fn new<V: VarId>() -> Self {
+        Self::with(V::declare)
     }
 
     /// Builds the table from the variants of `V` and a declaration function (tests use this to
     /// alter one declaration).
-    pub fn with<V: VarId>(
-        declare: impl Fn(V) -> Variable,
-        enumerations: Vec<EnumerationType>,
-    ) -> Self {
+    pub fn with<V: VarId>(declare: impl Fn(V) -> Variable) -> Self {
         let mut variables: Vec<Variable> = V::all()
             .iter()
             .map(|&v| Variable {
@@ -114,6 +147,14 @@ impl VariableTable {
                 );
             }
         }
+        // The declared types, each once, by name: from the variables that use them.
+        let mut enumerations: Vec<EnumerationType> = Vec::new();
+        for t in variables.iter().filter_map(|v| v.declared_type.as_ref()) {
+            if !enumerations.iter().any(|e| e.name == t.name) {
+                enumerations.push(t.clone());
+            }
+        }
+        enumerations.sort_by_key(|e| e.name);
         VariableTable {
             variables,
             enumerations,
@@ -150,7 +191,7 @@ impl VariableTable {
             .by_name(variable)
             .ok_or_else(|| format!("no variable `{variable}`"))?
             .declared_type
-            .and_then(|t| self.enumeration(t))
+            .as_ref()
             .ok_or_else(|| format!("`{variable}` is not an Enumeration"))?;
         et.value_of(item).ok_or_else(|| {
             let items: Vec<&str> = et.items.iter().map(|(n, _)| *n).collect();

@@ -8,7 +8,7 @@ crate::fmi_variables! {
         P => Variable::real("a.p", "a parameter").parameter(1.0).unit("m").range(0.0, 2.0),
         I => Variable::real("u", "an input").input(0.5).angle(),
         O => Variable::real("y[1]", "an output").output(&[T::I]).unit("N"),
-        E => Variable::enumeration("mode", "Mode", "an enum").parameter(2),
+        E => Variable::enumeration::<Mode>("mode", "an enum").parameter(2),
         Bad => Variable::boolean("der(a.p)", "a flag").parameter(false),
     }
 }
@@ -17,16 +17,8 @@ fn good(v: T) -> Variable {
     v.declare()
 }
 
-fn enums() -> Vec<EnumerationType> {
-    vec![EnumerationType {
-        name: "Mode",
-        description: "modes",
-        items: &[("one", "first"), ("two", "second")],
-    }]
-}
-
 fn problems_with(f: impl Fn(T) -> Option<Variable>) -> Vec<String> {
-    let table = VariableTable::with(|v| f(v).unwrap_or_else(|| good(v)), enums());
+    let table = VariableTable::with(|v| f(v).unwrap_or_else(|| good(v)));
     table.validate().err().unwrap_or_default()
 }
 
@@ -39,13 +31,10 @@ fn a_legal_table_validates() {
 /// the named ones; naming an output there is refused.
 #[test]
 fn initially_all_but_lists_the_other_knowns() {
-    let table = VariableTable::with(
-        |v| match v {
-            T::O => good(T::O).initially_all_but(&[T::E]),
-            _ => good(v),
-        },
-        enums(),
-    );
+    let table = VariableTable::with(|v| match v {
+        T::O => good(T::O).initially_all_but(&[T::E]),
+        _ => good(v),
+    });
     let o = table.get(T::O.vr()).unwrap();
     assert_eq!(
         o.initial_dependencies,
@@ -140,12 +129,6 @@ fn illegal_tables_are_rejected() {
             Box::new(|v| (v == T::E).then(|| good(T::E).parameter(3))),
         ),
         (
-            "not declared",
-            Box::new(|v| {
-                (v == T::E).then(|| Variable::enumeration("mode", "Nope", "x").parameter(1))
-            }),
-        ),
-        (
             "not an input",
             Box::new(|v| (v == T::O).then(|| good(T::O).output(&[T::P]))),
         ),
@@ -212,19 +195,11 @@ fn structured_names() {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Mode {
-    One,
-    Two,
-}
-
-impl FmiEnum for Mode {
-    const TYPE: EnumerationType = EnumerationType {
-        name: "Mode",
-        description: "modes",
-        items: &[("one", "first"), ("two", "second")],
-    };
-    const ALL: &'static [Self] = &[Mode::One, Mode::Two];
+crate::fmi_enum! {
+    enum Mode: "Mode", "modes" {
+        One = ("one", "first"),
+        Two = ("two", "second"),
+    }
 }
 
 /// Items by name and by value agree both ways, and what is not an item is `None`.
@@ -239,7 +214,7 @@ fn enumerations_by_item_name() {
         assert_eq!(Mode::TYPE.item_name(bad), None, "{bad}");
     }
     assert_eq!(Mode::from_name("Two"), None);
-    let t = VariableTable::new::<T>(enums());
+    let t = VariableTable::new::<T>();
     assert_eq!(t.item_value("mode", "one"), Ok(1));
     let err = t.item_value("mode", "three").unwrap_err();
     assert!(err.contains("one, two"), "{err}");

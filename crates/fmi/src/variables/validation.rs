@@ -21,7 +21,7 @@ impl VariableTable {
             Value::Integer(i) => *i as f64,
             _ => return Ok(()),
         };
-        if let Some(et) = var.declared_type.and_then(|t| self.enumeration(t)) {
+        if let Some(et) = &var.declared_type {
             if !et.contains(x as i32) {
                 let items: Vec<String> = et
                     .items
@@ -104,10 +104,7 @@ impl VariableTable {
                 (_, Some(_)) => bad("only Reals have units".into()),
                 _ => {}
             }
-            match (v.ty, v.declared_type) {
-                (VarType::Enumeration, Some(t)) if self.enumeration(t).is_none() => {
-                    bad(format!("enumeration type `{t}` is not declared"))
-                }
+            match (v.ty, &v.declared_type) {
                 (VarType::Enumeration, None) => bad("an Enumeration needs a declaredType".into()),
                 (VarType::Enumeration, Some(_)) | (_, None) => {}
                 (_, Some(_)) => bad("declaredType is only supported on Enumerations".into()),

@@ -126,7 +126,7 @@ impl Values {
     /// not an item (the table's checks of every value set keep it one). Panics if `v` is not
     /// an Enumeration of the type `E::TYPE`.
     pub fn item<E: FmiEnum>(&self, v: impl VarId) -> Option<E> {
-        let declared = v.declare().declared_type;
+        let declared = v.declare().declared_type.map(|t| t.name);
         assert_eq!(
             declared,
             Some(E::TYPE.name),
