@@ -425,7 +425,7 @@ impl Plant {
     /// The variable table.
     pub fn table() -> &'static VariableTable {
         static TABLE: OnceLock<VariableTable> = OnceLock::new();
-        TABLE.get_or_init(|| VariableTable::new::<PlantVar>())
+        TABLE.get_or_init(VariableTable::new::<PlantVar>)
     }
 
     /// The simulation, if built.

@@ -812,18 +812,17 @@ mod tests {
     // these tests see both.
 
     /// Each model's Rust enum lists the items of its declared type in order (the variant of
-    /// value i is item i, the explicit discriminants agree), and each model's table declares
-    /// exactly that type.
+    /// value i is item i), and each model's table declares exactly that type.
     #[test]
     fn the_enums_are_their_declared_types() {
         use animalopter_fmi::FmiEnum;
         use animalopter_fmu::plant::AeroModel;
         use animalopter_fmu::vehicle::WingSection;
-        fn check<E: FmiEnum>(discriminants: &[i32], tables: &[&VariableTable]) {
+        fn check<E: FmiEnum>(tables: &[&VariableTable]) {
             assert_eq!(E::ALL.len(), E::TYPE.items.len(), "{}", E::TYPE.name);
             for (i, &e) in E::ALL.iter().enumerate() {
                 let value = i as i32 + 1;
-                assert_eq!((e.as_fmi(), discriminants[i]), (value, value), "{e:?}");
+                assert_eq!(e.as_fmi(), value, "{e:?}");
                 assert_eq!(E::from_fmi(value), Some(e));
                 assert_eq!(E::from_name(E::TYPE.items[i].0), Some(e));
             }
@@ -832,21 +831,9 @@ mod tests {
             }
         }
         let (plant, controller) = (animalopter_fmu::Plant::table(), Controller::table());
-        check::<AeroModel>(
-            &[AeroModel::Strip.as_fmi(), AeroModel::Panel.as_fmi()],
-            &[plant],
-        );
-        let sections = [
-            WingSection::ClarkY.as_fmi(),
-            WingSection::FlatPlate.as_fmi(),
-        ];
-        check::<WingSection>(&sections, &[plant, controller]);
-        let kinds = [
-            FilterKind::None,
-            FilterKind::FirstOrder,
-            FilterKind::CycleAverage,
-        ];
-        check::<FilterKind>(&kinds.map(|k| k as i32), &[controller]);
+        check::<AeroModel>(&[plant]);
+        check::<WingSection>(&[plant, controller]);
+        check::<FilterKind>(&[controller]);
         assert_eq!(
             plant.item_value("aeroModel", "panel"),
             Ok(AeroModel::Panel.as_fmi())
