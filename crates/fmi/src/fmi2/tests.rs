@@ -403,19 +403,9 @@ const MASK_MSG: &str = "not allowed in state";
 /// otherwise.
 #[test]
 fn every_call_in_every_state_follows_the_mask() {
-    let states = [
-        State::Instantiated,
-        State::InitializationMode,
-        State::StepComplete,
-        State::StepInProgress,
-        State::StepFailed,
-        State::StepCanceled,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-    ];
+    // Every state an instance can be in: all but StartAndEnd, the state before one exists.
     let mut checked = 0;
-    for state in states {
+    for state in State::ALL.into_iter().filter(|&s| s != State::StartAndEnd) {
         for call in Call::ALL {
             if matches!(
                 call,
