@@ -425,6 +425,8 @@ fn figures(tr: &Trajectory, ripple: &Ripple, out: &Path, title: &str) -> Result<
 
 fn run() -> Result<(), String> {
     let o = parse()?;
+    // Why a step is refused or discarded, in the FMUs' own words, on stderr.
+    master::log_fmu_messages();
     let plant = Fmu::load(&o.fmu_dir, "Animalopter")?;
     let ctrl = Fmu::load(&o.fmu_dir, "NidController")?;
     std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;

@@ -39,6 +39,36 @@ pub fn fmu_dir() -> PathBuf {
     }
 }
 
+/// rust-fmi passes the FMUs' log messages to the `log` facade (module `logger`, target: the
+/// instance name; an fmi2Discard as `Trace`, fmi2Error and fmi2Fatal as `Error`). This writes the warnings,
+/// discards and errors to stderr, `<instance>: <message>`, so that a program that flies the
+/// FMUs says why a step failed. For programs (the examples): it installs the process's logger,
+/// once (a later call, or another logger installed first, leaves that one in place).
+pub fn log_fmu_messages() {
+    struct Stderr;
+    impl log::Log for Stderr {
+        fn enabled(&self, m: &log::Metadata) -> bool {
+            m.level() != log::Level::Info && m.level() != log::Level::Debug
+        }
+        fn log(&self, r: &log::Record) {
+            // rust-fmi's own trace (module fmi::…) is not the FMUs'.
+            if self.enabled(r.metadata()) && r.module_path() == Some("logger") {
+                let what = match r.level() {
+                    log::Level::Trace => "discard",
+                    log::Level::Warn => "warning",
+                    _ => "error",
+                };
+                eprintln!("{} ({what}): {}", r.target(), r.args());
+            }
+        }
+        fn flush(&self) {}
+    }
+    static LOGGER: Stderr = Stderr;
+    if log::set_logger(&LOGGER).is_ok() {
+        log::set_max_level(log::LevelFilter::Trace);
+    }
+}
+
 /// One imported FMU with its variables by name.
 pub struct Fmu {
     pub import: Fmi2Import,
