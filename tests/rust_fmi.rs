@@ -1,4 +1,4 @@
-//! Both FMUs through an independent FMI 2.0 importer, rust-fmi (`fmi` 0.8): it unzips the .fmu,
+//! The three FMUs through an independent FMI 2.0 importer, rust-fmi (`fmi` 0.8): it unzips the .fmu,
 //! parses modelDescription.xml with its own schema, loads the .so, instantiates for co-simulation,
 //! steps, reads outputs, and round-trips FMU states (get/set, and serialize/deserialize into a second
 //! instance). The FMU states must reproduce the trajectory exactly: the same computation from the same
@@ -79,7 +79,9 @@ impl Run {
     }
 }
 
-fn round_trip(id: &str) {
+/// `integers`: Integer or Enumeration parameters set on the first instance before its
+/// initialization (the second takes everything from the serialized state).
+fn round_trip(id: &str, integers: &[(&str, i32)]) {
     let import: Fmi2Import = fmi::import::from_path(fmu_path(id)).expect("rust-fmi import");
     let md = import.model_description();
     assert_eq!(md.fmi_version, "2.0");
@@ -113,6 +115,16 @@ fn round_trip(id: &str) {
         .expect("instantiate");
     assert_eq!(inst.get_version(), "2.0");
     inst.setup_experiment(None, run.t0, None).unwrap();
+    for (name, value) in integers {
+        let vr = md
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == *name)
+            .unwrap_or_else(|| panic!("{id} has no {name}"))
+            .value_reference;
+        inst.set_integer(&[vr], &[*value]).ok().expect(name);
+    }
     inst.enter_initialization_mode().unwrap();
     let y_init = run.read(&mut inst);
     inst.exit_initialization_mode().unwrap();
@@ -176,11 +188,17 @@ fn round_trip(id: &str) {
         run.names.len(),
         run.h
     );
-    if id == "Animalopter" {
-        // The wings flap whatever the inputs, so the plant's state certainly moved.
+    // The wings flap whatever the inputs, so the plant's state certainly moved; the
+    // Atmosphere's turbulence moves the wind.
+    let must_move = match id {
+        "Animalopter" => Some("flapAngle"),
+        "Atmosphere" => Some("wind.down"),
+        _ => None,
+    };
+    if let Some(name) = must_move {
         assert!(
-            moved.iter().any(|n| *n == "flapAngle"),
-            "{id}: flapAngle did not move"
+            moved.iter().any(|n| *n == name),
+            "{id}: {name} did not move"
         );
     }
     inst.terminate().unwrap();
@@ -189,10 +207,17 @@ fn round_trip(id: &str) {
 
 #[test]
 fn plant_steps_and_round_trips_fmu_state() {
-    round_trip("Animalopter");
+    round_trip("Animalopter", &[]);
 }
 
 #[test]
 fn controller_steps_and_round_trips_fmu_state() {
-    round_trip("NidController");
+    round_trip("NidController", &[]);
+}
+
+/// In moderate turbulence (`turbulence.severity` = 3), so the series and its generator are in
+/// the state.
+#[test]
+fn atmosphere_steps_and_round_trips_fmu_state() {
+    round_trip("Atmosphere", &[("turbulence.severity", 3)]);
 }
