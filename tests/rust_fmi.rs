@@ -123,7 +123,7 @@ fn round_trip(id: &str, integers: &[(&str, i32)]) {
             .find(|v| v.name == *name)
             .unwrap_or_else(|| panic!("{id} has no {name}"))
             .value_reference;
-        inst.set_integer(&[vr], &[*value]).ok().expect(name);
+        assert!(inst.set_integer(&[vr], &[*value]).is_ok(), "{name}");
     }
     inst.enter_initialization_mode().unwrap();
     let y_init = run.read(&mut inst);
