@@ -154,7 +154,8 @@ fn a_vertical_gust_raises_the_angle_of_attack_at_once() {
 /// In periodic level flight (the default trim, still air) the accelerometer at O reads, over
 /// a flapping cycle, the body-axis image of −g: (g sin θ, 0, −g cos θ) averaged over the
 /// cycle's attitudes. The trim is periodic to its shooting tolerance, so the body's mean
-/// acceleration vanishes; 1 % of g is the bound, the measured difference is printed.
+/// acceleration vanishes to that tolerance: 1 % of g leaves room for it and for the attitude's
+/// ripple within the cycle (measured: 0.006 m/s², printed).
 #[test]
 fn an_accelerometer_in_level_trim_reads_minus_g() {
     let mut m = plant([0.0; 3]);
