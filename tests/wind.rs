@@ -19,8 +19,16 @@ use fmi_calls::{file_uri, Master};
 const H: f64 = 1e-3;
 
 fn plant(wind: [f64; 3]) -> Master<Plant> {
+    plant_with(wind, &[])
+}
+
+/// The plant with the Integer or Enumeration parameters `integers` set, in the wind `wind`.
+fn plant_with(wind: [f64; 3], integers: &[(&str, i32)]) -> Master<Plant> {
     let dir = animalopter_test_kit::resources::dir::<Plant>();
     let mut m = Master::<Plant>::new(Some(&file_uri(&dir))).expect("instantiate");
+    for (name, n) in integers {
+        assert_eq!(m.set_integer(name, *n), fmi2OK, "{name}");
+    }
     for (name, w) in ["wind.north", "wind.east", "wind.down"].iter().zip(wind) {
         assert_eq!(m.set_real(name, w), fmi2OK, "{name}");
     }
@@ -46,15 +54,7 @@ fn a_steady_headwind_moves_the_ground_track_only() {
         (slower - 2.0).abs() < 1e-12,
         "the ground speed at the start: {slower}"
     );
-    let mut worst: f64 = 0.0;
-    for _ in 0..3000 {
-        assert_eq!(still.step(H), fmi2OK);
-        assert_eq!(windy.step(H), fmi2OK);
-        for name in ["V", "alpha", "theta", "q", "altitude", "CL"] {
-            worst = worst.max((still.real(name) - windy.real(name)).abs());
-        }
-    }
-    let shorter = still.real("x") - windy.real("x");
+    let (shorter, worst) = side_by_side(&mut still, &mut windy, 3000);
     println!(
         "after 3 s: ground track {:.6} m in still air, {:.6} m in the headwind (shorter by \
          {shorter:.9} m); largest difference of the air-relative flight {worst:.2e}",
@@ -67,6 +67,21 @@ fn a_steady_headwind_moves_the_ground_track_only() {
         "the flight relative to the air differs by {worst}"
     );
     assert!(windy.real("y").abs() < 1e-12, "no drift across a headwind");
+}
+
+/// Flies `still` and `windy` `steps` steps side by side; returns how much shorter the windy
+/// ground track north is and the largest difference of the flight relative to the air (V, α,
+/// θ, q, altitude, CL) at any step.
+fn side_by_side(still: &mut Master<Plant>, windy: &mut Master<Plant>, steps: usize) -> (f64, f64) {
+    let mut worst: f64 = 0.0;
+    for _ in 0..steps {
+        assert_eq!(still.step(H), fmi2OK);
+        assert_eq!(windy.step(H), fmi2OK);
+        for name in ["V", "alpha", "theta", "q", "altitude", "CL"] {
+            worst = worst.max((still.real(name) - windy.real(name)).abs());
+        }
+    }
+    (still.real("x") - windy.real("x"), worst)
 }
 
 /// A sharp-edged updraft of Δw = 0.5 m/s (wind.down = −0.5) from the trim, against the same
@@ -189,32 +204,18 @@ fn an_accelerometer_in_level_trim_reads_minus_g() {
 /// per cycle, `tests/flight_panel.rs`), 0.3 s; the same tolerances as the strip theory's.
 #[test]
 fn the_panel_wake_is_convected_with_the_air() {
-    let panel = |wind: [f64; 3]| {
-        let dir = animalopter_test_kit::resources::dir::<Plant>();
-        let mut m = Master::<Plant>::new(Some(&file_uri(&dir))).expect("instantiate");
-        assert_eq!(m.set_integer("aeroModel", 2), fmi2OK);
-        for (name, n) in [
-            ("panel.chordwise", 2),
-            ("panel.spanwise", 6),
-            ("panel.stepsPerCycle", 20),
-            ("panel.wakeCycles", 2),
-        ] {
-            assert_eq!(m.set_integer(name, n), fmi2OK, "{name}");
-        }
-        assert_eq!(m.set_real("wind.north", wind[0]), fmi2OK);
-        assert_eq!(m.init(), fmi2OK);
-        m
-    };
-    let (mut still, mut windy) = (panel([0.0; 3]), panel([-2.0, 0.0, 0.0]));
-    let mut worst: f64 = 0.0;
-    for _ in 0..300 {
-        assert_eq!(still.step(H), fmi2OK);
-        assert_eq!(windy.step(H), fmi2OK);
-        for name in ["V", "alpha", "theta", "q", "altitude", "CL"] {
-            worst = worst.max((still.real(name) - windy.real(name)).abs());
-        }
-    }
-    let shorter = still.real("x") - windy.real("x");
+    let panel = [
+        ("aeroModel", 2),
+        ("panel.chordwise", 2),
+        ("panel.spanwise", 6),
+        ("panel.stepsPerCycle", 20),
+        ("panel.wakeCycles", 2),
+    ];
+    let (mut still, mut windy) = (
+        plant_with([0.0; 3], &panel),
+        plant_with([-2.0, 0.0, 0.0], &panel),
+    );
+    let (shorter, worst) = side_by_side(&mut still, &mut windy, 300);
     println!("panel method, 0.3 s: track shorter by {shorter:.9} m, air-relative flight within {worst:.2e}");
     assert!((shorter - 0.6).abs() < 1e-9, "shorter by {shorter} m");
     assert!(

@@ -168,15 +168,11 @@ impl Atmosphere {
         self.air.as_ref()
     }
 
-    /// Builds the wind history for `values` unless the current one has that configuration and
-    /// start (masters read outputs in initialization mode after every set).
+    /// Builds the wind history for `values` (masters read outputs in initialization mode after
+    /// every set; building one is a few draws of the generator). On `Err` the previous stays.
     fn ensure_air(&mut self, values: &Values) -> Result<&Air, String> {
-        let (config, track) = (config_of(values), track_of(values));
-        let fresh = Air::new(config, &track)?;
-        if self.air.as_ref() != Some(&fresh) {
-            self.air = Some(fresh);
-        }
-        Ok(self.air.as_ref().expect("built above"))
+        let air = Air::new(config_of(values), &track_of(values))?;
+        Ok(self.air.insert(air))
     }
 }
 
@@ -250,10 +246,7 @@ feedthrough: the step advances the series with the inputs at its start.</p>";
     fn calculate_outputs(&mut self, phase: Phase, _t: f64, values: &mut Values) {
         match phase {
             Phase::Initialization => match self.ensure_air(values) {
-                Ok(air) => {
-                    let air = air.clone();
-                    write_wind(&air, values);
-                }
+                Ok(air) => write_wind(air, values),
                 // ExitInitializationMode will report why; until then no wind is shown.
                 Err(_) => {
                     for v in [
@@ -267,8 +260,7 @@ feedthrough: the step advances the series with the inputs at its start.</p>";
             },
             Phase::Simulation => {
                 if let Some(air) = &self.air {
-                    let air = air.clone();
-                    write_wind(&air, values);
+                    write_wind(air, values);
                 }
             }
         }

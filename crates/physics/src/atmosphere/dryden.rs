@@ -96,14 +96,11 @@ impl Dryden {
 
     /// The turbulence velocity (u, v, w in the turbulence axes, m/s) now.
     pub fn velocity(&self, scales: &DrydenScales) -> [f64; 3] {
-        let [_, v, w] = std::array::from_fn(|i| {
-            if i == 0 {
-                0.0
-            } else {
-                transverse_output(&self.vw[i - 1], scales.sigma[i])
-            }
-        });
-        [scales.sigma[0] * self.u, v, w]
+        [
+            scales.sigma[0] * self.u,
+            transverse_output(&self.vw[0], scales.sigma[1]),
+            transverse_output(&self.vw[1], scales.sigma[2]),
+        ]
     }
 
     /// Advances the series by `ds` metres of flight through the air (exact for any `ds` ≥ 0).
