@@ -242,21 +242,38 @@ fn plant_setups() -> Vec<Vec<(&'static str, Value)>> {
     vec![cheap(), tunnel, panel, free_in_wind, tunnel_in_wind]
 }
 
-#[test]
-fn plant_initial_unknowns_depend_on_what_is_declared() {
-    let (knowns, unknowns) = (knowns::<Plant>(), initial_unknowns::<Plant>());
+/// Each known of `M` perturbed in initialization mode at each base configuration: the initial
+/// unknowns that change are those declared in `<InitialUnknowns>` (`masked`: structural ones no
+/// base point shows). `fixed`: the knowns whose limits allow no other value.
+fn initial_unknowns_depend_on_what_is_declared<M: FmuModel>(
+    setups: Vec<Vec<(&'static str, Value)>>,
+    fixed: &[&str],
+    masked: impl Fn(&str, &str) -> bool,
+) {
+    let (knowns, unknowns) = (knowns::<M>(), initial_unknowns::<M>());
     let mut seen = Deps::new();
-    for setup in plant_setups() {
-        let mut m = master::<Plant>(&setup);
+    for setup in setups {
+        let mut m = master::<M>(&setup);
         assert_eq!(m.enter_initialization(), fmi2OK);
-        let fixed = perturb_each(&m, &setup, &knowns, &unknowns, &mut seen);
-        assert_eq!(fixed, ["wing.thickness"]);
+        assert_eq!(
+            perturb_each(&m, &setup, &knowns, &unknowns, &mut seen),
+            fixed
+        );
     }
     compare(
         "initial unknown",
         &unknowns,
-        declared_initially::<Plant>,
+        declared_initially::<M>,
         &seen,
+        masked,
+    );
+}
+
+#[test]
+fn plant_initial_unknowns_depend_on_what_is_declared() {
+    initial_unknowns_depend_on_what_is_declared::<Plant>(
+        plant_setups(),
+        &["wing.thickness"],
         plant_masked,
     );
 }
@@ -359,14 +376,6 @@ fn controller_setups() -> Vec<Vec<(&'static str, Value)>> {
 }
 #[test]
 fn controller_initial_unknowns_depend_on_what_is_declared() {
-    let (knowns, unknowns) = (knowns::<Controller>(), initial_unknowns::<Controller>());
-    let mut seen = Deps::new();
-    for setup in controller_setups() {
-        let mut m = master::<Controller>(&setup);
-        assert_eq!(m.enter_initialization(), fmi2OK);
-        let fixed = perturb_each(&m, &setup, &knowns, &unknowns, &mut seen);
-        assert_eq!(fixed, ["wing.thickness"]);
-    }
     // Declared on the structure (γ0 follows θ_ref, which outer.thetaMax is seen to limit; θ_ref
     // follows limit.featherAmplitudeMin), not shown at any base point: another limit masks
     // them there.
@@ -374,11 +383,9 @@ fn controller_initial_unknowns_depend_on_what_is_declared() {
         ("featherAmplitude", "outer.thetaMin"),
         ("theta_ref", "limit.featherAmplitudeMax"),
     ];
-    compare(
-        "initial unknown",
-        &unknowns,
-        declared_initially::<Controller>,
-        &seen,
+    initial_unknowns_depend_on_what_is_declared::<Controller>(
+        controller_setups(),
+        &["wing.thickness"],
         |u, k| unseen.contains(&(u, k)),
     );
 }
@@ -636,21 +643,9 @@ fn atmosphere_setups() -> Vec<Vec<(&'static str, Value)>> {
 
 #[test]
 fn atmosphere_initial_unknowns_depend_on_what_is_declared() {
-    let (knowns, unknowns) = (knowns::<Atmosphere>(), initial_unknowns::<Atmosphere>());
-    let mut seen = Deps::new();
-    for setup in atmosphere_setups() {
-        let mut m = master::<Atmosphere>(&setup);
-        assert_eq!(m.enter_initialization(), fmi2OK);
-        let fixed = perturb_each(&m, &setup, &knowns, &unknowns, &mut seen);
-        assert!(fixed.is_empty(), "{fixed:?}");
-    }
-    compare(
-        "initial unknown",
-        &unknowns,
-        declared_initially::<Atmosphere>,
-        &seen,
-        |_, _| false,
-    );
+    initial_unknowns_depend_on_what_is_declared::<Atmosphere>(atmosphere_setups(), &[], |_, _| {
+        false
+    });
 }
 
 #[test]
