@@ -419,36 +419,8 @@ fn fly_in(
     let mut p = start_plant(plant, sc)?;
     let mut c = start_controller(ctrl, plant, sc)?;
     let mut a = match air {
-        Some(air) => {
-            let mut a = ok(
-                air.fmu.import.instantiate_cs("atmosphere", false, true),
-                "atmosphere",
-            )?;
-            ok(
-                a.setup_experiment(None, 0.0, Some(sc.t_end)),
-                "atmosphere setup",
-            )?;
-            set_params(&mut a, air.fmu, &air.params)?;
-            Some((a, air.fmu.vrs(&WIND), air.fmu.vrs(&TRACK)))
-        }
+        Some(air) => Some(AirLink::start(air, plant, sc)?),
         None => None,
-    };
-    let (wind_in, track_out) = (plant.vrs(&WIND), plant.vrs(&TRACK));
-    let (mut wind, mut track) = ([0.0; 3], [0.0; 4]);
-    // The wind at the current point into the plant; the plant's track there into the
-    // Atmosphere (for its next step).
-    let couple_air = |p: &mut InstanceCS,
-                      a: &mut Option<(InstanceCS, Vec<u32>, Vec<u32>)>,
-                      wind: &mut [f64; 3],
-                      track: &mut [f64; 4]|
-     -> Result<(), String> {
-        if let Some((a, wind_out, track_in)) = a {
-            ok(a.get_real(wind_out, wind), "atmosphere wind")?;
-            ok(p.set_real(&wind_in, wind), "plant wind")?;
-            ok(p.get_real(&track_out, track), "plant track")?;
-            ok(a.set_real(track_in, track), "atmosphere track")?;
-        }
-        Ok(())
     };
     let y_vrs = plant.vrs(&MEASURED);
     let u_in = plant.vrs(&CONTROLS);
@@ -459,17 +431,17 @@ fn fly_in(
 
     // Initialization: the controller's measurements are the plant's initial outputs, and the
     // plant starts with the controller's first control.
-    if let Some((a, _, _)) = &mut a {
-        ok(a.enter_initialization_mode(), "atmosphere init")?;
+    if let Some(a) = &mut a {
+        ok(a.inst.enter_initialization_mode(), "atmosphere init")?;
     }
     ok(p.enter_initialization_mode(), "plant init")?;
     ok(c.enter_initialization_mode(), "controller init")?;
-    // The Atmosphere's initial wind from the plant's initial track, into the plant.
-    if let Some((a, _, track_in)) = &mut a {
-        ok(p.get_real(&track_out, &mut track), "plant track")?;
-        ok(a.set_real(track_in, &track), "atmosphere track")?;
+    // The Atmosphere's initial wind from the plant's initial track (its altitude sets the
+    // turbulence's scales), into the plant, and the track relative to that wind back.
+    if let Some(a) = &mut a {
+        a.track_from(&mut p)?;
+        a.couple(&mut p)?;
     }
-    couple_air(&mut p, &mut a, &mut wind, &mut track)?;
     let mut y = [0.0; 5];
     ok(p.get_real(&y_vrs, &mut y), "plant y0")?;
     ok(c.set_real(&cy_in, &y), "controller y0")?;
@@ -478,8 +450,8 @@ fn fly_in(
     ok(p.set_real(&u_in, &u[..2]), "plant u0")?;
     ok(p.exit_initialization_mode(), "plant exit init")?;
     ok(c.exit_initialization_mode(), "controller exit init")?;
-    if let Some((a, _, _)) = &mut a {
-        ok(a.exit_initialization_mode(), "atmosphere exit init")?;
+    if let Some(a) = &mut a {
+        ok(a.inst.exit_initialization_mode(), "atmosphere exit init")?;
     }
 
     let n = (sc.t_end / sc.h).round() as usize;
@@ -498,7 +470,9 @@ fn fly_in(
     for k in 0..=n {
         let refs = commands.at(sc, t);
         ok(c.set_real(&ref_vrs, &refs), "refs")?;
-        couple_air(&mut p, &mut a, &mut wind, &mut track)?;
+        if let Some(a) = &mut a {
+            a.couple(&mut p)?;
+        }
         match sc.coupling {
             Coupling::Ordered => {
                 ok(p.get_real(&y_vrs, &mut y), "plant y")?;
@@ -521,18 +495,17 @@ fn fly_in(
             held
         };
         let row = trajectory_row(t, &all, held, u[2], refs);
-        if a.is_some() {
-            tr.push_row(row.chain(wind));
-        } else {
-            tr.push_row(row);
+        match &a {
+            Some(a) => tr.push_row(row.chain(a.wind)),
+            None => tr.push_row(row),
         }
         if k == n {
             break;
         }
         ok_at(p.do_step(t, sc.h, true), "plant step", t)?;
         ok_at(c.do_step(t, sc.h, true), "controller step", t)?;
-        if let Some((a, _, _)) = &mut a {
-            ok_at(a.do_step(t, sc.h, true), "atmosphere step", t)?;
+        if let Some(a) = &mut a {
+            ok_at(a.inst.do_step(t, sc.h, true), "atmosphere step", t)?;
         }
         if sc.coupling == Coupling::Jacobi {
             ok(p.get_real(&y_vrs, &mut y), "plant y")?;
@@ -546,10 +519,57 @@ fn fly_in(
     }
     ok(p.terminate(), "plant terminate")?;
     ok(c.terminate(), "controller terminate")?;
-    if let Some((a, _, _)) = &mut a {
-        ok(a.terminate(), "atmosphere terminate")?;
+    if let Some(a) = &mut a {
+        ok(a.inst.terminate(), "atmosphere terminate")?;
     }
     Ok(tr)
+}
+
+/// The Atmosphere's instance in [`fly_in_air`] and its connections to the plant.
+struct AirLink {
+    inst: InstanceCS,
+    /// Value references: the Atmosphere's wind outputs and track inputs, the plant's.
+    wind_out: Vec<u32>,
+    track_in: Vec<u32>,
+    wind_in: Vec<u32>,
+    track_out: Vec<u32>,
+    /// The wind last passed to the plant.
+    wind: [f64; 3],
+}
+
+impl AirLink {
+    /// The Atmosphere instantiated with its parameters, before initialization mode.
+    fn start(air: &Air, plant: &Fmu, sc: &Scenario) -> Result<Self, String> {
+        Ok(AirLink {
+            inst: instantiate(air.fmu, "atmosphere", sc, &air.params)?,
+            wind_out: air.fmu.vrs(&WIND),
+            track_in: air.fmu.vrs(&TRACK),
+            wind_in: plant.vrs(&WIND),
+            track_out: plant.vrs(&TRACK),
+            wind: [0.0; 3],
+        })
+    }
+
+    /// The plant's track now into the Atmosphere (for its next step).
+    fn track_from(&mut self, p: &mut InstanceCS) -> Result<(), String> {
+        let mut track = [0.0; 4];
+        ok(p.get_real(&self.track_out, &mut track), "plant track")?;
+        ok(
+            self.inst.set_real(&self.track_in, &track),
+            "atmosphere track",
+        )?;
+        Ok(())
+    }
+
+    /// The wind now into the plant, then the plant's track (relative to that wind) back.
+    fn couple(&mut self, p: &mut InstanceCS) -> Result<(), String> {
+        ok(
+            self.inst.get_real(&self.wind_out, &mut self.wind),
+            "atmosphere wind",
+        )?;
+        ok(p.set_real(&self.wind_in, &self.wind), "plant wind")?;
+        self.track_from(p)
+    }
 }
 
 /// The controller outputs the master reads: the controls and the commanded pitch.
@@ -599,25 +619,32 @@ fn trajectory_row<'a>(
 
 /// The plant instantiated with the scenario's parameters, before initialization mode.
 fn start_plant(plant: &Fmu, sc: &Scenario) -> Result<InstanceCS, String> {
-    let mut p = ok(plant.import.instantiate_cs("plant", false, true), "plant")?;
-    ok(p.setup_experiment(None, 0.0, Some(sc.t_end)), "plant setup")?;
-    set_params(&mut p, plant, &plant_parameters(sc, plant))?;
+    let mut p = instantiate(plant, "plant", sc, &plant_parameters(sc, plant))?;
     set_integers(&mut p, plant, &sc.plant_integers)?;
     Ok(p)
+}
+
+/// An instance `name` of `fmu` for the scenario's time span with the parameters `params`,
+/// before initialization mode.
+fn instantiate(
+    fmu: &Fmu,
+    name: &str,
+    sc: &Scenario,
+    params: &[(String, f64)],
+) -> Result<InstanceCS, String> {
+    let mut inst = ok(fmu.import.instantiate_cs(name, false, true), name)?;
+    ok(
+        inst.setup_experiment(None, 0.0, Some(sc.t_end)),
+        &format!("{name} setup"),
+    )?;
+    set_params(&mut inst, fmu, params)?;
+    Ok(inst)
 }
 
 /// The controller instantiated with the scenario's parameters and its commands at t = 0,
 /// before initialization mode.
 fn start_controller(ctrl: &Fmu, plant: &Fmu, sc: &Scenario) -> Result<InstanceCS, String> {
-    let mut c = ok(
-        ctrl.import.instantiate_cs("controller", false, true),
-        "controller",
-    )?;
-    ok(
-        c.setup_experiment(None, 0.0, Some(sc.t_end)),
-        "controller setup",
-    )?;
-    set_params(&mut c, ctrl, &sc.controller_params)?;
+    let mut c = instantiate(ctrl, "controller", sc, &sc.controller_params)?;
     ok(
         c.set_real(&ctrl.vrs(&REFERENCES), &references(sc, plant, 0.0)),
         "refs",
