@@ -67,16 +67,23 @@ impl Random {
 mod tests {
     use super::*;
 
-    /// The first outputs of xoshiro256++ from the state {1, 2, 3, 4}, as its authors' reference
-    /// implementation gives them.
+    /// The first ten outputs of xoshiro256++ from the state {1, 2, 3, 4}, as its authors'
+    /// reference implementation gives them (`data/xoshiro256pp_state_1_2_3_4.csv`, provenance
+    /// in `data/README.md`).
     #[test]
     fn xoshiro_matches_its_reference_sequence() {
+        let reference: Vec<u64> = include_str!("../../data/xoshiro256pp_state_1_2_3_4.csv")
+            .lines()
+            .skip(1)
+            .map(|l| l.trim().parse().expect("a 64-bit output"))
+            .collect();
+        assert_eq!(reference.len(), 10);
         let mut r = Random {
             s: [1, 2, 3, 4],
             spare: None,
         };
-        let first: Vec<u64> = (0..3).map(|_| r.next_u64()).collect();
-        assert_eq!(first, [41943041, 58720359, 3588806011781223]);
+        let ours: Vec<u64> = (0..reference.len()).map(|_| r.next_u64()).collect();
+        assert_eq!(ours, reference);
     }
 
     /// Normal deviates: mean 0 and variance 1 within 4 standard errors over 10⁶ draws, and the
