@@ -57,6 +57,19 @@ class CycleMean:
         return self.sum / len(self.window)
 
 
+class Unwrap:
+    """An angle made continuous: psi jumps by 2 pi at +-180 deg, this adds the whole turns."""
+
+    def __init__(self):
+        self.last, self.turns = None, 0.0
+
+    def __call__(self, x):
+        if self.last is not None and abs(x - self.last) > math.pi:
+            self.turns -= math.copysign(2 * math.pi, x - self.last)
+        self.last = x
+        return x + self.turns
+
+
 class LateralController:
     """Heading -> bank -> differential feathering, and a rudder against sideslip: proportional loops on cycle
     means (rad). The gains were chosen by a small grid over 20 s flights (overshoot, settling); rate feedback on
@@ -69,15 +82,12 @@ class LateralController:
         self.k_bank, self.k_beta = k_bank, k_beta
         self.differential_max, self.rudder_max = differential_max, rudder_max
         self.means = {name: CycleMean(samples_per_cycle) for name in ["phi", "psi", "beta"]}
-        self.last_psi, self.turns = None, 0.0
+        self.heading = Unwrap()
 
     def __call__(self, y, heading_ref):
-        # The heading unwrapped (psi jumps by 2 pi at +-180 deg), then every signal's cycle mean.
-        psi = y["psi"]
-        if self.last_psi is not None and abs(psi - self.last_psi) > math.pi:
-            self.turns -= math.copysign(2 * math.pi, psi - self.last_psi)
-        self.last_psi = psi
-        m = {name: f(psi + self.turns if name == "psi" else y[name]) for name, f in self.means.items()}
+        # The heading made continuous, then every signal's cycle mean.
+        psi = self.heading(y["psi"])
+        m = {name: f(psi if name == "psi" else y[name]) for name, f in self.means.items()}
         bank_ref = max(-self.bank_max, min(self.bank_max, self.k_heading * (heading_ref - m["psi"])))
         # Positive Delta rolls left (P < 0): a bank error to the right asks for a negative Delta.
         differential = -self.k_bank * (bank_ref - m["phi"])
@@ -183,12 +193,8 @@ def plot(columns, rows, samples, path):
 
 
 def unwrap(x):
-    out, turns = [], 0.0
-    for k, v in enumerate(x):
-        if k and abs(v - x[k - 1]) > math.pi:
-            turns -= math.copysign(2 * math.pi, v - x[k - 1])
-        out.append(v + turns)
-    return out
+    u = Unwrap()
+    return [u(v) for v in x]
 
 
 def main():

@@ -36,7 +36,9 @@ def test_a_90_degree_heading_change_on_top_of_the_nid_controller():
     assert np.all(np.abs(col["altitude"] - h_trim) < 0.3)
     turning = (t >= 3.0) & (t <= 4.2)
     rate = np.gradient(psi, t)[turning]
-    banked = 9.81 * np.tan(phi[turning]) / v[turning]
+    from fmpy import read_model_description
+    g = hc.real_starts(read_model_description(str(hc.FMU_DIR / "Animalopter.fmu")))["gravity"]
+    banked = g * np.tan(phi[turning]) / v[turning]
     ratio = rate.mean() / banked.mean()
     print(f"turn 3.0-4.2 s: heading rate {math.degrees(rate.mean()):.2f} deg/s, g tan(phi)/V "
           f"{math.degrees(banked.mean()):.2f} deg/s ({ratio:.3f})")
