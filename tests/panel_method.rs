@@ -455,11 +455,18 @@ fn kelvin_total_circulation_is_conserved() {
 /// flapping and feathering): side force, rolling and yawing moments vanish and both agree,
 /// to `tol` relative.
 fn check_symmetry(free_wake: bool, steps: usize, tol: f64) {
-    let mut kin = ptera_wing(5e-3, 20.0, 10.0);
+    let cfg = PanelConfig {
+        steps_per_cycle: 40,
+        free_wake,
+        ..PanelConfig::reference()
+    };
+    check_symmetry_of(cfg, 5e-3, steps, tol);
+}
+
+/// [`check_symmetry`] for the configuration `cfg` and root gap `gap` (m).
+fn check_symmetry_of(cfg: PanelConfig, gap: f64, steps: usize, tol: f64) {
+    let mut kin = ptera_wing(gap, 20.0, 10.0);
     kin.feather_amplitude = 10f64.to_radians();
-    let mut cfg = PanelConfig::reference();
-    cfg.steps_per_cycle = 40;
-    cfg.free_wake = free_wake;
     let mut full_cfg = cfg;
     full_cfg.mirror = false;
     let body = BodyMotion {
@@ -484,7 +491,10 @@ fn check_symmetry(free_wake: bool, steps: usize, tol: f64) {
         ];
         worst = errs.iter().fold(worst, |m, e| m.max(*e));
     }
-    println!("free wake {free_wake}: worst relative asymmetry {worst:.2e}");
+    println!(
+        "free wake {}, root wakes joined {}: worst relative asymmetry {worst:.2e}",
+        cfg.free_wake, cfg.joined_root_wake
+    );
     assert!(worst < tol, "{worst:.2e}");
     assert!(half.is_mirrored());
     // A sideslip step turns the mirror off and produces a side force.
@@ -505,6 +515,127 @@ fn symmetric_motion_has_no_side_force_or_roll_and_mirror_is_exact() {
     // the wing (here after ~25 steps) round-off differences grow by orders of magnitude per
     // step, so the exact-symmetry check covers the first 20 steps.
     check_symmetry(true, 20, 1e-12);
+}
+
+// Free wake with the two roots' wakes joined (`PanelConfig::joined_root_wake`, the plant's
+// setting; docs/panel-method.md, "Root wake"). With them apart, the roots' trailing vortices
+// (opposite in sense, a few millimetres apart, the roots crossing the plane of symmetry at
+// the bottom of the stroke) drive each other at about the stream's speed, onto the wing:
+// the root circulation jumps from step to step and the lift spikes, the more the shorter
+// the step (dΓ/dt). Joined, the flow repeats from cycle to cycle.
+
+/// CL range (max − min) of each complete cycle of n steps (n + 1 samples, both ends).
+fn cycle_ranges(cl: &[f64], n: usize) -> Vec<f64> {
+    (0..(cl.len() - 1) / n)
+        .map(|c| {
+            let w = &cl[c * n..=(c + 1) * n];
+            let max = w.iter().copied().fold(f64::MIN, f64::max);
+            max - w.iter().copied().fold(f64::MAX, f64::min)
+        })
+        .collect()
+}
+
+/// The plant's solver set-up (`PanelSettings::panel_config`) on the reference kinematics at
+/// `v`: flat plate, 160 steps per cycle, 2 cycles of wake, 6 cycles; the per-cycle CL ranges.
+fn plant_free_wake_ranges(v: f64, joined: bool) -> Vec<f64> {
+    use animalopter::dynamics::VehicleParams;
+    use animalopter::flight::PanelSettings;
+    let plant = PanelSettings::default().panel_config(&VehicleParams::default());
+    assert!(plant.joined_root_wake, "the plant joins the root wakes");
+    let cfg = PanelConfig {
+        camber: Camber::Flat,
+        steps_per_cycle: 160,
+        wake_cycles: 2,
+        // The Barnes–Hut far wake for cost (8x faster; it moves loads by 1e-4, see below).
+        tree_theta: TREE_THETA,
+        joined_root_wake: joined,
+        ..plant
+    };
+    let (cl, _) = run(cfg, ptera_wing(1e-3, 20.0, 10.0), v, 6 * 160 + 1);
+    cycle_ranges(&cl, 160)
+}
+
+#[test]
+fn joined_root_wake_flies_every_cycle_alike() {
+    // Every cycle's CL range within 1.5x of the median cycle's: with the roots' wakes apart
+    // single cycles range over 2.3-5x the others at 16 m/s and tens of times at 8 m/s (CL
+    // spikes to 65; printed). 1.5x leaves room for the first cycle's start-up (it ranges
+    // over 1.07-1.21x the periodic cycles: the impulsive start at t = 0).
+    let cases = [(8.0, true), (12.0, true), (16.0, true), (8.0, false)];
+    let results: Vec<Vec<f64>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..2)
+            .map(|t| {
+                sc.spawn(move || {
+                    cases
+                        .iter()
+                        .skip(t)
+                        .step_by(2)
+                        .map(|&(v, j)| plant_free_wake_ranges(v, j))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        let mut per_thread: Vec<_> = handles.into_iter().map(|h| h.join().unwrap()).collect();
+        (0..cases.len())
+            .map(|i| per_thread[i % 2].remove(0))
+            .collect()
+    });
+    for (&(v, joined), ranges) in cases.iter().zip(&results) {
+        let mut sorted = ranges.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = 0.5 * (sorted[2] + sorted[3]);
+        let worst = ranges
+            .iter()
+            .map(|r| (r / median).max(median / r))
+            .fold(0.0, f64::max);
+        let shown: Vec<String> = ranges.iter().map(|r| format!("{r:.3}")).collect();
+        println!(
+            "{v} m/s, root wakes {}: CL range per cycle [{}], worst / median {worst:.2}",
+            if joined { "joined" } else { "apart" },
+            shown.join(", ")
+        );
+        if joined {
+            assert!(
+                worst <= 1.5,
+                "{v} m/s: a cycle's CL range {worst:.2}x the median"
+            );
+        }
+    }
+}
+
+#[test]
+fn joined_root_wake_agrees_with_ptera_in_the_mirrored_half_solve() {
+    // PteraSoftware keeps the roots' wakes apart (its reference histories are chaotic, and
+    // break the mirror symmetry: the two-wing comparisons above). Joined, the mirrored
+    // half-solve is periodic and its single run agrees with PteraSoftware's history within
+    // the tolerances of `compare_with_ptera`: the spikes are removed without moving the
+    // statistics.
+    for (file, v) in [
+        (MWC2, 8.0),
+        ("hist_V16_pitch0_inc10_clarky_free_c4s12_mwc2.csv", 16.0),
+    ] {
+        let (mut cfg, kin) = flapping_case(v, 1e-3, true, 2);
+        cfg.joined_root_wake = true;
+        cfg.tree_theta = TREE_THETA;
+        assert!(cfg.mirror);
+        compare_with_ptera(file, cfg, kin, v);
+    }
+}
+
+#[test]
+fn joined_root_wake_keeps_the_two_wing_solve_symmetric() {
+    // The joined two-wing solve (each root wake vertex and its partner at their midpoint)
+    // stays symmetric and equal to the mirrored one through three cycles of free wake with
+    // the 1 mm root gap (climbing, pitching, feathering). Worst relative asymmetry: 1.5e-15
+    // over 20 steps, 2.3e-13 over 40, 6.3e-6 over 80 and still 6.3e-6 over 160 (one
+    // amplification of round-off between steps 40 and 80 that does not go on). With the
+    // roots' wakes apart: 1.1e-4, 0.20, 0.41, 0.45. 1e-4 separates the two by far.
+    let cfg = PanelConfig {
+        steps_per_cycle: 40,
+        joined_root_wake: true,
+        ..PanelConfig::reference()
+    };
+    check_symmetry_of(cfg, 1e-3, 120, 1e-4);
 }
 
 /// Bessel functions J_n, Y_n (n = 0, 1) of positive argument from their integral

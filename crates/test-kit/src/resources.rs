@@ -18,7 +18,13 @@ pub fn dir<M: FmuModel>() -> PathBuf {
         if std::fs::read(&path).ok().as_deref() == Some(resource.bytes) {
             continue;
         }
-        let private = dir.join(format!(".{}.{}", resource.path, std::process::id()));
+        // Private to this thread: tests of one process may write the same resource at once.
+        let private = dir.join(format!(
+            ".{}.{}.{:?}",
+            resource.path,
+            std::process::id(),
+            std::thread::current().id()
+        ));
         std::fs::write(&private, resource.bytes).expect("write a test resource");
         std::fs::rename(&private, &path).expect("move a test resource into place");
     }

@@ -45,6 +45,12 @@ impl Grid {
         [self.x[i], self.y[i], self.z[i]]
     }
 
+    /// Move vertex (r, c) to `p`.
+    pub fn set(&mut self, r: usize, c: usize, p: [f64; 3]) {
+        let i = r * self.cols + c;
+        [self.x[i], self.y[i], self.z[i]] = p;
+    }
+
     /// Append a vertex (rows fill in order).
     pub fn push(&mut self, p: [f64; 3]) {
         self.x.push(p[0]);

@@ -23,7 +23,9 @@
 //! and with a free wake their root wake vertices pass within a core radius of the other wing's
 //! root filaments. That flow is chaotic (round-off differences grow by orders of magnitude
 //! within tens of steps) and breaks the mirror symmetry, so the free-wake comparisons solve
-//! both wings and compare ensemble means (`docs/panel-method.md`).
+//! both wings and compare ensemble means (`docs/panel-method.md`). The plant instead joins the
+//! two roots' wakes into one sheet (`PanelConfig::joined_root_wake`), which makes the flow
+//! regular and removes the load spikes the roots' vortex pair causes.
 //!
 //! Cost: one step evaluates the wake's filaments (each ring's four legs, as PteraSoftware; or,
 //! with `PanelConfig::ring_cores = false`, each shared edge once with its net circulation —

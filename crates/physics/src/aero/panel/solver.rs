@@ -109,6 +109,21 @@ pub struct PanelConfig {
     pub tree_theta: f64,
     /// Threads for the Biot–Savart sums (1 = no thread spawned).
     pub threads: usize,
+    /// Join the two wing roots' wakes into one sheet: after every convection, each root wake
+    /// vertex of one wing and its partner of the other (same row) move to their midpoint.
+    ///
+    /// Why: with a root gap of a few millimetres, each root sheds a trailing vortex of its
+    /// root circulation, of opposite sense, a few millimetres from the other (the paper's
+    /// roots even cross the plane of symmetry at the bottom of the stroke, 10 deg incidence
+    /// about the leading edge). Such a pair drives itself at Γ/(2πd), about 10 m/s for
+    /// Γ ≈ 0.4 m²/s and d ≈ 5 mm: as fast as the stream, it throws the root wake vertices
+    /// forward onto the wing, whose root circulation then jumps from step to step, and
+    /// through the dΓ/dt term the lift spikes (docs/panel-method.md, "Root wake"). Behind the
+    /// trailing edge nothing separates the two roots' flows: the sheets meet, and there the
+    /// two root vortices cancel, but for the difference of the roots' circulations, which is
+    /// zero in symmetric flight. Off (PteraSoftware's model) in [`PanelConfig::reference`].
+    #[serde(default)]
+    pub joined_root_wake: bool,
     /// Solve symmetric flight with a mirror image of the right wing (half the cost). The
     /// flow is then exactly symmetric; with a free wake through interpenetrating wing roots
     /// (1 mm root gap) the two-wing flow breaks that symmetry by round-off growth, and its
@@ -142,6 +157,7 @@ impl PanelConfig {
             tree_theta: 0.0,
             threads: 1,
             mirror: true,
+            joined_root_wake: false,
         }
     }
 }
@@ -930,6 +946,33 @@ impl PanelSolver {
                 w.wake_gamma.drain(..k * ns);
                 w.wake_age.drain(..k);
             }
+        }
+        if self.cfg.joined_root_wake {
+            self.join_root_wakes();
+        }
+    }
+
+    /// The wakes of the two wing roots as one sheet (see [`PanelConfig::joined_root_wake`]):
+    /// every root wake vertex of the right wing and its partner of the left wing move to their
+    /// midpoint, which in symmetric flight lies on the plane of symmetry (mirrored: the right
+    /// wing's root wake vertices onto y = 0).
+    fn join_root_wakes(&mut self) {
+        if self.mirror {
+            let wake = &mut self.wings[0].wake;
+            for r in 0..wake.rows() {
+                let [x, _, z] = wake.at(r, 0);
+                wake.set(r, 0, [x, 0.0, z]);
+            }
+            return;
+        }
+        let [right, left] = &mut self.wings[..] else {
+            unreachable!("two wings when not mirrored")
+        };
+        for r in 0..right.wake.rows() {
+            let (a, b) = (v3(right.wake.at(r, 0)), v3(left.wake.at(r, 0)));
+            let mid = arr(&(0.5 * (a + b)));
+            right.wake.set(r, 0, mid);
+            left.wake.set(r, 0, mid);
         }
     }
 
