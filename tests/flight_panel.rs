@@ -4,7 +4,7 @@
 
 use animalopter::aero::panel::PanelSolver;
 use animalopter::aero::polar::SectionModel;
-use animalopter::aero::BodyMotion;
+use animalopter::aero::{BodyMotion, Coefficients};
 use animalopter::dynamics::Controls;
 use animalopter::flight::{AeroModel, FlightConfig, FlightSim, FlightState};
 
@@ -289,4 +289,74 @@ fn communication_steps_on_the_grid_do_not_change_the_result() {
     // both differences are RK4 errors (~1e-10 at 0.1 s); 2× leaves room for their ratio.
     assert!((oa.V - oc.V).abs() <= 2.0 * (oa.V - od.V).abs());
     assert!((oa.q - oc.q).abs() <= 2.0 * (oa.q - od.q).abs());
+}
+
+#[test]
+fn the_plants_barnes_hut_far_wake_follows_direct_sums() {
+    // The plant's solver (default lattice 4 × 12, 80 steps per cycle, 2 cycles of free wake,
+    // roots' wakes joined, Barnes–Hut far wake) against the same with direct sums, at the
+    // trim's kinematics and airspeed in the wind tunnel, over 4 cycles (the wake full from
+    // the third on). Tolerances: every sample within 1 % of the coefficient's range over the
+    // history, last-cycle means within 0.2 % (CL) and 0.001 (CD, Cm). The lattice's own
+    // discretization error is ten times that: PteraSoftware's histories on 4 × 12 and 6 × 16
+    // panels (tests/reference/ptera, 8 m/s) differ by 0.6-1.7 % in mean CL and 0.002-0.004 in
+    // mean CD; the trim and the controller use the strip theory, whose difference to the panel
+    // method is larger still.
+    let cfg = FlightConfig::trimmed_default();
+    let settings = animalopter::flight::PanelSettings {
+        wake_cycles: 2,
+        ..cfg.panel
+    };
+    let fast = settings.panel_config(&cfg.vehicle);
+    assert!(fast.tree_theta > 0.0, "the plant uses the tree");
+    let direct = animalopter::aero::panel::PanelConfig {
+        tree_theta: 0.0,
+        ..fast
+    };
+    let kin = cfg.vehicle.kinematics_for(&cfg.controls);
+    let body = BodyMotion::wind_tunnel(cfg.initial.speed, cfg.initial.alpha);
+    let n = fast.steps_per_cycle;
+    let history = |c| {
+        let mut s = PanelSolver::new(c, kin, 0.0);
+        (0..=4 * n)
+            .map(|_| {
+                let l = s.step(&body);
+                s.coefficients(&l.total(), &body)
+            })
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = std::thread::scope(|sc| {
+        let h = sc.spawn(|| history(direct));
+        (history(fast), h.join().unwrap())
+    });
+    type Coefficient = fn(&Coefficients) -> f64;
+    let range = |f: Coefficient| {
+        let v: Vec<f64> = b.iter().map(f).collect();
+        v.iter().copied().fold(f64::MIN, f64::max) - v.iter().copied().fold(f64::MAX, f64::min)
+    };
+    let worst = |f: Coefficient| {
+        a.iter()
+            .zip(&b)
+            .map(|(x, y)| (f(x) - f(y)).abs())
+            .fold(0.0, f64::max)
+    };
+    let mean =
+        |h: &[Coefficients], f: Coefficient| h[3 * n..4 * n].iter().map(f).sum::<f64>() / n as f64;
+    let columns: [(&str, Coefficient); 3] = [("CL", |c| c.cl), ("CD", |c| c.cd), ("Cm", |c| c.cm)];
+    for (name, f) in columns {
+        let (w, r, m_fast, m_direct) = (worst(f), range(f), mean(&a, f), mean(&b, f));
+        println!(
+            "{name}: largest difference {w:.2e} (range {r:.3}); last-cycle mean {m_fast:.5} vs {m_direct:.5}"
+        );
+        assert!(w <= 0.01 * r, "{name}: {w:.2e} against the range {r:.3}");
+        let mean_tol = if name == "CL" {
+            2e-3 * m_direct.abs()
+        } else {
+            1e-3
+        };
+        assert!(
+            (m_fast - m_direct).abs() <= mean_tol,
+            "{name} mean {m_fast} vs {m_direct}"
+        );
+    }
 }

@@ -61,8 +61,10 @@ impl Default for PanelSettings {
 impl PanelSettings {
     /// The solver configuration for `vehicle`: PteraSoftware's cores (initial wake core and
     /// bound core 3 % of the chord, ν = 1.5e-5, Squire 1e-4, [`PanelConfig::reference`]), the
-    /// vehicle's air density, mirror symmetry while the flight is symmetric, and the two
-    /// roots' wakes joined ([`PanelConfig::joined_root_wake`]: no free-wake force spikes).
+    /// vehicle's air density, mirror symmetry while the flight is symmetric, the two roots'
+    /// wakes joined ([`PanelConfig::joined_root_wake`]: no free-wake force spikes) and the
+    /// Barnes–Hut far wake ([`crate::aero::panel::TREE_THETA`]; `tests/flight_panel.rs`
+    /// checks it against direct sums).
     pub fn panel_config(&self, vehicle: &VehicleParams) -> PanelConfig {
         let mut c = PanelConfig::reference();
         c.chordwise = self.chordwise;
@@ -75,6 +77,7 @@ impl PanelSettings {
         c.core.initial_radius = 0.03 * vehicle.wing.chord;
         c.bound_core = 0.03 * vehicle.wing.chord;
         c.joined_root_wake = true;
+        c.tree_theta = crate::aero::panel::TREE_THETA;
         c
     }
 }
