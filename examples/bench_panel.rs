@@ -3,7 +3,10 @@
 //!
 //! usage: cargo run --release --example bench_panel -- [V] [--prescribed] [--threads N]
 //!        [--cycles N] [--wake-cycles N] [--theta θ] [--full] [--flap deg] [--core m]
-//!        [--bound-core m] [--net-edges] [--csv out.csv]; GAP=<m> sets the root gap (default 1 mm).
+//!        [--bound-core m] [--net-edges] [--joined] [--csv out.csv]; GAP=<m> sets the root gap (default 1 mm).
+//!        A run whose wake reaches 400 rows (`--cycles 6` at 80 steps per cycle, whole wake)
+//!        also prints the exponent p of the per-step cost against the wake size, cost ∝ rows^p,
+//!        fitted over 80-400 rows.
 //!        `--convergence` prints the lattice × time-step convergence table of the
 //!        prescribed-wake case at V (4×12, 6×16, 8×24 panels; 40, 80, 160 steps per cycle).
 //!        `--ensemble M` runs M copies of the case with the free stream changed by k·10⁻¹²
@@ -37,6 +40,7 @@ fn main() {
             "--net-edges" => cfg.ring_cores = false,
             "--prescribed" => cfg.free_wake = false,
             "--full" => cfg.mirror = false,
+            "--joined" => cfg.joined_root_wake = true,
             "--threads" => {
                 i += 1;
                 cfg.threads = args[i].parse().unwrap();
@@ -109,12 +113,15 @@ fn main() {
     let t0 = Instant::now();
     let mut last = t0;
     let mut report = vec![];
+    // (wake rows, cost of the step) of every step, for the scaling fit.
+    let mut costs = vec![];
     for k in 0..n {
         let l = s.step(&body);
         let c = s.coefficients(&l.total(), &body);
         let now = Instant::now();
         let ws = (now - last).as_secs_f64();
         last = now;
+        costs.push((s.wake_rows(), ws));
         if k % (cfg.steps_per_cycle / 4).max(1) == 0 || k + 1 == n {
             report.push((k, s.wake_rows(), ws));
         }
@@ -148,6 +155,41 @@ fn main() {
         let filaments = 2 * ((rows + 1) * cfg.spanwise + rows * (cfg.spanwise + 1));
         println!("{k:5} {rows:10} {filaments:15} {ws:14.6}");
     }
+    match scaling_exponent(&costs, FIT_ROWS) {
+        Some((p, steps)) => println!(
+            "per-step cost ∝ wake_rows^p over {}-{} rows ({steps} steps, least squares in log-log): p = {p:.2}",
+            FIT_ROWS.0, FIT_ROWS.1
+        ),
+        None => println!(
+            "scaling fit: needs a wake of {} rows (e.g. --cycles {} at 80 steps per cycle, whole wake)",
+            FIT_ROWS.1,
+            FIT_ROWS.1.div_ceil(cfg.steps_per_cycle) + 1
+        ),
+    }
+}
+
+/// Wake sizes (rows) over which the per-step cost is fitted against the wake size.
+const FIT_ROWS: (usize, usize) = (80, 400);
+
+/// Exponent p of `cost ∝ rows^p`, fitted by least squares to (ln rows, ln cost) of the steps
+/// whose wake has `range.0..=range.1` rows, and the number of steps; `None` unless the run
+/// reached `range.1` rows (a fit over part of the range would claim a different thing).
+fn scaling_exponent(costs: &[(usize, f64)], range: (usize, usize)) -> Option<(f64, usize)> {
+    if costs.iter().all(|&(r, _)| r < range.1) {
+        return None;
+    }
+    let pts: Vec<(f64, f64)> = costs
+        .iter()
+        .filter(|&&(r, c)| (range.0..=range.1).contains(&r) && c > 0.0)
+        .map(|&(r, c)| ((r as f64).ln(), c.ln()))
+        .collect();
+    let n = pts.len() as f64;
+    let (mx, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+    let sxy: f64 = pts.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = pts.iter().map(|(x, _)| (x - mx).powi(2)).sum();
+    Some((sxy / sxx, pts.len()))
 }
 
 /// Last-cycle statistics of a run of `cycles` cycles with the free stream `v (1 + eps)`:
