@@ -18,6 +18,8 @@
 //! Layout: structure of arrays, so that the inner loop over evaluation points (the segment
 //! held fixed) compiles to packed SIMD arithmetic without reductions.
 
+use multiversion::multiversion;
+
 /// Floor of the core radius as a fraction of the segment length: ε^{1/4}. It balances the
 /// bias a core puts on close, legitimate evaluations (≈ fraction²) against round-off at
 /// points meant to lie on the filament (≈ ε / fraction²).
@@ -328,8 +330,24 @@ fn induce(
 }
 
 /// Kernel on one block of points (a few hundred at most, so they stay in L1) and the
-/// segments in the index ranges `ranges`.
+/// segments in the index ranges `ranges`, compiled for each vector width of x86-64 and chosen
+/// at run time from the CPU's features: AVX-512 (8 lanes), AVX2 with FMA (4), else the SSE2
+/// baseline every x86-64 CPU has (2). The points are the vector lanes and each accumulates its
+/// segments in the same order on every path; Rust never fuses a multiply and an add, so every
+/// path gives the same bits (unit test below).
+#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2+fma"))]
 pub(crate) fn induce_block(
+    seg: &Segments,
+    ranges: &[(usize, usize)],
+    xyz: (&[f64], &[f64], &[f64]),
+    uvw: (&mut [f64], &mut [f64], &mut [f64]),
+) {
+    induce_block_baseline(seg, ranges, xyz, uvw)
+}
+
+/// [`induce_block`]'s body, inlined into each of its versions (called directly: the baseline).
+#[inline(always)]
+pub(crate) fn induce_block_baseline(
     seg: &Segments,
     ranges: &[(usize, usize)],
     (x, y, z): (&[f64], &[f64], &[f64]),
@@ -377,6 +395,51 @@ pub(crate) fn induce_block(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The kernel's signature, to run either version.
+    type Kernel = fn(
+        &Segments,
+        &[(usize, usize)],
+        (&[f64], &[f64], &[f64]),
+        (&mut [f64], &mut [f64], &mut [f64]),
+    );
+
+    #[test]
+    fn every_vector_path_gives_the_baseline_bits() {
+        // Filaments and points spread over a few chords, a point at a vertex and one on a
+        // filament among them, cores of both kinds: the dispatched kernel (the widest vectors
+        // this CPU has) against the SSE2 baseline, bit for bit.
+        let mut seg = Segments::new();
+        let r = |k: usize, j: usize| (((k * 7919 + j * 104729) % 1000) as f64 / 1000.0 - 0.5) * 0.2;
+        for k in 0..97 {
+            let a = [r(k, 0), r(k, 1), r(k, 2)];
+            let b = [a[0] + 0.01, a[1] + r(k, 3) * 0.1, a[2]];
+            seg.push(a, b, r(k, 4) * 3.0, if k % 3 == 0 { 0.0 } else { 1e-6 });
+        }
+        let mut pts: Vec<[f64; 3]> = (0..301).map(|k| [r(k, 5), r(k, 6), r(k, 7)]).collect();
+        pts[0] = seg.ends(3).0;
+        let (a, b) = seg.ends(5);
+        pts[1] = std::array::from_fn(|d| 0.5 * (a[d] + b[d]));
+        let coords = |d: usize| pts.iter().map(|p| p[d]).collect::<Vec<_>>();
+        let (x, y, z) = (coords(0), coords(1), coords(2));
+        let run = |f: Kernel| {
+            let (mut u, mut v, mut w) = (vec![0.0; 301], vec![0.0; 301], vec![0.0; 301]);
+            f(
+                &seg,
+                &[(0, 40), (40, 97)],
+                (&x, &y, &z),
+                (&mut u, &mut v, &mut w),
+            );
+            [u, v, w]
+                .concat()
+                .iter()
+                .map(|c| c.to_bits())
+                .collect::<Vec<_>>()
+        };
+        let dispatched = run(induce_block);
+        assert!(dispatched.iter().filter(|&&b| b != 0).count() > 800);
+        assert_eq!(dispatched, run(induce_block_baseline));
+    }
 
     /// Induced velocity by a numerical line integral of dl × r / |r|³ (no core), the
     /// independent definition of the Biot–Savart law.

@@ -10,7 +10,8 @@
 //! opening parameter's effect on the solver's loads is checked against the direct sum
 //! (`tests/panel_method.rs`).
 
-use super::biot_savart::{induce_block, Field, Segments};
+use super::biot_savart::{induce_block_baseline, Field, Segments};
+use multiversion::multiversion;
 
 /// The opening parameter θ of the benchmark, the free-wake tests and the figures. On the
 /// reference case with the prescribed wake it moves the last cycle's loads by a small
@@ -390,108 +391,187 @@ impl SegmentTree {
         theta: f64,
         stack: &mut Vec<usize>,
         near: &mut Vec<(usize, usize)>,
-        (x, y, z): (&[f64], &[f64], &[f64]),
-        (u, v, w): (&mut [f64], &mut [f64], &mut [f64]),
+        xyz: (&[f64], &[f64], &[f64]),
+        uvw: (&mut [f64], &mut [f64], &mut [f64]),
     ) {
-        let m = x.len();
-        let cnt = m as f64;
-        let cb = [
-            x.iter().sum::<f64>() / cnt,
-            y.iter().sum::<f64>() / cnt,
-            z.iter().sum::<f64>() / cnt,
-        ];
-        let rb = (0..m)
-            .map(|k| {
-                ((x[k] - cb[0]).powi(2) + (y[k] - cb[1]).powi(2) + (z[k] - cb[2]).powi(2)).sqrt()
-            })
-            .fold(0.0, f64::max);
-        stack.clear();
-        near.clear();
-        stack.push(0);
-        while let Some(i) = stack.pop() {
-            let nd = &self.nodes[i];
-            let d = ((cb[0] - nd.center[0]).powi(2)
-                + (cb[1] - nd.center[1]).powi(2)
-                + (cb[2] - nd.center[2]).powi(2))
-            .sqrt();
-            if (d - rb) * theta > nd.radius {
-                // The far field (`far_field`), 4π folded into the coefficients.
-                let (al, t, m3, cm, sq, c) = (nd.alpha, nd.t, &nd.m3, &nd.c, &nd.s, nd.center);
-                let dot = |a: &[f64; 3], r: &[f64; 3]| a[0] * r[0] + a[1] * r[1] + a[2] * r[2];
-                let cross = |a: [f64; 3], r: [f64; 3]| {
-                    [
-                        a[1] * r[2] - a[2] * r[1],
-                        a[2] * r[0] - a[0] * r[2],
-                        a[0] * r[1] - a[1] * r[0],
-                    ]
-                };
-                for k in 0..m {
-                    let r = [x[k] - c[0], y[k] - c[1], z[k] - c[2]];
-                    let d2 = dot(&r, &r);
-                    let ir = 1.0 / d2.sqrt();
-                    let i2 = ir * ir;
-                    let f3 = i2 * ir;
-                    let ar = cross(al, r);
-                    let mr = cross([dot(&m3[0], &r), dot(&m3[1], &r), dot(&m3[2], &r)], r);
-                    let mono = [
-                        r[0] * r[0],
-                        r[1] * r[1],
-                        r[2] * r[2],
-                        r[0] * r[1],
-                        r[0] * r[2],
-                        r[1] * r[2],
-                    ];
-                    let sj = |j: usize| -> f64 { (0..6).map(|i| sq[j][i] * mono[i]).sum() };
-                    let e = cross([sj(0), sj(1), sj(2)], r);
-                    let vel: [f64; 3] = std::array::from_fn(|i| {
-                        f3 * (ar[i] - t[i] + i2 * (mr[i] + dot(&cm[i], &r) + i2 * e[i]))
-                    });
-                    u[k] += vel[0];
-                    v[k] += vel[1];
-                    w[k] += vel[2];
-                }
-            } else if nd.child == 0 {
-                near.push((nd.start, nd.end));
-            } else {
-                stack.push(nd.child);
-                stack.push(nd.child + 1);
-            }
-        }
-        // Adjacent leaves (siblings, mostly) as one range.
-        near.sort_unstable();
-        let mut merged = 0;
-        for k in 1..near.len() {
-            if near[k].0 == near[merged].1 {
-                near[merged].1 = near[k].1;
-            } else {
-                merged += 1;
-                near[merged] = near[k];
-            }
-        }
-        near.truncate(merged + 1);
-        induce_block(&self.seg, near, (x, y, z), (u, v, w));
+        tree_block(&self.nodes, &self.seg, theta, (stack, near), xyz, uvw)
     }
+}
+
+/// [`SegmentTree::block`]: the far boxes' multipoles and the near leaves' exact sums at one
+/// block of target points, compiled for each vector width of x86-64 and chosen at run time as
+/// [`induce_block`] (whose baseline body it inlines); every path gives the same bits (test
+/// below).
+#[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2+fma"))]
+fn tree_block(
+    nodes: &[Node],
+    seg: &Segments,
+    theta: f64,
+    (stack, near): (&mut Vec<usize>, &mut Vec<(usize, usize)>),
+    xyz: (&[f64], &[f64], &[f64]),
+    uvw: (&mut [f64], &mut [f64], &mut [f64]),
+) {
+    tree_block_baseline(nodes, seg, theta, (stack, near), xyz, uvw)
+}
+
+/// [`tree_block`]'s body, inlined into each of its versions (called directly: the baseline).
+#[inline(always)]
+fn tree_block_baseline(
+    nodes: &[Node],
+    seg: &Segments,
+    theta: f64,
+    (stack, near): (&mut Vec<usize>, &mut Vec<(usize, usize)>),
+    (x, y, z): (&[f64], &[f64], &[f64]),
+    (u, v, w): (&mut [f64], &mut [f64], &mut [f64]),
+) {
+    let m = x.len();
+    let cnt = m as f64;
+    let cb = [
+        x.iter().sum::<f64>() / cnt,
+        y.iter().sum::<f64>() / cnt,
+        z.iter().sum::<f64>() / cnt,
+    ];
+    let rb = (0..m)
+        .map(|k| ((x[k] - cb[0]).powi(2) + (y[k] - cb[1]).powi(2) + (z[k] - cb[2]).powi(2)).sqrt())
+        .fold(0.0, f64::max);
+    stack.clear();
+    near.clear();
+    stack.push(0);
+    while let Some(i) = stack.pop() {
+        let nd = &nodes[i];
+        let d = ((cb[0] - nd.center[0]).powi(2)
+            + (cb[1] - nd.center[1]).powi(2)
+            + (cb[2] - nd.center[2]).powi(2))
+        .sqrt();
+        if (d - rb) * theta > nd.radius {
+            // The far field (`far_field`), 4π folded into the coefficients.
+            let (al, t, m3, cm, sq, c) = (nd.alpha, nd.t, &nd.m3, &nd.c, &nd.s, nd.center);
+            let dot = |a: &[f64; 3], r: &[f64; 3]| a[0] * r[0] + a[1] * r[1] + a[2] * r[2];
+            let cross = |a: [f64; 3], r: [f64; 3]| {
+                [
+                    a[1] * r[2] - a[2] * r[1],
+                    a[2] * r[0] - a[0] * r[2],
+                    a[0] * r[1] - a[1] * r[0],
+                ]
+            };
+            for k in 0..m {
+                let r = [x[k] - c[0], y[k] - c[1], z[k] - c[2]];
+                let d2 = dot(&r, &r);
+                let ir = 1.0 / d2.sqrt();
+                let i2 = ir * ir;
+                let f3 = i2 * ir;
+                let ar = cross(al, r);
+                let mr = cross([dot(&m3[0], &r), dot(&m3[1], &r), dot(&m3[2], &r)], r);
+                let mono = [
+                    r[0] * r[0],
+                    r[1] * r[1],
+                    r[2] * r[2],
+                    r[0] * r[1],
+                    r[0] * r[2],
+                    r[1] * r[2],
+                ];
+                let sj = |j: usize| -> f64 { (0..6).map(|i| sq[j][i] * mono[i]).sum() };
+                let e = cross([sj(0), sj(1), sj(2)], r);
+                let vel: [f64; 3] = std::array::from_fn(|i| {
+                    f3 * (ar[i] - t[i] + i2 * (mr[i] + dot(&cm[i], &r) + i2 * e[i]))
+                });
+                u[k] += vel[0];
+                v[k] += vel[1];
+                w[k] += vel[2];
+            }
+        } else if nd.child == 0 {
+            near.push((nd.start, nd.end));
+        } else {
+            stack.push(nd.child);
+            stack.push(nd.child + 1);
+        }
+    }
+    // Adjacent leaves (siblings, mostly) as one range.
+    near.sort_unstable();
+    let mut merged = 0;
+    for k in 1..near.len() {
+        if near[k].0 == near[merged].1 {
+            near[merged].1 = near[k].1;
+        } else {
+            merged += 1;
+            near[merged] = near[k];
+        }
+    }
+    near.truncate(merged + 1);
+    induce_block_baseline(seg, near, (x, y, z), (u, v, w));
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn tree_matches_direct_sum_and_converges_with_theta() {
-        // A wavy sheet of 40 × 60 short filaments (a wake), points on and off it.
+    /// A wavy sheet of `ni` × `nj` cells, two filaments each (spanwise and chordwise, 1 cm),
+    /// of varied circulation: a wake.
+    fn wavy_sheet(ni: usize, nj: usize) -> Segments {
         let mut seg = Segments::new();
         let p = |i: usize, j: usize| {
             let (x, y) = (-0.01 * i as f64, 0.01 * j as f64);
             [x, y, 0.01 * (7.0 * x).sin() * (3.0 * y).cos()]
         };
-        for i in 0..40 {
-            for j in 0..60 {
+        for i in 0..ni {
+            for j in 0..nj {
                 let g = ((i * 13 + j * 7) as f64).sin();
                 seg.push(p(i, j), p(i, j + 1), g, 1e-6);
                 seg.push(p(i, j), p(i + 1, j), -0.7 * g, 1e-6);
             }
         }
+        seg
+    }
+
+    #[test]
+    fn every_vector_path_gives_the_baseline_bits() {
+        // A wavy sheet of 20 × 30 cells; blocks of 16 points near it (leaves summed exactly)
+        // and far from it (multipoles): the dispatched block (the widest vectors this CPU has)
+        // against the SSE2 baseline, bit for bit.
+        let tree = SegmentTree::new(&wavy_sheet(20, 30));
+        for offset in [0.005, 0.5] {
+            let pts = |d: usize| -> Vec<f64> {
+                (0..16)
+                    .map(|k| {
+                        let t = k as f64 * 0.37;
+                        [-0.1 + 0.02 * t.sin(), 0.15 + 0.02 * t.cos(), offset][d]
+                    })
+                    .collect()
+            };
+            let (x, y, z) = (pts(0), pts(1), pts(2));
+            let run = |dispatched: bool| {
+                let (mut u, mut v, mut w) = (vec![0.0; 16], vec![0.0; 16], vec![0.0; 16]);
+                let (mut stack, mut near) = (vec![], vec![]);
+                let args = (&mut stack, &mut near);
+                let uvw = (&mut u[..], &mut v[..], &mut w[..]);
+                if dispatched {
+                    tree_block(&tree.nodes, &tree.seg, TREE_THETA, args, (&x, &y, &z), uvw);
+                } else {
+                    tree_block_baseline(
+                        &tree.nodes,
+                        &tree.seg,
+                        TREE_THETA,
+                        args,
+                        (&x, &y, &z),
+                        uvw,
+                    );
+                }
+                [u, v, w]
+                    .concat()
+                    .iter()
+                    .map(|c| c.to_bits())
+                    .collect::<Vec<_>>()
+            };
+            let fast = run(true);
+            assert!(fast.iter().all(|&b| b != 0), "offset {offset}");
+            assert_eq!(fast, run(false), "offset {offset}");
+        }
+    }
+
+    #[test]
+    fn tree_matches_direct_sum_and_converges_with_theta() {
+        // A wavy sheet of 40 × 60 cells of short filaments (a wake), points on and off it.
+        let seg = wavy_sheet(40, 60);
         let mut field = Field::default();
         for k in 0..300 {
             let t = k as f64 * 0.37;
