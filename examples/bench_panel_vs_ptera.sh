@@ -10,7 +10,8 @@
 # from its summary), then times our `bench_panel` on the same case: both wings solved
 # (as PteraSoftware), Barnes-Hut tree (theta = 0.4), 1 and 2 threads; mirrored: tree
 # (theta = 0.4) on 1 thread (ring-by-ring wake cores as PteraSoftware, and net edges), on
-# 2 threads, and direct sums on 1 thread (whose per-step cost against wake size it lists). Prints wall
+# 2 threads, and direct sums on 1 thread (whose per-step cost against wake size it lists); with the
+# roots' wakes joined (the plant's model): both wings on 1 and 2 threads, mirrored on 2. Prints wall
 # times, the ratios, and the last-cycle statistics of both histories.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -63,14 +64,20 @@ run_ours "tree 0.4, 1 thread" --threads 1 --theta 0.4
 run_ours "tree 0.4, net edges, 1 thread" --threads 1 --theta 0.4 --net-edges
 run_ours "tree 0.4, 2 threads" --threads 2 --theta 0.4
 run_ours "direct, 1 thread" --threads 1
+cp "$WORK/ours.log" "$WORK/direct.log"
+# The roots' wakes joined (docs/panel-method.md, "Root wake"): the plant's model, mirrored.
+run_ours "both wings, joined, tree 0.4, 1 thread" --full --joined --threads 1 --theta 0.4
+run_ours "both wings, joined, tree 0.4, 2 threads" --full --joined --threads 2 --theta 0.4
+run_ours "joined, tree 0.4, 2 threads" --joined --threads 2 --theta 0.4
 echo "== cost of one step vs wake size (ours, direct, 1 thread)"
-tail -n +2 "$WORK/ours.log"
+tail -n +2 "$WORK/direct.log"
 
 # The statistics compared are those of a both-wing run (the mirrored flow has other
 # statistics with this free wake; one run of a chaotic flow: docs/panel-method.md).
 "$BENCH" "$V" $PRESCRIBED --full --theta 0.4 --csv "$WORK/ours.csv" > /dev/null
-echo "== last cycle (CD after a 5-point median filter; ours: both wings, tree 0.4, one run)"
-"$PY" - "$HIST" "$WORK/ours.csv" "$V" <<'PYEOF'
+"$BENCH" "$V" $PRESCRIBED --full --joined --theta 0.4 --csv "$WORK/joined.csv" > /dev/null
+echo "== last cycle (CD after a 5-point median filter; ours: both wings, tree 0.4, one run each)"
+"$PY" - "$HIST" "$WORK/ours.csv" "$WORK/joined.csv" <<'PYEOF'
 import csv, sys
 import numpy as np
 def load(p):
@@ -86,8 +93,10 @@ def stats(t, cl, cd):
     ph = 2 * np.pi * (np.arange(len(cl))[s][:-1] % n) / n
     h1 = 2 * np.hypot(np.mean(cl[s][:-1] * np.sin(ph)), np.mean(cl[s][:-1] * np.cos(ph)))
     return np.trapezoid(cl[s]) / n, h1, np.trapezoid(medfilt5(cd)[s]) / n
-a = stats(*load(sys.argv[1])); b = stats(*load(sys.argv[2]))
+a = stats(*load(sys.argv[1]))
 print(f"PteraSoftware: CL mean {a[0]:.4f}, CL first harmonic {a[1]:.4f}, CD mean {a[2]:.4f}")
-print(f"ours:          CL mean {b[0]:.4f} ({b[0]/a[0]-1:+.2%}), CL first harmonic {b[1]:.4f} "
-      f"({b[1]/a[1]-1:+.2%}), CD mean {b[2]:.4f} ({b[2]-a[2]:+.4f})")
+for label, path in [("ours:", sys.argv[2]), ("ours, joined:", sys.argv[3])]:
+    b = stats(*load(path))
+    print(f"{label:14} CL mean {b[0]:.4f} ({b[0]/a[0]-1:+.2%}), CL first harmonic {b[1]:.4f} "
+          f"({b[1]/a[1]-1:+.2%}), CD mean {b[2]:.4f} ({b[2]-a[2]:+.4f})")
 PYEOF
