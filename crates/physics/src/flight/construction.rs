@@ -9,6 +9,7 @@ use super::{motion_of, AeroModel, CycleMeans, FlightConfig, FlightSim, FlightSta
 use crate::aero::polar::SectionModel;
 use crate::aero::strip::{StripParams, StripTheory};
 use crate::dynamics::{Controls, RigidBodyState};
+use std::sync::Arc;
 
 impl FlightSim {
     /// Builds the plant: checks the parameters, runs the lag states to periodicity at the
@@ -105,8 +106,8 @@ impl FlightSim {
                 means: CycleMeans::default(),
             },
             config,
-            theory,
-            predictor,
+            theory: Arc::new(theory),
+            predictor: Arc::new(predictor),
             steps_per_cycle,
             panel_substeps,
             h0,

@@ -98,15 +98,19 @@ use crate::aero::strip::StripTheory;
 use crate::aero::BodyMotion;
 use crate::dynamics::RigidBodyState;
 use caches::{EvaluationCache, TimePoints};
+use std::sync::Arc;
 use stepping::RkWork;
 
 /// The free-flying (or wind-tunnel-held) plant.
 #[derive(Clone, Debug)]
 pub struct FlightSim {
     config: FlightConfig,
-    theory: StripTheory,
+    /// The strip theory, shared (never changed after construction but by the benchmark's
+    /// [`Self::set_unit_acceleration_added_mass`]): the copies the cycle averages make of the
+    /// plant, at every control update of the controller's model, share its section tables.
+    theory: Arc<StripTheory>,
     /// Inviscid strip theory: the panel method's predictor (module docs).
-    predictor: StripTheory,
+    predictor: Arc<StripTheory>,
     steps_per_cycle: u64,
     /// Internal grid steps per panel step (panel method; 1 otherwise).
     panel_substeps: u64,

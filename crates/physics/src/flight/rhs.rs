@@ -12,6 +12,7 @@ use crate::dynamics::eom::{
 use crate::dynamics::state::{dcm, quaternion_rate};
 use crate::dynamics::{Controls, RigidBodyState};
 use nalgebra::{Matrix6, Vector3};
+use std::sync::Arc;
 
 /// One evaluation of the right-hand side and what the outputs need from it (the lag-state
 /// derivatives go to a buffer the caller passes: no allocation per evaluation).
@@ -41,7 +42,7 @@ impl FlightSim {
     pub fn set_unit_acceleration_added_mass(&mut self, on: bool) {
         self.unit_acceleration_added_mass = on;
         self.cache = Default::default();
-        self.theory.set_mirror(!on);
+        Arc::make_mut(&mut self.theory).set_mirror(!on);
     }
 
     /// Right-hand side at time `t` for the body state `body`, lag states `lag`, controls; in
