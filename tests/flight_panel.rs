@@ -360,3 +360,29 @@ fn the_plants_barnes_hut_far_wake_follows_direct_sums() {
         );
     }
 }
+
+#[test]
+fn the_panel_plant_gives_the_same_bits_on_two_threads() {
+    // `panel.threads` splits the Biot–Savart sums' points over threads, each point summed as
+    // on one: the default lattice with 2 cycles of free wake, from the trim in free flight,
+    // 0.15 s (wake grown for a cycle, the tree in use): every output and the body state bit
+    // for bit.
+    let fly = |threads: usize| {
+        let mut cfg = FlightConfig::trimmed_default();
+        cfg.aero_model = AeroModel::Panel;
+        cfg.panel.wake_cycles = 2;
+        cfg.panel.threads = threads;
+        let mut sim = FlightSim::new(cfg, clark()).unwrap();
+        for _ in 0..150 {
+            sim.advance(1e-3).unwrap();
+        }
+        // Debug prints each f64 in the shortest form that reads back to its bits.
+        (
+            format!("{:?}", sim.outputs()),
+            format!("{:?}", sim.state().body),
+        )
+    };
+    let (one, two) = (fly(1), fly(2));
+    assert_eq!(one.0, two.0, "the outputs differ");
+    assert_eq!(one.1, two.1, "the body states differ");
+}

@@ -119,14 +119,15 @@ const INITIAL_SIDESLIP: &[PlantVar] = &[
     PlantVar::WindDown,
 ];
 /// The knowns the initial loads, coefficients and specific force do not depend on: the
-/// altitude (flat earth, uniform air), the wake length (the warm-up grows one cycle of wake)
-/// and the thickness (one polar). Every other known enters through the warm-up (a wind
+/// altitude (flat earth, uniform air), the wake length (the warm-up grows one cycle of wake),
+/// the panel method's threads (the same bits on any number) and the thickness (one polar). Every other known enters through the warm-up (a wind
 /// across the wind tunnel's stream loads the fin; in free flight the roll and yaw inertias
 /// take part once a gust has made the flow asymmetric).
 const LOADS_INDEPENDENT_OF: &[PlantVar] = &[
     PlantVar::Altitude0,
     PlantVar::FollowControls,
     PlantVar::PanelWakeCycles,
+    PlantVar::PanelThreads,
     PlantVar::WingThickness,
 ];
 
@@ -169,6 +170,7 @@ impl PlantVar {
             PanelStepsPerCycle => Count(&mut c.panel.steps_per_cycle),
             PanelWakeCycles => Count(&mut c.panel.wake_cycles),
             PanelFreeWake => Flag(&mut c.panel.free_wake),
+            PanelThreads => Count(&mut c.panel.threads),
             IntegratorMaxStepFraction => Real(&mut c.step_fraction),
             _ => return None,
         })
@@ -220,6 +222,7 @@ vehicle_param_list!(model_variables! {
         PanelStepsPerCycle => Variable::integer("panel.stepsPerCycle", "Panel-method time steps per flapping cycle").parameter(start(PlantVar::PanelStepsPerCycle)).range(8.0, 5000.0),
         PanelWakeCycles => Variable::integer("panel.wakeCycles", "Wake kept for this many flapping cycles behind the trailing edge; 0 keeps it all").parameter(start(PlantVar::PanelWakeCycles)).range(0.0, 1000.0),
         PanelFreeWake => Variable::boolean("panel.freeWake", "true: force-free wake convected with the local velocity; false: wake convected with the free stream only (prescribed), cheaper").parameter(start(PlantVar::PanelFreeWake)),
+        PanelThreads => Variable::integer("panel.threads", "Threads for the panel method's Biot-Savart sums; the results are the same bits on any number").parameter(start(PlantVar::PanelThreads)).range(1.0, 64.0),
         IntegratorMaxStepFraction => r("integrator.maxStepFraction", "Largest internal integration step as a fraction of the flapping period. A step above the RK4 stability limit of the aerodynamic lag states is shortened to that limit, with a warning in the log").parameter(start(PlantVar::IntegratorMaxStepFraction)).dimensionless().range(1e-4, 0.25),
 
         // Outputs: flight state (no direct feedthrough).
@@ -813,7 +816,7 @@ mod tests {
         has("aeroModel windTunnel V0 alpha0 theta0 altitude0 wing.span wing.chord wing.thickness wing.mass \
              flap.frequency flap.amplitude feather.mean feather.phase air.density feather.axis wing.rootOffset \
              wing.section aero.viscous strip.model strip.count strip.stallBlend panel.chordwise panel.spanwise panel.stepsPerCycle \
-             panel.wakeCycles panel.freeWake", Causality::Parameter);
+             panel.wakeCycles panel.freeWake panel.threads", Causality::Parameter);
         let outputs = t
             .variables
             .iter()

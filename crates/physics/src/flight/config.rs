@@ -35,9 +35,18 @@ pub struct PanelSettings {
     /// Cycles the wake is grown before t = 0 with the body held at its initial motion
     /// (0: impulsive start at t = 0).
     pub warm_cycles: usize,
+    /// Threads for the Biot–Savart sums (`panel.threads`; [`PanelConfig::threads`]: the same
+    /// bits on any number).
+    #[serde(default = "one_thread")]
+    pub threads: usize,
     /// Move the (strip-theory estimate of the) wings' apparent mass to the left-hand side of
     /// the rigid-body equations (flight module docs: coupling). Off only to show why it is needed.
     pub apparent_mass_correction: bool,
+}
+
+/// One thread: the default of [`PanelSettings::threads`] (and of states saved without it).
+fn one_thread() -> usize {
+    1
 }
 
 impl Default for PanelSettings {
@@ -53,6 +62,7 @@ impl Default for PanelSettings {
             free_wake: reference.free_wake,
             camber: reference.camber,
             warm_cycles: 1,
+            threads: reference.threads,
             apparent_mass_correction: true,
         }
     }
@@ -78,6 +88,7 @@ impl PanelSettings {
         c.bound_core = 0.03 * vehicle.wing.chord;
         c.joined_root_wake = true;
         c.tree_theta = crate::aero::panel::TREE_THETA;
+        c.threads = self.threads;
         c
     }
 }
