@@ -562,23 +562,13 @@ fn joined_root_wake_flies_every_cycle_alike() {
     // spikes to 65; printed). 1.5x leaves room for the first cycle's start-up (it ranges
     // over 1.07-1.21x the periodic cycles: the impulsive start at t = 0).
     let cases = [(8.0, true), (12.0, true), (16.0, true), (8.0, false)];
+    // One thread per case (the two cores share four runs of about the same cost).
     let results: Vec<Vec<f64>> = std::thread::scope(|sc| {
-        let handles: Vec<_> = (0..2)
-            .map(|t| {
-                sc.spawn(move || {
-                    cases
-                        .iter()
-                        .skip(t)
-                        .step_by(2)
-                        .map(|&(v, j)| plant_free_wake_ranges(v, j))
-                        .collect::<Vec<_>>()
-                })
-            })
+        let handles: Vec<_> = cases
+            .iter()
+            .map(|&(v, joined)| sc.spawn(move || plant_free_wake_ranges(v, joined)))
             .collect();
-        let mut per_thread: Vec<_> = handles.into_iter().map(|h| h.join().unwrap()).collect();
-        (0..cases.len())
-            .map(|i| per_thread[i % 2].remove(0))
-            .collect()
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
     for (&(v, joined), ranges) in cases.iter().zip(&results) {
         let mut sorted = ranges.clone();

@@ -44,9 +44,10 @@ pub struct PanelSettings {
     pub apparent_mass_correction: bool,
 }
 
-/// One thread: the default of [`PanelSettings::threads`] (and of states saved without it).
+/// The default of [`PanelSettings::threads`] (and of states saved without it): the reference
+/// configuration's.
 fn one_thread() -> usize {
-    1
+    PanelConfig::reference().threads
 }
 
 impl Default for PanelSettings {
@@ -62,7 +63,7 @@ impl Default for PanelSettings {
             free_wake: reference.free_wake,
             camber: reference.camber,
             warm_cycles: 1,
-            threads: reference.threads,
+            threads: one_thread(),
             apparent_mass_correction: true,
         }
     }

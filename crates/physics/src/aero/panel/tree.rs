@@ -347,10 +347,11 @@ impl SegmentTree {
                 let mut stack = Vec::with_capacity(64);
                 let mut near: Vec<(usize, usize)> = Vec::with_capacity(256);
                 for &(s, e) in blocks {
-                    self.block(
+                    tree_block(
+                        &self.nodes,
+                        &self.seg,
                         theta,
-                        &mut stack,
-                        &mut near,
+                        (&mut stack, &mut near),
                         (&x[s..e], &y[s..e], &z[s..e]),
                         (
                             &mut u[s - o..e - o],
@@ -384,24 +385,12 @@ impl SegmentTree {
             field.w[i] += w[k];
         }
     }
-
-    /// One block of target points.
-    fn block(
-        &self,
-        theta: f64,
-        stack: &mut Vec<usize>,
-        near: &mut Vec<(usize, usize)>,
-        xyz: (&[f64], &[f64], &[f64]),
-        uvw: (&mut [f64], &mut [f64], &mut [f64]),
-    ) {
-        tree_block(&self.nodes, &self.seg, theta, (stack, near), xyz, uvw)
-    }
 }
 
-/// [`SegmentTree::block`]: the far boxes' multipoles and the near leaves' exact sums at one
-/// block of target points, compiled for each vector width of x86-64 and chosen at run time as
-/// [`induce_block`] (whose baseline body it inlines); every path gives the same bits (test
-/// below).
+/// One block of target points for [`SegmentTree::add_induced`]: the far boxes' multipoles and
+/// the near leaves' exact sums, compiled for each vector width of x86-64 and chosen at run time
+/// as [`super::biot_savart::induce_block`] (whose baseline body it inlines); every path gives
+/// the same bits (test below).
 #[multiversion(targets("x86_64+avx512f+avx512vl", "x86_64+avx2+fma"))]
 fn tree_block(
     nodes: &[Node],
